@@ -1,0 +1,42 @@
+"""``freewing equations``: derive, verify the committed generated code, export LaTeX."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from rich.console import Console
+
+from ..io import atomic_write_text
+
+
+def run(latex: Path | None, regenerate: bool) -> None:
+    from ..equations import codegen
+    from ..equations.derivation import derive
+
+    console = Console()
+    t0 = time.perf_counter()
+    with console.status("deriving the equations of motion (SymPy)"):
+        d = derive()
+        source = codegen.generate_source(d)
+    t_derive = time.perf_counter() - t0
+    committed = codegen.GENERATED_PATH.read_text()
+    if regenerate:
+        atomic_write_text(codegen.GENERATED_PATH, source)
+        console.print(f"wrote {codegen.GENERATED_PATH}")
+    elif source == committed:
+        console.print(f"generated code is up to date ({codegen.GENERATED_PATH.name})")
+    else:
+        console.print(
+            "[yellow]generated code differs from a fresh derivation "
+            "(different SymPy version or edited derivation); run with --regenerate[/yellow]"
+        )
+    console.print(
+        f"7 degrees of freedom, 14 first-order equations; derivation + generation "
+        f"{t_derive:.2f} s"
+    )
+    if latex is not None:
+        from ..equations.latex import latex_document
+
+        atomic_write_text(latex, latex_document(d))
+        console.print(f"wrote {latex}")

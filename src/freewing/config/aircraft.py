@@ -1,0 +1,263 @@
+"""Aircraft description: fuselage, hinge and the (right) wing half of a free-wing aircraft.
+
+All quantities are SI (kg, m, kg m^2, N m s/rad). Angles are degrees in files (``*_deg`` keys)
+and radians in the properties (``Hinge.sweep``, ``Hinge.dihedral``). Axes follow the paper
+"Free-Wing Unmanned Aerial Vehicle as a Microgravity Facility": fuselage axes f (x forward,
+y right, z down, origin at the fuselage cg); right-wing axes rw, obtained from f by the 3-1-2
+rotation (sweep Lambda about z, dihedral Gamma about x, hinge angle theta_w about y), origin at
+the hinge-line intersection. The left half is the mirror image of the right one in the x_f-z_f
+plane. Inertias are tensors (angular momentum = inertia @ omega, off-diagonals are minus the
+products of inertia), each about the body's own cg in its own axes.
+
+Every model is frozen and rejects unknown keys. To add a top-level section (aerodynamics,
+geometry, ...), subclass `ConfigModel` and add one optional field to `Aircraft`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tempfile
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import tomli_w
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError
+
+from freewing.errors import ConfigError
+
+SYMMETRY_RTOL = 1e-9
+"""Allowed max |I - I^T|, relative to max |I|."""
+TRIANGLE_RTOL = 1e-6
+"""Allowed excess of the largest principal moment over the sum of the others, relative to trace."""
+
+
+# --- reusable checks ------------------------------------------------------------------------
+
+
+def _vec3(v: tuple[float, ...]) -> tuple[float, ...]:
+    if len(v) != 3:
+        raise ValueError(f"must have 3 components, has {len(v)}")
+    return v
+
+
+def _mat3(m: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
+    if len(m) != 3 or any(len(row) != 3 for row in m):
+        raise ValueError("must be a 3x3 array")
+    return m
+
+
+def _inertia_tensor(m: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
+    """Symmetric, positive definite, principal moments obeying the triangle inequality."""
+    a = np.array(m, dtype=np.float64)
+    if np.abs(a - a.T).max() > SYMMETRY_RTOL * np.abs(a).max():
+        raise ValueError(f"inertia tensor must be symmetric (relative tolerance {SYMMETRY_RTOL:g})")
+    p = np.linalg.eigvalsh(a)  # ascending
+    moments = ", ".join(f"{x:.6g}" for x in p)
+    if p[0] <= 0.0:
+        raise ValueError(f"inertia tensor must be positive definite (principal moments {moments})")
+    if p[2] > p[0] + p[1] + TRIANGLE_RTOL * p.sum():
+        raise ValueError(
+            "principal moments must satisfy the triangle inequality, each <= sum of the other two"
+            f" (principal moments {moments})"
+        )
+    return m
+
+
+def _in_symmetry_plane(v: tuple[float, ...]) -> tuple[float, ...]:
+    if v[1] != 0.0:
+        raise ValueError("y must be 0 (the aircraft is symmetric about the x_f-z_f plane)")
+    return v
+
+
+def _readonly(m: tuple[tuple[float, ...], ...]) -> np.ndarray:
+    a = np.array(m, dtype=np.float64)
+    a.flags.writeable = False
+    return a
+
+
+Real = Annotated[float, Strict()]
+"""A float (ints accepted; no strings, no bools). Finite by `ConfigModel`'s allow_inf_nan=False."""
+Vec3 = Annotated[tuple[Real, ...], AfterValidator(_vec3)]
+InertiaTensor = Annotated[
+    tuple[tuple[Real, ...], ...], AfterValidator(_mat3), AfterValidator(_inertia_tensor)
+]
+Mass = Annotated[Real, Field(gt=0.0)]
+HingeAngleDeg = Annotated[Real, Field(gt=-90.0, lt=90.0)]
+
+
+class ConfigModel(BaseModel):
+    """Base of all configuration sections: immutable, no unknown keys, finite numbers only."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# --- sections -------------------------------------------------------------------------------
+
+
+class _RigidBody(ConfigModel):
+    mass: Mass = Field(description="kg")
+    inertia: InertiaTensor = Field(description="kg m^2, tensor about the body's own cg, own axes")
+
+    @property
+    def inertia_matrix(self) -> np.ndarray:
+        """Inertia tensor [kg m^2] as a read-only (3, 3) float64 array (a fresh copy)."""
+        return _readonly(self.inertia)
+
+
+class Fuselage(_RigidBody):
+    """Fuselage (with payload, tail and engine): mass [kg] and inertia tensor [kg m^2] about
+    the fuselage cg in fuselage axes. Reference: m_f = 4/5 m = 200 kg (paper, Table 1)."""
+
+
+class Hinge(ConfigModel):
+    """Hinge lines of the two mechanically linked wing halves (paper, Table 1 and Fig. 3).
+
+    position: hinge-line intersection from the fuselage cg [m], fuselage axes; y = 0.
+    sweep_deg, dihedral_deg: hinge-axis sweepback Lambda and dihedral Gamma [deg], positive
+    when the hinge lines are swept back and directed upward; |angle| < 90.
+    damping: mechanical hinge damping [N m s/rad] about the hinge, both halves together, >= 0.
+    """
+
+    position: Annotated[Vec3, AfterValidator(_in_symmetry_plane)]
+    sweep_deg: HingeAngleDeg
+    dihedral_deg: HingeAngleDeg
+    damping: Annotated[Real, Field(ge=0.0)]
+
+    @property
+    def sweep(self) -> float:
+        """Sweepback Lambda [rad]."""
+        return math.radians(self.sweep_deg)
+
+    @property
+    def dihedral(self) -> float:
+        """Dihedral Gamma [rad]."""
+        return math.radians(self.dihedral_deg)
+
+
+class WingHalf(_RigidBody):
+    """The right wing half (the left one is its mirror image in the x_f-z_f plane).
+
+    mass [kg]; cg [m] from the hinge-line intersection in right-wing axes; inertia tensor
+    [kg m^2] about its own cg in right-wing axes. Reference: m_w = 1/10 m = 25 kg (Table 1).
+    """
+
+    cg: Vec3
+
+
+class Aircraft(ConfigModel):
+    """A complete free-wing aircraft description; see the module docstring for conventions."""
+
+    name: str = "unnamed"
+    description: str = ""
+    fuselage: Fuselage
+    hinge: Hinge
+    wing_half: WingHalf
+
+    @property
+    def total_mass(self) -> float:
+        """m_f + 2 m_w [kg]."""
+        return self.fuselage.mass + 2.0 * self.wing_half.mass
+
+    # --- construction ---------------------------------------------------------------------
+
+    @classmethod
+    def from_dict(cls, data: Any, *, source: str = "aircraft") -> Aircraft:
+        """Validate a plain dict in the file's form; `source` prefixes error messages."""
+        try:
+            return cls.model_validate(data)
+        except ValidationError as exc:
+            raise ConfigError(f"{source}: {_describe(exc)}") from exc
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Aircraft:
+        """Load and validate a TOML file."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise ConfigError(f"{path}: file not found") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ConfigError(f"{path}: cannot read: {exc}") from exc
+        return cls._from_toml_text(text, str(path))
+
+    @classmethod
+    def reference(cls) -> Aircraft:
+        """The shipped reference aircraft (paper, Table 1; inertias estimated)."""
+        res = resources.files(__package__).joinpath("reference.toml")
+        return cls._from_toml_text(res.read_text(encoding="utf-8"), "reference.toml")
+
+    @classmethod
+    def _from_toml_text(cls, text: str, source: str) -> Aircraft:
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ConfigError(f"{source}: invalid TOML: {exc}") from exc
+        return cls.from_dict(data, source=source)
+
+    def replace(self, **overrides: Any) -> Aircraft:
+        """New validated aircraft with dotted-path overrides in the file's form, e.g.
+        ``ac.replace(**{"hinge.sweep_deg": 5.0, "wing_half.mass": 20.0})``."""
+        data = self.to_dict()
+        for key, value in overrides.items():
+            *sections, leaf = key.split(".")
+            node = data
+            for i, part in enumerate(sections):
+                node = node.setdefault(part, {})
+                if not isinstance(node, dict):
+                    prefix = ".".join(sections[: i + 1])
+                    raise ConfigError(f"Aircraft.replace: {key}: {prefix} is not a section")
+            node[leaf] = value
+        return self.from_dict(data, source="Aircraft.replace")
+
+    # --- output ---------------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dict in the file's form (degrees, lists); absent optional sections omitted."""
+        return self.model_dump(mode="json", exclude_none=True)
+
+    def to_toml(self, path: str | Path) -> None:
+        """Write atomically: a temp file in the same directory, then os.replace."""
+        path = Path(path)
+        text = tomli_w.dumps(self.to_dict())
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(text)
+                f.flush()
+                os.fsync(f.fileno())
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+
+    def content_hash(self) -> str:
+        """Hex sha256 of the canonical JSON dump (sorted keys, compact); for caches."""
+        dump = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"), allow_nan=False)
+        return hashlib.sha256(dump.encode()).hexdigest()
+
+
+# --- error formatting -----------------------------------------------------------------------
+
+_MESSAGES = {"missing": "missing required key", "extra_forbidden": "unknown key"}
+
+
+def _describe(exc: ValidationError) -> str:
+    """One line: ``field: reason (got value)`` per error, joined by '; '."""
+    parts = []
+    for err in exc.errors():
+        loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"])
+        loc = loc.lstrip(".") or "(top level)"
+        if err["type"] == "value_error":
+            msg = str(err["ctx"]["error"])
+        else:
+            msg = _MESSAGES.get(err["type"], err["msg"])
+        got = "" if err["type"] == "missing" else f" (got {err['input']!r})"
+        parts.append(f"{loc}: {msg}{got}")
+    return "; ".join(parts)
