@@ -56,7 +56,7 @@ def test_reference_matches_table_1(ref):
     assert ref.wing_half.mass == pytest.approx(m / 10)
     assert ref.hinge.sweep_deg == 10.0 and ref.hinge.dihedral_deg == 0.0
     assert ref.hinge.position == pytest.approx((CBAR / 8, 0.0, 0.0))
-    assert ref.wing_half.cg == pytest.approx((3 / 8 * CBAR, 0.85, 0.0))
+    assert ref.wing_half.cg == pytest.approx((-3 / 8 * CBAR, 0.85, 0.0))
     assert isinstance(ref.fuselage, Fuselage)
     assert isinstance(ref.hinge, Hinge)
     assert isinstance(ref.wing_half, WingHalf)

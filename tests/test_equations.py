@@ -121,7 +121,7 @@ def test_agrees_with_newton_euler(seed):
     forces, moments = random_loads(rng)
     F = generalized_forces(params, mp, x, tau, forces, moments)
     xdot = np.empty(14)
-    eom.state_derivative(x, F, MC, GC, False, xdot)
+    eom.state_derivative(x, F, np.zeros(7), MC, GC, False, xdot)
     ref = ne.newton_euler_xdot(params, x, tau, forces, moments)
     scale = np.maximum(np.abs(ref), 1.0)
     np.testing.assert_allclose(xdot / scale, ref / scale, rtol=0, atol=1e-10)
@@ -179,7 +179,7 @@ def _integrate(params, x0, t_end, locked=False):
 
     def f(t, x):
         xdot = np.empty(14)
-        eom.state_derivative(x, F, MC, GC, locked, xdot)
+        eom.state_derivative(x, F, np.zeros(7), MC, GC, locked, xdot)
         return xdot
 
     return solve_ivp(f, (0, t_end), x0, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=False)
@@ -233,7 +233,7 @@ def test_locked_wing_is_textbook_rigid_body(seed):
     F = generalized_forces(params, mp, x, 0.0, [("fuselage", np.zeros(3), f_ext)],
                            [("fuselage", m_ext)])  # fmt: skip
     xdot = np.empty(14)
-    eom.state_derivative(x, F, MC, GC, True, xdot)
+    eom.state_derivative(x, F, np.zeros(7), MC, GC, True, xdot)
 
     m, c, Jc = ne.composite_rigid_body(params, x[6])
     V = x[7:10]
@@ -276,6 +276,6 @@ def test_symmetric_motion_stays_symmetric(sweep, dihedral, theta, theta_w, s, q,
     F = np.zeros(7)
     F[0], F[6] = 500.0, tau
     xdot = np.empty(14)
-    eom.state_derivative(x, F, MC, GC, False, xdot)
+    eom.state_derivative(x, F, np.zeros(7), MC, GC, False, xdot)
     lateral = [1, 3, 5, 8, 10, 12]  # y, phi, psi, v, p, r
     assert np.all(np.abs(xdot[lateral]) < 1e-12 * (1 + np.abs(xdot).max()))

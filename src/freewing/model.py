@@ -26,27 +26,34 @@ class Inputs:
     elevator: rad, positive trailing edge down. thrust: N, along the fuselage x axis.
     hinge_moment: N m, motor torque about the hinge axis, positive increasing theta_w, acting on
     both wing halves together with its reaction on the fuselage.
-    gust: (u_g, v_g, w_g) wind velocity in m/s, geodetic (NED) axes; the air velocity of a point
-    is its inertial velocity minus the wind.
+    gust: (u_g, v_g, w_g) wind velocity in m/s, geodetic (NED) axes, at the wing; the air
+    velocity of a point is its inertial velocity minus the wind.
+    gust_tail: the wind at tailplane and fin; None = the same as ``gust`` (set it to model the
+    travel time of a frozen gust field from wing to tail).
     """
 
     elevator: float = 0.0
     thrust: float = 0.0
     hinge_moment: float = 0.0
     gust: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
+    gust_tail: tuple[float, float, float] | None = None
 
     def as_array(self) -> np.ndarray:
-        """(elevator, thrust, hinge_moment, u_g, v_g, w_g) as float64."""
-        return np.array([self.elevator, self.thrust, self.hinge_moment, *self.gust], float)
+        """(elevator, thrust, hinge_moment, wing gust u, v, w, tail gust u, v, w) as float64."""
+        tail = self.gust if self.gust_tail is None else self.gust_tail
+        return np.array([self.elevator, self.thrust, self.hinge_moment, *self.gust, *tail], float)
 
 
-class MechanicalModel:
-    """Coefficient arrays of one configuration's equations of motion (computed once)."""
+class ModelArrays:
+    """Everything the compiled right-hand side needs for one configuration, computed once:
+    coefficient stacks of the mass and gravity matrices, the wings' first mass moment, the
+    partial velocities of both wing aerodynamic centres and the wing rotations, and the
+    aerodynamic-parameter vector."""
 
-    def __init__(self, aircraft, g: float = STANDARD_GRAVITY):
+    def __init__(self, aircraft, aerodynamics: bool, g: float):
+        from .aerodynamics.parameters import AERO_PARAMETERS, aero_parameters_of
         from .core import eom
 
-        self.aircraft = aircraft
         self.g = float(g)
         self.mp = mass_parameters_of(aircraft, g)
         self.MC = np.empty((5, 7, 7))
@@ -55,18 +62,41 @@ class MechanicalModel:
         eom.mass_matrix_coefficients(self.mp, self.MC)
         eom.gravity_coefficients(self.mp, self.GC)
         eom.first_moment_coefficients(self.mp, self.FC)
+        if aerodynamics:
+            self.ap, self.coefficients = aero_parameters_of(aircraft)
+            ac = np.asarray(aircraft.wing.ac, float)
+        else:
+            self.ap, self.coefficients = np.zeros(len(AERO_PARAMETERS)), None
+            self.ap[30:33] = aircraft.propulsion.position
+            ac = np.zeros(3)
+        self.JRC = np.empty((5, 3, 7))
+        self.JLC = np.empty((5, 3, 7))
+        self.RRC = np.empty((5, 3, 3))
+        self.RLC = np.empty((5, 3, 3))
+        eom.right_wing_point_jacobian_coefficients(self.mp, ac, self.JRC)
+        eom.left_wing_point_jacobian_coefficients(self.mp, ac * np.array([1.0, -1.0, 1.0]),
+                                                  self.JLC)
+        eom.right_wing_rotation_coefficients(self.mp, self.RRC)
+        eom.left_wing_rotation_coefficients(self.mp, self.RLC)
         self.total_mass = aircraft.total_mass
-        self.damping = aircraft.hinge.damping
+        self.damping = float(aircraft.hinge.damping)
+
+    def rhs_args(self):
+        """The configuration arrays in the order of :func:`freewing.core.rhs.free_wing_rhs`."""
+        return (self.MC, self.GC, self.JRC, self.JLC, self.RRC, self.RLC, self.ap)
 
 
 class FreeWing:
     """Free-wing aircraft: fuselage and two mechanically linked wing halves, 7 DOF.
 
-    ``FreeWing(aircraft)`` is the full model; ``aerodynamics=False`` keeps the mechanics only
-    (gravity, thrust along x_f through the fuselage cg, hinge torque and hinge damping).
-    ``locked_theta_w`` (rad) gives the same aircraft with its wing locked at that hinge angle:
-    6 DOF, same 14-state interface, theta_w and s held (their derivatives are zero and the
-    values passed in x are replaced by the locked ones). Use :meth:`fixed_wing`.
+    ``FreeWing(aircraft)`` is the full model with the linear aerodynamic model of
+    :mod:`freewing.core.aero`; ``aerodynamics=False`` keeps the mechanics only (gravity, thrust
+    along x_f through the thrust point, hinge torque and hinge damping). ``locked_theta_w``
+    (rad) gives the same aircraft with its wing locked at that hinge angle: 6 DOF, same 14-state
+    interface, theta_w and s held (their derivatives are zero and the values passed in x are
+    replaced by the locked ones); use :meth:`fixed_wing`. ``payload`` (m, fuselage axes from the
+    fuselage cg) is where the specific accelerations n_x, n_y, n_z are measured. ``damping``
+    (N m s/rad) overrides the aircraft's mechanical hinge damping.
     """
 
     def __init__(
@@ -74,24 +104,43 @@ class FreeWing:
         aircraft,
         aerodynamics: bool = True,
         locked_theta_w: float | None = None,
+        payload=(0.0, 0.0, 0.0),
+        damping: float | None = None,
         g: float = STANDARD_GRAVITY,
     ):
-        if aerodynamics:
-            raise NotImplementedError("aerodynamics arrive with the aerodynamic model")
         self.aircraft = aircraft
-        self.aerodynamics = aerodynamics
+        self.aerodynamics = bool(aerodynamics)
         self.locked_theta_w = None if locked_theta_w is None else float(locked_theta_w)
-        self.mech = MechanicalModel(aircraft, g)
+        self.payload = np.array(payload, dtype=np.float64)
+        if self.payload.shape != (3,) or not np.all(np.isfinite(self.payload)):
+            raise ValueError(f"payload must be a finite 3-vector (m), got {payload!r}")
+        self.arrays = ModelArrays(aircraft, self.aerodynamics, g)
+        self.damping = self.arrays.damping if damping is None else float(damping)
+        if self.damping < 0 or not np.isfinite(self.damping):
+            raise ValueError(f"damping must be finite and >= 0 N m s/rad, got {damping}")
 
     @property
     def locked(self) -> bool:
         return self.locked_theta_w is not None
 
+    @property
+    def g(self) -> float:
+        return self.arrays.g
+
     def fixed_wing(self, theta_w: float) -> FreeWing:
         """The same aircraft with the wing locked at hinge angle ``theta_w`` (rad)."""
-        return FreeWing(self.aircraft, self.aerodynamics, theta_w, self.mech.g)
+        return self.variant(locked_theta_w=theta_w)
 
-    def _state(self, x) -> np.ndarray:
+    def variant(self, **changes) -> FreeWing:
+        """A copy with some constructor arguments changed (aerodynamics, locked_theta_w,
+        payload, damping)."""
+        kw = dict(aerodynamics=self.aerodynamics, locked_theta_w=self.locked_theta_w,
+                  payload=self.payload, damping=self.damping, g=self.g)
+        kw.update(changes)
+        return FreeWing(self.aircraft, **kw)
+
+    def state(self, x) -> np.ndarray:
+        """A float64 copy of x (14,), with the locked hinge angle and s = 0 if locked."""
         x = np.array(x, dtype=np.float64)
         if x.shape != (14,):
             raise ValueError(f"state must have shape (14,) in order {STATE_NAMES}, got {x.shape}")
@@ -100,36 +149,65 @@ class FreeWing:
             x[13] = 0.0
         return x
 
-    def generalized_forces(self, x, inputs: Inputs = Inputs()) -> np.ndarray:
-        """Applied generalized forces F_omega (7,) (N, N m) in the directions of
-        (u, v, w, p, q, r, s), gravity excluded (paper Eq. 15 right-hand side)."""
-        x = self._state(x)
-        F = np.zeros(7)
-        F[0] = inputs.thrust
-        F[6] = inputs.hinge_moment - self.mech.damping * x[13]
-        return F
-
     def derivatives(self, x, inputs: Inputs = Inputs()) -> np.ndarray:
         """State derivative (14,) of the nonlinear equations of motion (paper Eqs. 15-16)."""
-        from .core import eom
-
-        x = self._state(x)
-        xdot = np.empty(14)
-        F = self.generalized_forces(x, inputs)
-        eom.state_derivative(x, F, self.mech.MC, self.mech.GC, self.locked, xdot)
+        xdot, _ = self.evaluate(x, inputs)
         return xdot
+
+    def evaluate(self, x, inputs: Inputs = Inputs()):
+        """(xdot (14,), outputs dict) with the outputs of :data:`OUTPUT_NAMES`."""
+        from .core import rhs
+
+        x = self.state(x)
+        xdot = np.empty(14)
+        out = np.empty(rhs.N_OUT)
+        diag = np.zeros(len(_diagnostics()))
+        rhs.free_wing_outputs(
+            x, _controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
+            self.locked, self.payload, self.g, xdot, diag, out,
+        )  # fmt: skip
+        return xdot, dict(zip(rhs.OUTPUTS, out.tolist(), strict=True))
+
+    def diagnostics(self, x, inputs: Inputs = Inputs()) -> dict:
+        """Aerodynamic diagnostics (angles rad, airspeed m/s, pressures Pa, forces N)."""
+        from .core import rhs
+
+        x = self.state(x)
+        diag = np.zeros(len(_diagnostics()))
+        rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
+                          self.aerodynamics, self.locked, np.empty(14), diag)
+        return dict(zip(_diagnostics(), diag.tolist(), strict=True))
 
     def mass_matrix(self, theta_w: float) -> np.ndarray:
         """M(theta_w) (7, 7): T = 1/2 omega^T M omega."""
         from .core import eom
 
         M = np.empty((7, 7))
-        eom.mass_matrix(float(theta_w), self.mech.MC, M)
+        eom.mass_matrix(float(theta_w), self.arrays.MC, M)
         return M
 
     def energy(self, x) -> float:
         """Kinetic + potential energy (J), potential zero at z = 0 (NED, z down)."""
         from .core import eom
 
-        x = self._state(x)
-        return float(eom.energy(x, self.mech.MC, self.mech.FC, self.mech.total_mass, self.mech.g))
+        x = self.state(x)
+        a = self.arrays
+        return float(eom.energy(x, a.MC, a.FC, a.total_mass, a.g))
+
+
+def _controls(inputs: Inputs) -> np.ndarray:
+    return inputs.as_array()
+
+
+def _diagnostics():
+    from .core.aero import DIAGNOSTICS
+
+    return DIAGNOSTICS
+
+
+def __getattr__(name):
+    if name == "OUTPUT_NAMES":
+        from .core.rhs import OUTPUTS
+
+        return OUTPUTS
+    raise AttributeError(name)

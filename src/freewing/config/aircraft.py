@@ -18,8 +18,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import tempfile
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -27,75 +25,20 @@ from typing import Annotated, Any
 
 import numpy as np
 import tomli_w
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict, ValidationError
+from pydantic import AfterValidator, Field, ValidationError
 
+from freewing.config.aero_sections import Body, Fin, Limits, Propulsion, Tail, Wing
+from freewing.config.base import (
+    ConfigModel,
+    HingeAngleDeg,
+    InertiaTensor,
+    Mass,
+    Real,
+    Vec3,
+    _in_symmetry_plane,
+    _readonly,
+)
 from freewing.errors import ConfigError
-
-SYMMETRY_RTOL = 1e-9
-"""Allowed max |I - I^T|, relative to max |I|."""
-TRIANGLE_RTOL = 1e-6
-"""Allowed excess of the largest principal moment over the sum of the others, relative to trace."""
-
-
-# --- reusable checks ------------------------------------------------------------------------
-
-
-def _vec3(v: tuple[float, ...]) -> tuple[float, ...]:
-    if len(v) != 3:
-        raise ValueError(f"must have 3 components, has {len(v)}")
-    return v
-
-
-def _mat3(m: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
-    if len(m) != 3 or any(len(row) != 3 for row in m):
-        raise ValueError("must be a 3x3 array")
-    return m
-
-
-def _inertia_tensor(m: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
-    """Symmetric, positive definite, principal moments obeying the triangle inequality."""
-    a = np.array(m, dtype=np.float64)
-    if np.abs(a - a.T).max() > SYMMETRY_RTOL * np.abs(a).max():
-        raise ValueError(f"inertia tensor must be symmetric (relative tolerance {SYMMETRY_RTOL:g})")
-    p = np.linalg.eigvalsh(a)  # ascending
-    moments = ", ".join(f"{x:.6g}" for x in p)
-    if p[0] <= 0.0:
-        raise ValueError(f"inertia tensor must be positive definite (principal moments {moments})")
-    if p[2] > p[0] + p[1] + TRIANGLE_RTOL * p.sum():
-        raise ValueError(
-            "principal moments must satisfy the triangle inequality, each <= sum of the other two"
-            f" (principal moments {moments})"
-        )
-    return m
-
-
-def _in_symmetry_plane(v: tuple[float, ...]) -> tuple[float, ...]:
-    if v[1] != 0.0:
-        raise ValueError("y must be 0 (the aircraft is symmetric about the x_f-z_f plane)")
-    return v
-
-
-def _readonly(m: tuple[tuple[float, ...], ...]) -> np.ndarray:
-    a = np.array(m, dtype=np.float64)
-    a.flags.writeable = False
-    return a
-
-
-Real = Annotated[float, Strict()]
-"""A float (ints accepted; no strings, no bools). Finite by `ConfigModel`'s allow_inf_nan=False."""
-Vec3 = Annotated[tuple[Real, ...], AfterValidator(_vec3)]
-InertiaTensor = Annotated[
-    tuple[tuple[Real, ...], ...], AfterValidator(_mat3), AfterValidator(_inertia_tensor)
-]
-Mass = Annotated[Real, Field(gt=0.0)]
-HingeAngleDeg = Annotated[Real, Field(gt=-90.0, lt=90.0)]
-
-
-class ConfigModel(BaseModel):
-    """Base of all configuration sections: immutable, no unknown keys, finite numbers only."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
 
 # --- sections -------------------------------------------------------------------------------
 
@@ -158,6 +101,21 @@ class Aircraft(ConfigModel):
     fuselage: Fuselage
     hinge: Hinge
     wing_half: WingHalf
+    wing: Wing | None = None
+    tail: Tail | None = None
+    fin: Fin | None = None
+    body: Body | None = None
+    propulsion: Propulsion = Propulsion()
+    limits: Limits = Limits()
+
+    def require_aerodynamics(self, source: str = "aircraft") -> None:
+        """Raise ConfigError naming the missing sections the aerodynamic model needs."""
+        missing = [k for k in ("wing", "tail", "fin", "body") if getattr(self, k) is None]
+        if missing:
+            raise ConfigError(
+                f"{source}: the aerodynamic model needs the section(s) "
+                f"{', '.join('[' + m + ']' for m in missing)}; add them or use aerodynamics=False"
+            )
 
     @property
     def total_mass(self) -> float:
@@ -223,19 +181,9 @@ class Aircraft(ConfigModel):
 
     def to_toml(self, path: str | Path) -> None:
         """Write atomically: a temp file in the same directory, then os.replace."""
-        path = Path(path)
-        text = tomli_w.dumps(self.to_dict())
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(text)
-                f.flush()
-                os.fsync(f.fileno())
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, path)
-        except BaseException:
-            os.unlink(tmp)
-            raise
+        from freewing.io import atomic_write_text
+
+        atomic_write_text(path, tomli_w.dumps(self.to_dict()))
 
     def content_hash(self) -> str:
         """Hex sha256 of the canonical JSON dump (sorted keys, compact); for caches."""

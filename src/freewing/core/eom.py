@@ -66,32 +66,36 @@ def combine(coef, b, out):
 
 
 @_jit
-def cholesky_solve(A, rhs, n, x):
-    """Solve A[:n,:n] x = rhs[:n] for symmetric positive-definite A (A is overwritten by its
-    Cholesky factor; Golub & Van Loan, *Matrix Computations*, Alg. 4.2.1)."""
+def cholesky_factor(A, n):
+    """Overwrite the lower triangle of A[:n,:n] (symmetric positive definite) with its Cholesky
+    factor L, A = L L^T (Golub & Van Loan, *Matrix Computations*, Alg. 4.2.1). A matrix that is
+    not positive definite gives NaN, which callers detect as a non-finite state."""
     for j in range(n):
         d = A[j, j]
         for k in range(j):
             d -= A[j, k] * A[j, k]
-        if d <= 0.0:
-            d = np.nan  # not positive definite: propagate NaN, callers stop on non-finite state
-        d = math.sqrt(d)
+        d = math.sqrt(d) if d > 0.0 else np.nan
         A[j, j] = d
         for i in range(j + 1, n):
             acc = A[i, j]
             for k in range(j):
                 acc -= A[i, k] * A[j, k]
             A[i, j] = acc / d
+
+
+@_jit
+def cholesky_solve(L, rhs, n, x):
+    """Solve L L^T x = rhs[:n] with the factor from :func:`cholesky_factor`."""
     for i in range(n):  # forward: L y = rhs
         acc = rhs[i]
         for k in range(i):
-            acc -= A[i, k] * x[k]
-        x[i] = acc / A[i, i]
+            acc -= L[i, k] * x[k]
+        x[i] = acc / L[i, i]
     for i in range(n - 1, -1, -1):  # backward: L^T x = y
         acc = x[i]
         for k in range(i + 1, n):
-            acc -= A[k, i] * x[k]
-        x[i] = acc / A[i, i]
+            acc -= L[k, i] * x[k]
+        x[i] = acc / L[i, i]
 
 
 @_jit
@@ -132,13 +136,16 @@ def kinematics(x, qdot):
 
 
 @_jit
-def accelerations(x, F, MC, GC, locked, wdot):
-    """Quasi-accelerations omega_dot (7,) from Eq. (15): M omega_dot = F + F_g - c.
+def accelerations(x, F, F_wdot, MC, GC, locked, wdot):
+    """Quasi-accelerations omega_dot (7,) from Eq. (15): M omega_dot = F + F_wdot w_dot + F_g - c.
 
     x: state (14,); F: generalized applied forces (7,) in the directions of
-    (u, v, w, p, q, r, s) (N, N m); MC (5,7,7), GC (5,7,3): coefficient stacks of the mass and
-    gravity matrices; locked: wing locked (fixed-wing variant, 6 DOF with s = 0 held: the last
-    row of Eq. 15 is the constraint torque and is dropped), wdot[6] = 0 then.
+    (u, v, w, p, q, r, s) (N, N m); F_wdot (7,): part of the applied forces proportional to
+    w_dot (the downwash lag at the tail, an "alpha-dot" term), moved to the left-hand side
+    exactly with the Sherman-Morrison formula (one factorisation, two solves); MC (5,7,7),
+    GC (5,7,3): coefficient stacks of the mass and gravity matrices; locked: wing locked
+    (fixed-wing variant, 6 DOF with s = 0 held: the last row of Eq. 15 is the constraint torque
+    and is dropped), wdot[6] = 0 then.
     """
     b = np.empty(5)
     db = np.empty(5)
@@ -175,16 +182,22 @@ def accelerations(x, F, MC, GC, locked, wdot):
     for i in range(7):
         rhs[i] += F[i] - c[i]
     ndof = 6 if locked else 7
+    cholesky_factor(M, ndof)
     cholesky_solve(M, rhs, ndof, wdot)
+    zvec = np.empty(7)
+    cholesky_solve(M, F_wdot, ndof, zvec)
+    w_dot = wdot[2] / (1.0 - zvec[2])  # (M - F_wdot e_3^T) omega_dot = rhs
+    for i in range(ndof):
+        wdot[i] += zvec[i] * w_dot
     if locked:
         wdot[6] = 0.0
 
 
 @_jit
-def state_derivative(x, F, MC, GC, locked, xdot):
-    """xdot (14,) = (qdot, omega_dot) for generalized applied forces F (7,)."""
+def state_derivative(x, F, F_wdot, MC, GC, locked, xdot):
+    """xdot (14,) = (qdot, omega_dot) for generalized applied forces F + F_wdot w_dot (7,)."""
     kinematics(x, xdot[0:7])
-    accelerations(x, F, MC, GC, locked, xdot[7:14])
+    accelerations(x, F, F_wdot, MC, GC, locked, xdot[7:14])
     if locked:
         xdot[6] = 0.0
 

@@ -1,0 +1,55 @@
+"""The aerodynamic-parameter vector read by the compiled aerodynamic model
+(:mod:`freewing.core.aero`); its order is fixed here and nowhere else."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .estimation import AeroCoefficients, resolve
+
+AERO_PARAMETERS: tuple[str, ...] = (
+    "S", "cbar", "ac_x", "ac_y", "ac_z", "CLa_w", "alpha0_w", "cd0_w", "k_w", "cm_ac",
+    "S_h", "tail_x", "tail_y", "tail_z", "CLa_h", "i_h", "tau_e", "eta_h", "deps_dalpha",
+    "downwash_arm",
+    "S_v", "fin_x", "fin_y", "fin_z", "CLa_v", "eta_v",
+    "cd0_b", "cm0_b", "cma_b", "cmq_b",
+    "thrust_x", "thrust_y", "thrust_z",
+)  # fmt: skip
+
+AERO_INDEX = {name: i for i, name in enumerate(AERO_PARAMETERS)}
+
+
+def aero_parameters_of(aircraft) -> tuple[np.ndarray, AeroCoefficients]:
+    """The aerodynamic-parameter vector of an aircraft and the coefficients it resolved.
+
+    The downwash lag arm is the x distance from the wing's aerodynamic centre (right half, at
+    theta_w = 0) to the tailplane's; the lag time is arm / V (Mulder et al., ch. 8: the
+    "alpha-dot" tail contribution).
+    """
+    aircraft.require_aerodynamics()
+    co = resolve(aircraft)
+    wing, tail, fin, body = aircraft.wing, aircraft.tail, aircraft.fin, aircraft.body
+    L, G = aircraft.hinge.sweep, aircraft.hinge.dihedral
+    ac = np.asarray(wing.ac, float)
+    # x_f of the right-half ac at theta_w = 0: R_z(L) R_x(-G) ac, first row
+    ac_xf = aircraft.hinge.position[0] + (
+        math.cos(L) * ac[0] - math.sin(L) * (math.cos(G) * ac[1] + math.sin(G) * ac[2])
+    )
+    values = {
+        "S": wing.area, "cbar": wing.mac, "ac_x": ac[0], "ac_y": ac[1], "ac_z": ac[2],
+        "CLa_w": co.wing_lift_slope, "alpha0_w": math.radians(wing.zero_lift_angle_deg),
+        "cd0_w": wing.cd0, "k_w": co.induced_drag_factor, "cm_ac": wing.cm_ac,
+        "S_h": tail.area, "tail_x": tail.position[0], "tail_y": tail.position[1],
+        "tail_z": tail.position[2], "CLa_h": co.tail_lift_slope,
+        "i_h": math.radians(tail.incidence_deg), "tau_e": tail.elevator_effectiveness,
+        "eta_h": tail.dynamic_pressure_ratio, "deps_dalpha": co.downwash_gradient,
+        "downwash_arm": ac_xf - tail.position[0],
+        "S_v": fin.area, "fin_x": fin.position[0], "fin_y": fin.position[1],
+        "fin_z": fin.position[2], "CLa_v": co.fin_lift_slope, "eta_v": fin.dynamic_pressure_ratio,
+        "cd0_b": body.cd0, "cm0_b": body.cm0, "cma_b": co.body_cm_alpha, "cmq_b": body.cm_q,
+        "thrust_x": aircraft.propulsion.position[0], "thrust_y": aircraft.propulsion.position[1],
+        "thrust_z": aircraft.propulsion.position[2],
+    }  # fmt: skip
+    return np.array([values[k] for k in AERO_PARAMETERS], dtype=np.float64), co

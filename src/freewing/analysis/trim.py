@@ -1,0 +1,197 @@
+"""Trim of the full nonlinear model (free or locked wing).
+
+A trim is a state and controls at which the quasi-accelerations vanish,
+omega_dot = (u, v, w, p, q, r, s)_dot = 0, for symmetric, wings-level flight at a given airspeed,
+altitude (ISA), flight-path angle gamma and load factor n (a steady pull-up: q = (n - cos gamma)
+g / V, Etkin & Reid, *Dynamics of Flight*, sec. 6.9). Free variables: for the free wing four of
+(alpha, theta_w, elevator, thrust, hinge_moment), by default (theta_w, elevator, thrust,
+hinge_moment) at a given fuselage alpha; for the locked wing three of (alpha, elevator, thrust).
+Fixing thrust or elevator frees alpha. The equations are solved with MINPACK's hybrid Powell
+method (scipy.optimize.root) and the result is checked against the aircraft's limits: a
+condition that cannot be met raises :class:`TrimError` naming the constraint and by how much.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import root
+
+from ..errors import FreewingError
+from ..model import FreeWing, Inputs
+
+VARIABLES = ("alpha", "theta_w", "elevator", "thrust", "hinge_moment")
+
+
+class TrimError(FreewingError):
+    """A trim condition that cannot be met (which constraint, by how much)."""
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """A trimmed flight condition. Angles rad, airspeed m/s, altitude m, thrust N, moments N m.
+
+    ``state`` (14,) in :data:`freewing.STATE_NAMES` order; ``inputs`` the trim controls;
+    ``residual``: max |omega_dot| at the solution (m/s^2 and rad/s^2 mixed).
+    """
+
+    airspeed: float
+    altitude: float
+    alpha: float
+    gamma: float
+    load_factor: float
+    hinge_moment: float
+    elevator: float
+    thrust: float
+    wing_deflection: float
+    state: np.ndarray
+    inputs: Inputs
+    residual: float
+    locked: bool
+
+    def as_dict(self) -> dict:
+        """The machine-readable summary (SI, radians)."""
+        return {
+            "airspeed": self.airspeed, "altitude": self.altitude, "alpha": self.alpha,
+            "hinge_moment": self.hinge_moment, "elevator": self.elevator, "thrust": self.thrust,
+            "wing_deflection": self.wing_deflection, "residual": self.residual,
+        }  # fmt: skip
+
+
+def trim_state(airspeed, altitude, alpha, gamma, theta_w, q) -> np.ndarray:
+    """The 14-state of symmetric flight: u = V cos alpha, w = V sin alpha, theta = alpha +
+    gamma, z = -altitude, pitch rate q."""
+    x = np.zeros(14)
+    x[2] = -altitude
+    x[4] = alpha + gamma
+    x[6] = theta_w
+    x[7] = airspeed * math.cos(alpha)
+    x[9] = airspeed * math.sin(alpha)
+    x[11] = q
+    return x
+
+
+def trim(
+    model: FreeWing,
+    airspeed: float = 150.0,
+    altitude: float = 0.0,
+    alpha: float | None | str = "auto",
+    gamma: float = 0.0,
+    load_factor: float = 1.0,
+    thrust: float | None = None,
+    elevator: float | None = None,
+    hinge_moment: float | None = None,
+    theta_w: float | None = None,
+    tol: float = 1e-9,
+) -> TrimResult:
+    """Trim ``model`` (paper sec. IV.A nominal: 150 m/s, sea level, alpha = 0).
+
+    Give a value to fix a variable, None to solve for it; exactly as many free variables as
+    equations (4 free wing, 3 locked) must remain. ``alpha=None`` frees alpha, e.g. with a fixed
+    ``thrust`` or ``elevator``. ``alpha="auto"`` (default) is 0 for the free wing and free for
+    the locked wing, whose lift is set by alpha at its locked incidence. Raises TrimError when
+    the solver fails or a limit is exceeded.
+    """
+    if isinstance(alpha, str):
+        if alpha != "auto":
+            raise TrimError(f"trim: alpha must be a number (rad), None or 'auto', got {alpha!r}")
+        alpha = None if model.locked else 0.0
+    _check_condition(airspeed, altitude, gamma, load_factor)
+    fixed = {"alpha": alpha, "theta_w": theta_w, "elevator": elevator, "thrust": thrust,
+             "hinge_moment": hinge_moment}  # fmt: skip
+    if model.locked:
+        fixed["theta_w"] = model.locked_theta_w
+        fixed["hinge_moment"] = 0.0 if hinge_moment is None else hinge_moment
+    free = [k for k in VARIABLES if fixed[k] is None]
+    n_eq = 3 if model.locked else 4
+    if len(free) != n_eq:
+        raise TrimError(
+            f"trim needs {n_eq} free variables among {VARIABLES}, got {len(free)} ({free}); "
+            "fix or free variables so that they match"
+        )
+    g = model.g
+    q_rate = (load_factor - math.cos(gamma)) * g / airspeed
+    rows = [7, 9, 11] if model.locked else [7, 9, 11, 13]
+    qbar_S = 0.5 * 1.225 * airspeed**2 * (model.aircraft.wing.area if model.aerodynamics else 1)
+    scale = {"alpha": 0.1, "theta_w": 0.1, "elevator": 0.1, "thrust": max(qbar_S * 0.03, 1.0),
+             "hinge_moment": max(qbar_S * 0.003, 1.0)}  # fmt: skip
+    guess = {"alpha": 0.02, "theta_w": 0.02, "elevator": 0.0, "thrust": scale["thrust"],
+             "hinge_moment": scale["hinge_moment"]}  # fmt: skip
+
+    def unpack(z):
+        vals = dict(fixed)
+        for k, zi in zip(free, z, strict=True):
+            vals[k] = zi * scale[k]
+        return vals
+
+    def residual(z):
+        v = unpack(z)
+        x = trim_state(airspeed, altitude, v["alpha"], gamma, v["theta_w"], q_rate)
+        u = Inputs(elevator=v["elevator"], thrust=v["thrust"], hinge_moment=v["hinge_moment"])
+        xdot = model.derivatives(x, u)
+        return xdot[rows] / np.array([g, g, 1.0, 1.0][: len(rows)])
+
+    z0 = np.array([guess[k] / scale[k] for k in free])
+    with np.errstate(all="ignore"):
+        sol = root(residual, z0, method="hybr", options={"xtol": 1e-13})
+    vals = unpack(sol.x)
+    x = trim_state(airspeed, altitude, vals["alpha"], gamma, vals["theta_w"], q_rate)
+    u = Inputs(elevator=vals["elevator"], thrust=vals["thrust"],
+               hinge_moment=vals["hinge_moment"])  # fmt: skip
+    xdot = model.derivatives(x, u)
+    res = float(np.max(np.abs(xdot[7:14])))
+    if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not sol.success:
+        raise TrimError(
+            f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {gamma} rad, n = "
+            f"{load_factor} did not converge: max |omega_dot| = {res:.3g} ({sol.message.strip()})"
+        )
+    _check_limits(model, x, u, vals)
+    return TrimResult(
+        airspeed=float(airspeed), altitude=float(altitude), alpha=float(vals["alpha"]),
+        gamma=float(gamma), load_factor=float(load_factor),
+        hinge_moment=float(vals["hinge_moment"]), elevator=float(vals["elevator"]),
+        thrust=float(vals["thrust"]), wing_deflection=float(vals["theta_w"]), state=x,
+        inputs=u, residual=res, locked=model.locked,
+    )  # fmt: skip
+
+
+def _check_condition(airspeed, altitude, gamma, load_factor):
+    for name, v in (("airspeed", airspeed), ("altitude", altitude), ("gamma", gamma),
+                    ("load_factor", load_factor)):  # fmt: skip
+        if not np.isfinite(v):
+            raise TrimError(f"trim: {name} must be finite, got {v}")
+    if airspeed <= 0:
+        raise TrimError(f"trim: airspeed must be > 0 m/s, got {airspeed}")
+    if not -2000.0 <= altitude <= 20000.0:
+        raise TrimError(f"trim: altitude {altitude} m outside the ISA model range -2000..20000 m")
+    if abs(gamma) >= math.pi / 2:
+        raise TrimError(f"trim: |gamma| must be < pi/2 rad, got {gamma}")
+
+
+def _check_limits(model: FreeWing, x, u: Inputs, vals: dict) -> None:
+    lim = model.aircraft.limits
+    checks = [
+        ("elevator", u.elevator, *np.radians(lim.elevator_deg), "rad"),
+        ("fuselage angle of attack", vals["alpha"], *np.radians(lim.fuselage_alpha_deg), "rad"),
+    ]
+    if not model.locked:
+        checks.append(("wing deflection theta_w", vals["theta_w"], *np.radians(lim.theta_w_deg),
+                       "rad"))  # fmt: skip
+        checks.append(("hinge moment", u.hinge_moment, -lim.hinge_moment, lim.hinge_moment,
+                       "N m"))  # fmt: skip
+    checks.append(("thrust", u.thrust, 0.0, model.aircraft.propulsion.max_thrust, "N"))
+    if model.aerodynamics:
+        d = model.diagnostics(x, u)
+        lo, hi = np.radians(lim.wing_alpha_deg)
+        for side in ("right", "left"):
+            checks.append((f"wing angle of attack ({side} half, stall)",
+                           d[f"alpha_wing_{side}"], lo, hi, "rad"))  # fmt: skip
+    for name, value, lo, hi, unit in checks:
+        if value < lo:
+            raise TrimError(f"trim: {name} = {value:.6g} {unit} is below its limit {lo:.6g} "
+                            f"by {lo - value:.3g} {unit}")  # fmt: skip
+        if value > hi:
+            raise TrimError(f"trim: {name} = {value:.6g} {unit} exceeds its limit {hi:.6g} "
+                            f"by {value - hi:.3g} {unit}")  # fmt: skip

@@ -1,0 +1,136 @@
+"""Aerodynamic geometry, propulsion and limits sections of the aircraft description.
+
+Raw geometry is enough: every aerodynamic coefficient left out (``None``) is estimated from it by
+:mod:`freewing.aerodynamics.estimation` with the textbook method cited there; a value given here
+overrides the estimate (wind-tunnel or vortex-lattice data). SI units, degrees in ``*_deg`` keys.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+from pydantic import AfterValidator, Field, model_validator
+
+from .base import ConfigModel, Real, Vec3
+
+Positive = Annotated[Real, Field(gt=0.0)]
+NonNegative = Annotated[Real, Field(ge=0.0)]
+AngleDeg = Annotated[Real, Field(gt=-90.0, lt=90.0)]
+
+
+def _interval(v: tuple[float, ...]) -> tuple[float, ...]:
+    if len(v) != 2 or not v[0] < v[1]:
+        raise ValueError("must be [lower, upper] with lower < upper")
+    return v
+
+
+Interval = Annotated[tuple[Real, ...], AfterValidator(_interval)]
+
+
+class Wing(ConfigModel):
+    """The wing as an aerodynamic surface (both halves together).
+
+    area [m^2], span [m], mac [m] (mean aerodynamic chord); ac [m]: aerodynamic centre of the
+    right half in right-wing axes from the hinge point (the left half's is its mirror image);
+    zero_lift_angle_deg: angle of attack of the wing plane at zero lift; cd0: profile drag
+    coefficient (reference: wing area); oswald_factor: span efficiency e of the parabolic polar
+    C_D = C_D0 + C_L^2/(pi A e); cm_ac: pitching moment coefficient about the ac;
+    lift_slope [1/rad]: None = DATCOM estimate; section_lift_slope [1/rad] of the airfoil;
+    design_mach: Mach number of the lift-slope estimate (0 = incompressible).
+    """
+
+    area: Positive
+    span: Positive
+    mac: Positive
+    ac: Vec3
+    zero_lift_angle_deg: AngleDeg = 0.0
+    cd0: NonNegative = 0.0
+    oswald_factor: Annotated[Real, Field(gt=0.0, le=1.5)] = 0.8
+    cm_ac: Real = 0.0
+    lift_slope: Positive | None = None
+    section_lift_slope: Positive = 2.0 * math.pi
+    design_mach: Annotated[Real, Field(ge=0.0, lt=0.9)] = 0.0
+
+    @property
+    def aspect_ratio(self) -> float:
+        return self.span**2 / self.area
+
+
+class Tail(ConfigModel):
+    """Horizontal tailplane with elevator.
+
+    area [m^2], span [m]; position [m]: tailplane aerodynamic centre from the fuselage cg,
+    fuselage axes; incidence_deg: incidence relative to the fuselage x axis;
+    elevator_effectiveness: tau = d alpha_h / d delta_e; dynamic_pressure_ratio: eta_h =
+    (V_h/V)^2; sweep_deg: quarter-chord sweep; lift_slope [1/rad] and downwash_gradient
+    (d epsilon / d alpha_w): None = estimate.
+    """
+
+    area: Positive
+    span: Positive
+    position: Vec3
+    incidence_deg: AngleDeg = 0.0
+    elevator_effectiveness: Annotated[Real, Field(gt=0.0, le=1.0)] = 0.45
+    dynamic_pressure_ratio: Annotated[Real, Field(gt=0.0, le=1.5)] = 1.0
+    sweep_deg: AngleDeg = 0.0
+    lift_slope: Positive | None = None
+    downwash_gradient: Annotated[Real, Field(ge=0.0, lt=1.0)] | None = None
+
+    @model_validator(mode="after")
+    def _behind_cg(self):
+        if self.position[0] >= 0.0:
+            raise ValueError(f"tail.position: x must be < 0 (behind the fuselage cg), got "
+                             f"{self.position[0]}")
+        return self
+
+
+class Fin(ConfigModel):
+    """Vertical tail: area [m^2], span (height) [m], position [m] of its aerodynamic centre
+    from the fuselage cg (fuselage axes), lift_slope [1/rad] (None = estimate),
+    dynamic_pressure_ratio."""
+
+    area: Positive
+    span: Positive
+    position: Vec3
+    lift_slope: Positive | None = None
+    dynamic_pressure_ratio: Annotated[Real, Field(gt=0.0, le=1.5)] = 1.0
+
+
+class Body(ConfigModel):
+    """Fuselage as an aerodynamic body (drag and moments; referred to wing area and mac, about
+    the fuselage cg). length [m], diameter [m] (maximum, for the Munk moment estimate);
+    cd0: parasite drag coefficient of fuselage, tailplane and fin; cm0: pitching moment at zero
+    fuselage angle of attack; cm_alpha [1/rad]: None = Munk slender-body estimate; cm_q
+    [per q cbar/(2V)]: body pitch damping."""
+
+    length: Positive
+    diameter: Positive
+    cd0: NonNegative = 0.0
+    cm0: Real = 0.0
+    cm_alpha: Real | None = None
+    cm_q: Real = 0.0
+
+
+class Propulsion(ConfigModel):
+    """Thrust along the fuselage x axis through ``position`` [m] (fuselage axes from the
+    fuselage cg); max_thrust [N]."""
+
+    position: Vec3 = (0.0, 0.0, 0.0)
+    max_thrust: Positive = 5000.0
+
+
+class Limits(ConfigModel):
+    """Operating limits used by trim, controllers and simulation events.
+
+    elevator_deg, theta_w_deg: [lower, upper] deflection limits; wing_alpha_deg,
+    fuselage_alpha_deg: [lower, upper] angle-of-attack limits (stall); hinge_moment [N m]: motor
+    torque magnitude limit; elevator_rate_deg_s: actuator rate limit.
+    """
+
+    elevator_deg: Interval = (-25.0, 25.0)
+    theta_w_deg: Interval = (-25.0, 25.0)
+    wing_alpha_deg: Interval = (-12.0, 12.0)
+    fuselage_alpha_deg: Interval = (-20.0, 20.0)
+    hinge_moment: Positive = 1000.0
+    elevator_rate_deg_s: Positive = 60.0

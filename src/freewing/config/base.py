@@ -1,0 +1,76 @@
+"""Shared validated types of the configuration: finite reals, 3-vectors, inertia tensors, and
+the frozen, strict base model of every section."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import numpy as np
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict
+
+SYMMETRY_RTOL = 1e-9
+"""Allowed max |I - I^T|, relative to max |I|."""
+TRIANGLE_RTOL = 1e-6
+"""Allowed excess of the largest principal moment over the sum of the others, relative to trace."""
+
+
+# --- reusable checks ------------------------------------------------------------------------
+
+
+def _vec3(v: tuple[float, ...]) -> tuple[float, ...]:
+    if len(v) != 3:
+        raise ValueError(f"must have 3 components, has {len(v)}")
+    return v
+
+
+def _mat3(m: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
+    if len(m) != 3 or any(len(row) != 3 for row in m):
+        raise ValueError("must be a 3x3 array")
+    return m
+
+
+def _inertia_tensor(m: tuple[tuple[float, ...], ...]) -> tuple[tuple[float, ...], ...]:
+    """Symmetric, positive definite, principal moments obeying the triangle inequality."""
+    a = np.array(m, dtype=np.float64)
+    if np.abs(a - a.T).max() > SYMMETRY_RTOL * np.abs(a).max():
+        raise ValueError(f"inertia tensor must be symmetric (relative tolerance {SYMMETRY_RTOL:g})")
+    p = np.linalg.eigvalsh(a)  # ascending
+    moments = ", ".join(f"{x:.6g}" for x in p)
+    if p[0] <= 0.0:
+        raise ValueError(f"inertia tensor must be positive definite (principal moments {moments})")
+    if p[2] > p[0] + p[1] + TRIANGLE_RTOL * p.sum():
+        raise ValueError(
+            "principal moments must satisfy the triangle inequality, each <= sum of the other two"
+            f" (principal moments {moments})"
+        )
+    return m
+
+
+def _in_symmetry_plane(v: tuple[float, ...]) -> tuple[float, ...]:
+    if v[1] != 0.0:
+        raise ValueError("y must be 0 (the aircraft is symmetric about the x_f-z_f plane)")
+    return v
+
+
+def _readonly(m: tuple[tuple[float, ...], ...]) -> np.ndarray:
+    a = np.array(m, dtype=np.float64)
+    a.flags.writeable = False
+    return a
+
+
+Real = Annotated[float, Strict()]
+"""A float (ints accepted; no strings, no bools). Finite by `ConfigModel`'s allow_inf_nan=False."""
+Vec3 = Annotated[tuple[Real, ...], AfterValidator(_vec3)]
+InertiaTensor = Annotated[
+    tuple[tuple[Real, ...], ...], AfterValidator(_mat3), AfterValidator(_inertia_tensor)
+]
+Mass = Annotated[Real, Field(gt=0.0)]
+HingeAngleDeg = Annotated[Real, Field(gt=-90.0, lt=90.0)]
+
+
+class ConfigModel(BaseModel):
+    """Base of all configuration sections: immutable, no unknown keys, finite numbers only."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+

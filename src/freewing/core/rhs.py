@@ -1,0 +1,95 @@
+"""The complete compiled right-hand side: mechanics (:mod:`.eom`) + loads (:mod:`.aero`), and
+the specific acceleration at a payload point."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .aero import aero_forces
+from .eom import gravity_direction, state_derivative
+
+_jit = njit(cache=True)
+
+
+@_jit
+def free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, xdot,
+                  diag):
+    """xdot (14,) of the full model.
+
+    ctrl: (elevator rad, thrust N, hinge moment N m, wing gust u, v, w, tail gust u, v, w m/s
+    NED); damping: mechanical hinge damping N m s/rad; aero_on: include aerodynamics (else only
+    gravity, thrust, hinge torque and damping); locked: wing locked (x[6] is the locked angle,
+    x[13] = 0); diag: aerodynamic diagnostics (see :data:`freewing.core.aero.DIAGNOSTICS`).
+    """
+    F = np.zeros(7)
+    F_wdot = np.zeros(7)
+    T = ctrl[1]  # along x_f through the thrust point (ap[30:33])
+    F[0] += T
+    F[4] += ap[32] * T
+    F[5] -= ap[31] * T
+    F[6] += ctrl[2] - damping * x[13]
+    if aero_on:
+        aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag)
+    state_derivative(x, F, F_wdot, MC, GC, locked, xdot)
+
+
+@_jit
+def specific_force(x, xdot, r, g, out):
+    """Specific force (m/s^2, fuselage axes) at point r (m, fuselage axes from the fuselage cg)
+    of the fuselage: a_P - g with a_P = Vdot + w x V + wdot x r + w x (w x r) (transport
+    theorem, e.g. Etkin & Reid, Dynamics of Flight, sec. 4.2), from the full
+    multibody state and its derivative."""
+    u, v, w, p, q, r_ = x[7], x[8], x[9], x[10], x[11], x[12]
+    ud, vd, wd, pd, qd, rd = xdot[7], xdot[8], xdot[9], xdot[10], xdot[11], xdot[12]
+    wxr0 = q * r[2] - r_ * r[1]
+    wxr1 = r_ * r[0] - p * r[2]
+    wxr2 = p * r[1] - q * r[0]
+    a0 = ud + q * w - r_ * v + qd * r[2] - rd * r[1] + q * wxr2 - r_ * wxr1
+    a1 = vd + r_ * u - p * w + rd * r[0] - pd * r[2] + r_ * wxr0 - p * wxr2
+    a2 = wd + p * v - q * u + pd * r[1] - qd * r[0] + p * wxr1 - q * wxr0
+    n = np.empty(3)
+    gravity_direction(x[3], x[4], n)
+    out[0] = a0 - g * n[0]
+    out[1] = a1 - g * n[1]
+    out[2] = a2 - g * n[2]
+
+
+#: Names of the outputs filled by :func:`free_wing_outputs` (SI, rad; n_* in units of g0,
+#: n_z positive when the specific force points up, i.e. n_z = 1 in level flight).
+OUTPUTS: tuple[str, ...] = (
+    "alpha", "airspeed", "theta", "q", "theta_w", "s", "n_x", "n_y", "n_z", "alpha_wing",
+    "beta", "altitude", "gamma",
+)  # fmt: skip
+N_OUT = len(OUTPUTS)
+G0 = 9.80665  # standard gravity for load factors, m/s^2
+
+
+@_jit
+def free_wing_outputs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+                      payload, g, xdot, diag, out):
+    """Evaluate the model and fill ``out`` (:data:`OUTPUTS`) and ``xdot``."""
+    free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, xdot, diag)
+    f = np.empty(3)
+    specific_force(x, xdot, payload, g, f)
+    if aero_on:
+        out[0] = diag[0]
+        out[1] = diag[1]
+        out[9] = 0.5 * (diag[2] + diag[3])
+        out[10] = diag[10]
+    else:
+        V = np.sqrt(x[7] ** 2 + x[8] ** 2 + x[9] ** 2)
+        out[0] = np.arctan2(x[9], x[7])
+        out[1] = V
+        out[9] = out[0] + x[6]
+        out[10] = np.arcsin(x[8] / V)
+    out[2] = x[4]
+    out[3] = x[11]
+    out[4] = x[6]
+    out[5] = x[13]
+    out[6] = f[0] / G0
+    out[7] = f[1] / G0
+    out[8] = -f[2] / G0
+    out[11] = -x[2]
+    vg = np.sqrt(xdot[0] ** 2 + xdot[1] ** 2 + xdot[2] ** 2)
+    out[12] = np.arcsin(-xdot[2] / vg) if vg > 0.0 else 0.0
