@@ -96,7 +96,9 @@ class FreeWing:
     interface, theta_w and s held (their derivatives are zero and the values passed in x are
     replaced by the locked ones); use :meth:`fixed_wing`. ``payload`` (m, fuselage axes from the
     fuselage cg) is where the specific accelerations n_x, n_y, n_z are measured. ``damping``
-    (N m s/rad) overrides the aircraft's mechanical hinge damping.
+    (N m s/rad) overrides the aircraft's mechanical hinge damping. ``thrust_cancels_drag``:
+    the thrust input is ignored and thrust cancels the x_f aerodynamic force at every instant
+    (the paper's trajectories, sec. IV.B).
     """
 
     def __init__(
@@ -106,9 +108,11 @@ class FreeWing:
         locked_theta_w: float | None = None,
         payload=(0.0, 0.0, 0.0),
         damping: float | None = None,
+        thrust_cancels_drag: bool = False,
         g: float = STANDARD_GRAVITY,
     ):
         self.aircraft = aircraft
+        self.thrust_cancels_drag = bool(thrust_cancels_drag)
         self.aerodynamics = bool(aerodynamics)
         self.locked_theta_w = None if locked_theta_w is None else float(locked_theta_w)
         self.payload = np.array(payload, dtype=np.float64)
@@ -135,7 +139,8 @@ class FreeWing:
         """A copy with some constructor arguments changed (aerodynamics, locked_theta_w,
         payload, damping)."""
         kw = dict(aerodynamics=self.aerodynamics, locked_theta_w=self.locked_theta_w,
-                  payload=self.payload, damping=self.damping, g=self.g)
+                  payload=self.payload, damping=self.damping,
+                  thrust_cancels_drag=self.thrust_cancels_drag, g=self.g)
         kw.update(changes)
         return FreeWing(self.aircraft, **kw)
 
@@ -164,7 +169,7 @@ class FreeWing:
         diag = np.zeros(len(_diagnostics()))
         rhs.free_wing_outputs(
             x, _controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
-            self.locked, self.payload, self.g, xdot, diag, out,
+            self.locked, int(self.thrust_cancels_drag), self.payload, self.g, xdot, diag, out,
         )  # fmt: skip
         return xdot, dict(zip(rhs.OUTPUTS, out.tolist(), strict=True))
 
@@ -175,7 +180,8 @@ class FreeWing:
         x = self.state(x)
         diag = np.zeros(len(_diagnostics()))
         rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
-                          self.aerodynamics, self.locked, np.empty(14), diag)
+                          self.aerodynamics, self.locked, int(self.thrust_cancels_drag),
+                          np.empty(14), diag)
         return dict(zip(_diagnostics(), diag.tolist(), strict=True))
 
     def mass_matrix(self, theta_w: float) -> np.ndarray:

@@ -46,7 +46,7 @@ _jit = njit(cache=True)
 #: Names of the diagnostic outputs filled by :func:`aero_forces`.
 DIAGNOSTICS: tuple[str, ...] = (
     "alpha", "airspeed", "alpha_wing_right", "alpha_wing_left", "dynamic_pressure",
-    "downwash", "alpha_tail", "tail_lift", "wing_lift", "density", "beta",
+    "downwash", "alpha_tail", "tail_lift", "wing_lift", "density", "beta", "thrust",
 )  # fmt: skip
 N_DIAG = len(DIAGNOSTICS)
 

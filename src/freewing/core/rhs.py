@@ -13,24 +13,28 @@ _jit = njit(cache=True)
 
 
 @_jit
-def free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, xdot,
-                  diag):
+def free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+                  thrust_law, xdot, diag):
     """xdot (14,) of the full model.
 
     ctrl: (elevator rad, thrust N, hinge moment N m, wing gust u, v, w, tail gust u, v, w m/s
     NED); damping: mechanical hinge damping N m s/rad; aero_on: include aerodynamics (else only
     gravity, thrust, hinge torque and damping); locked: wing locked (x[6] is the locked angle,
-    x[13] = 0); diag: aerodynamic diagnostics (see :data:`freewing.core.aero.DIAGNOSTICS`).
+    x[13] = 0); thrust_law: 0 = thrust ctrl[1], 1 = thrust cancels the x_f component of the
+    aerodynamic force at every instant (the paper's "thrust compensating drag", sec. IV.B;
+    never negative); diag: aerodynamic diagnostics (:data:`freewing.core.aero.DIAGNOSTICS`),
+    with the thrust applied in diag[11].
     """
     F = np.zeros(7)
     F_wdot = np.zeros(7)
-    T = ctrl[1]  # along x_f through the thrust point (ap[30:33])
-    F[0] += T
+    if aero_on:
+        aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag)
+    T = ctrl[1] if thrust_law == 0 else max(-F[0], 0.0)
+    diag[11] = T
+    F[0] += T  # along x_f through the thrust point (ap[30:33])
     F[4] += ap[32] * T
     F[5] -= ap[31] * T
     F[6] += ctrl[2] - damping * x[13]
-    if aero_on:
-        aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag)
     state_derivative(x, F, F_wdot, MC, GC, locked, xdot)
 
 
@@ -67,9 +71,10 @@ G0 = 9.80665  # standard gravity for load factors, m/s^2
 
 @_jit
 def free_wing_outputs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
-                      payload, g, xdot, diag, out):
+                      thrust_law, payload, g, xdot, diag, out):
     """Evaluate the model and fill ``out`` (:data:`OUTPUTS`) and ``xdot``."""
-    free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, xdot, diag)
+    free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law,
+                  xdot, diag)
     f = np.empty(3)
     specific_force(x, xdot, payload, g, f)
     if aero_on:
