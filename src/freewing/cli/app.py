@@ -1,9 +1,8 @@
-"""Command definitions. Heavy modules are imported inside the commands, so ``freewing --help``
-stays fast."""
+"""The typer application. Each command lives in its own ``*_cmd.py`` module, which registers
+itself on :data:`app`; :mod:`freewing.cli` imports them all. Heavy modules are imported inside
+the commands, so ``freewing --help`` stays fast."""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import typer
 
@@ -21,16 +20,3 @@ def _root(
     debug: bool = typer.Option(False, "--debug", help="Show Python tracebacks on errors."),
 ) -> None:
     """Flight dynamics of free-wing aircraft."""
-
-
-@app.command()
-def equations(
-    latex: Path | None = typer.Option(None, "--latex", help="Write the equations as LaTeX."),
-    regenerate: bool = typer.Option(
-        False, "--regenerate", help="Rewrite the generated module from the derivation."
-    ),
-) -> None:
-    """Derive the equations of motion symbolically, check the generated code, export LaTeX."""
-    from .equations_cmd import run
-
-    run(latex=latex, regenerate=regenerate)

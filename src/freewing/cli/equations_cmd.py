@@ -5,9 +5,22 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import typer
 from rich.console import Console
 
 from ..io import atomic_write_text
+from .app import app
+
+
+@app.command()
+def equations(
+    latex: Path | None = typer.Option(None, "--latex", help="Write the equations as LaTeX."),
+    regenerate: bool = typer.Option(
+        False, "--regenerate", help="Rewrite the generated module from the derivation."
+    ),
+) -> None:
+    """Derive the equations of motion symbolically, check the generated code, export LaTeX."""
+    run(latex=latex, regenerate=regenerate)
 
 
 def run(latex: Path | None, regenerate: bool) -> None:
