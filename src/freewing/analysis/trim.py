@@ -4,9 +4,9 @@ A trim is a state and controls at which the quasi-accelerations vanish,
 omega_dot = (u, v, w, p, q, r, s)_dot = 0, for symmetric, wings-level flight at a given airspeed,
 altitude (ISA), flight-path angle gamma and load factor n (a steady pull-up: q = (n - cos gamma)
 g / V, Etkin & Reid, *Dynamics of Flight*, sec. 6.9). Free variables: for the free wing four of
-(alpha, theta_w, elevator, thrust, hinge_moment), by default (theta_w, elevator, thrust,
-hinge_moment) at a given fuselage alpha; for the locked wing three of (alpha, elevator, thrust).
-Fixing thrust or elevator frees alpha. The equations are solved with MINPACK's hybrid Powell
+(alpha, gamma, theta_w, elevator, thrust, hinge_moment), by default (theta_w, elevator, thrust,
+hinge_moment) at a given fuselage alpha and gamma; for the locked wing three of (alpha, gamma,
+elevator, thrust). Fixing the elevator frees alpha; fixing the thrust frees gamma. The equations are solved with MINPACK's hybrid Powell
 method (scipy.optimize.root) and the result is checked against the aircraft's limits: a
 condition that cannot be met raises :class:`TrimError` naming the constraint and by how much.
 """
@@ -22,7 +22,7 @@ from scipy.optimize import root
 from ..errors import FreewingError
 from ..model import FreeWing, Inputs
 
-VARIABLES = ("alpha", "theta_w", "elevator", "thrust", "hinge_moment")
+VARIABLES = ("alpha", "gamma", "theta_w", "elevator", "thrust", "hinge_moment")
 
 
 class TrimError(FreewingError):
@@ -78,7 +78,7 @@ def trim(
     airspeed: float = 150.0,
     altitude: float = 0.0,
     alpha: float | None | str = "auto",
-    gamma: float = 0.0,
+    gamma: float | None = 0.0,
     load_factor: float = 1.0,
     thrust: float | None = None,
     elevator: float | None = None,
@@ -88,7 +88,8 @@ def trim(
 ) -> TrimResult:
     """Trim ``model`` (paper sec. IV.A nominal: 150 m/s, sea level, alpha = 0).
 
-    Give a value to fix a variable, None to solve for it; exactly as many free variables as
+    Give a value to fix a variable, None to solve for it (``gamma=None`` with a fixed thrust
+    gives the steady climb or descent angle); exactly as many free variables as
     equations (4 free wing, 3 locked) must remain. ``alpha=None`` frees alpha, e.g. with a fixed
     ``thrust`` or ``elevator``. ``alpha="auto"`` (default) is 0 for the free wing and free for
     the locked wing, whose lift is set by alpha at its locked incidence. Raises TrimError when
@@ -98,9 +99,9 @@ def trim(
         if alpha != "auto":
             raise TrimError(f"trim: alpha must be a number (rad), None or 'auto', got {alpha!r}")
         alpha = None if model.locked else 0.0
-    _check_condition(airspeed, altitude, gamma, load_factor)
-    fixed = {"alpha": alpha, "theta_w": theta_w, "elevator": elevator, "thrust": thrust,
-             "hinge_moment": hinge_moment}  # fmt: skip
+    _check_condition(airspeed, altitude, 0.0 if gamma is None else gamma, load_factor)
+    fixed = {"alpha": alpha, "gamma": gamma, "theta_w": theta_w, "elevator": elevator,
+             "thrust": thrust, "hinge_moment": hinge_moment}  # fmt: skip
     if model.locked:
         fixed["theta_w"] = model.locked_theta_w
         fixed["hinge_moment"] = 0.0 if hinge_moment is None else hinge_moment
@@ -112,12 +113,11 @@ def trim(
             "fix or free variables so that they match"
         )
     g = model.g
-    q_rate = (load_factor - math.cos(gamma)) * g / airspeed
     rows = [7, 9, 11] if model.locked else [7, 9, 11, 13]
     qbar_S = 0.5 * 1.225 * airspeed**2 * (model.aircraft.wing.area if model.aerodynamics else 1)
-    scale = {"alpha": 0.1, "theta_w": 0.1, "elevator": 0.1, "thrust": max(qbar_S * 0.03, 1.0),
+    scale = {"alpha": 0.1, "gamma": 0.1, "theta_w": 0.1, "elevator": 0.1, "thrust": max(qbar_S * 0.03, 1.0),
              "hinge_moment": max(qbar_S * 0.003, 1.0)}  # fmt: skip
-    guess = {"alpha": 0.02, "theta_w": 0.02, "elevator": 0.0, "thrust": scale["thrust"],
+    guess = {"alpha": 0.02, "gamma": 0.0, "theta_w": 0.02, "elevator": 0.0, "thrust": scale["thrust"],
              "hinge_moment": scale["hinge_moment"]}  # fmt: skip
 
     def unpack(z):
@@ -126,9 +126,13 @@ def trim(
             vals[k] = zi * scale[k]
         return vals
 
+    def state_of(v):
+        q_rate = (load_factor - math.cos(v["gamma"])) * g / airspeed
+        return trim_state(airspeed, altitude, v["alpha"], v["gamma"], v["theta_w"], q_rate)
+
     def residual(z):
         v = unpack(z)
-        x = trim_state(airspeed, altitude, v["alpha"], gamma, v["theta_w"], q_rate)
+        x = state_of(v)
         u = Inputs(elevator=v["elevator"], thrust=v["thrust"], hinge_moment=v["hinge_moment"])
         xdot = model.derivatives(x, u)
         return xdot[rows] / np.array([g, g, 1.0, 1.0][: len(rows)])
@@ -137,20 +141,20 @@ def trim(
     with np.errstate(all="ignore"):
         sol = root(residual, z0, method="hybr", options={"xtol": 1e-13})
     vals = unpack(sol.x)
-    x = trim_state(airspeed, altitude, vals["alpha"], gamma, vals["theta_w"], q_rate)
+    x = state_of(vals)
     u = Inputs(elevator=vals["elevator"], thrust=vals["thrust"],
                hinge_moment=vals["hinge_moment"])  # fmt: skip
     xdot = model.derivatives(x, u)
     res = float(np.max(np.abs(xdot[7:14])))
     if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not sol.success:
         raise TrimError(
-            f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {gamma} rad, n = "
+            f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {vals['gamma']} rad, n = "
             f"{load_factor} did not converge: max |omega_dot| = {res:.3g} ({sol.message.strip()})"
         )
     _check_limits(model, x, u, vals)
     return TrimResult(
         airspeed=float(airspeed), altitude=float(altitude), alpha=float(vals["alpha"]),
-        gamma=float(gamma), load_factor=float(load_factor),
+        gamma=float(vals["gamma"]), load_factor=float(load_factor),
         hinge_moment=float(vals["hinge_moment"]), elevator=float(vals["elevator"]),
         thrust=float(vals["thrust"]), wing_deflection=float(vals["theta_w"]), state=x,
         inputs=u, residual=res, locked=model.locked,
@@ -173,6 +177,7 @@ def _check_condition(airspeed, altitude, gamma, load_factor):
 def _check_limits(model: FreeWing, x, u: Inputs, vals: dict) -> None:
     lim = model.aircraft.limits
     checks = [
+        ("flight-path angle gamma", vals["gamma"], -math.pi / 2, math.pi / 2, "rad"),
         ("elevator", u.elevator, *np.radians(lim.elevator_deg), "rad"),
         ("fuselage angle of attack", vals["alpha"], *np.radians(lim.fuselage_alpha_deg), "rad"),
     ]

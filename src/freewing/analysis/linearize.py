@@ -1,0 +1,111 @@
+"""Linearization of the nonlinear model about a trim (paper sec. IV.A: the paper linearized its
+Maple equations symbolically; here the Jacobians of the same nonlinear right-hand side that the
+simulations integrate are taken numerically, so linear and nonlinear models cannot drift apart).
+
+Jacobians are fourth-order central differences (five-point stencil; truncation error O(h^4),
+e.g. Fornberg, Math. Comp. 51, 1988) with a step per variable scaled to its magnitude, which
+gives about 10 significant digits for this smooth model. The result is a python-control
+``StateSpace`` with named states, inputs and outputs.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ..core.rhs import OUTPUTS
+from ..model import STATE_NAMES, FreeWing, Inputs
+from .trim import TrimResult
+
+#: Inputs of the linear model: controls, and the wind at wing and tail together (NED, m/s) and
+#: at the tail only (the tail-only channels let callers delay the tail's gust).
+INPUT_NAMES: tuple[str, ...] = (
+    "elevator", "thrust", "hinge_moment", "u_gust", "v_gust", "w_gust",
+    "u_gust_tail", "v_gust_tail", "w_gust_tail",
+)  # fmt: skip
+
+#: Longitudinal states, outputs and inputs (symmetric flight).
+LONGITUDINAL_STATES = ("theta", "theta_w", "u", "w", "q", "s")
+LONGITUDINAL_OUTPUTS = ("alpha", "airspeed", "theta", "q", "theta_w", "s", "n_x", "n_z",
+                        "alpha_wing", "altitude", "gamma")  # fmt: skip
+LONGITUDINAL_INPUTS = ("elevator", "thrust", "hinge_moment", "u_gust", "w_gust",
+                       "u_gust_tail", "w_gust_tail")  # fmt: skip
+
+_STATE_SCALE = np.array([10.0, 10.0, 10.0, 0.1, 0.1, 0.1, 0.1, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1])
+_INPUT_SCALE = np.array([0.01, 100.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+
+
+def _inputs_from(u: np.ndarray) -> Inputs:
+    return Inputs(elevator=u[0], thrust=u[1], hinge_moment=u[2], gust=tuple(u[3:6]),
+                  gust_tail=tuple(u[3:6] + u[6:9]))  # fmt: skip
+
+
+def _evaluate(model: FreeWing, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    xdot, out = model.evaluate(x, _inputs_from(u))
+    return np.concatenate([xdot, [out[k] for k in OUTPUTS]])
+
+
+def _jacobian(f, z0: np.ndarray, scale: np.ndarray, rel_step: float = 1e-3) -> np.ndarray:
+    """d f / d z at z0 by the five-point stencil, step h_i = rel_step * max(|z0_i|, scale_i)."""
+    f0 = f(z0)
+    J = np.empty((f0.size, z0.size))
+    for i in range(z0.size):
+        h = rel_step * max(abs(z0[i]), scale[i])
+        e = np.zeros_like(z0)
+        e[i] = h
+        J[:, i] = (-f(z0 + 2 * e) + 8 * f(z0 + e) - 8 * f(z0 - e) + f(z0 - 2 * e)) / (12 * h)
+    return J
+
+
+def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
+    """Linear model about ``trim``: x' = A x + B u, y = C x + D u (deviations from trim).
+
+    States: :data:`freewing.STATE_NAMES` (the locked-wing model drops theta_w and s).
+    Inputs: :data:`INPUT_NAMES` (rad, N, N m, m/s). Outputs: :data:`freewing.core.rhs.OUTPUTS`
+    (n_x, n_y, n_z in g at the model's payload point, angles rad, airspeed m/s, altitude m).
+    The trim must belong to the same kind of model (free or locked).
+    """
+    if trim.locked != model.locked:
+        kind = "locked-wing" if trim.locked else "free-wing"
+        raise ValueError(f"linearize: the trim is of a {kind} model, the model is not")
+    x0 = model.state(trim.state)
+    u0 = np.array([trim.inputs.elevator, trim.inputs.thrust, trim.inputs.hinge_moment,
+                   *trim.inputs.gust, 0.0, 0.0, 0.0])  # fmt: skip
+    keep = [i for i in range(14) if not (model.locked and STATE_NAMES[i] in ("theta_w", "s"))]
+
+    def fx(xr):
+        x = x0.copy()
+        x[keep] = xr
+        return _evaluate(model, x, u0)
+
+    Jx = _jacobian(fx, x0[keep], _STATE_SCALE[keep])
+    Ju = _jacobian(lambda u: _evaluate(model, x0, u), u0, _INPUT_SCALE)
+    A, C = Jx[:14][keep], Jx[14:]
+    B, D = Ju[:14][keep], Ju[14:]
+    names = [STATE_NAMES[i] for i in keep]
+    return control.ss(A, B, C, D, states=names, inputs=list(INPUT_NAMES), outputs=list(OUTPUTS),
+                      name="freewing-fixed" if model.locked else "freewing")  # fmt: skip
+
+
+def subsystem(lin: control.StateSpace, states, inputs=None, outputs=None) -> control.StateSpace:
+    """The part of ``lin`` on the named states, inputs and outputs (the coupling to the other
+    states is dropped, which is exact for the longitudinal part of symmetric flight of a
+    symmetric aircraft: the lateral states do not enter the longitudinal equations to first
+    order)."""
+    inputs = lin.input_labels if inputs is None else list(inputs)
+    outputs = lin.output_labels if outputs is None else list(outputs)
+    si = [lin.state_labels.index(s) for s in states if s in lin.state_labels]
+    ii = [lin.input_labels.index(s) for s in inputs]
+    oi = [lin.output_labels.index(s) for s in outputs]
+    return control.ss(
+        lin.A[np.ix_(si, si)], lin.B[np.ix_(si, ii)], lin.C[np.ix_(oi, si)],
+        lin.D[np.ix_(oi, ii)], states=[lin.state_labels[i] for i in si], inputs=inputs,
+        outputs=outputs, name=f"{lin.name}-sub",
+    )  # fmt: skip
+
+
+def longitudinal(lin: control.StateSpace, include_position: bool = False) -> control.StateSpace:
+    """Longitudinal subsystem: states (theta, theta_w, u, w, q, s) (+ x, z if
+    ``include_position``), longitudinal inputs and outputs."""
+    states = (("x", "z") if include_position else ()) + LONGITUDINAL_STATES
+    return subsystem(lin, states, LONGITUDINAL_INPUTS, LONGITUDINAL_OUTPUTS)

@@ -1,0 +1,86 @@
+"""Step responses of the nonlinear model with the linear response overlaid (paper Figs. 4, 5).
+
+The nonlinear response integrates the full model from trim with the input stepped at t = 0
+(scipy DOP853, rtol 1e-9); the linear one is ``control.forced_response`` of the linearization
+about the same trim. Both are reported as deviations from trim.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..core.rhs import OUTPUTS
+from ..model import FreeWing, Inputs
+from .linearize import INPUT_NAMES, linearize
+from .trim import TrimResult
+
+#: Outputs of the step-response figures (paper Figs. 4 and 5, panels a-d).
+STEP_OUTPUTS = ("alpha", "theta", "airspeed", "q", "n_z", "n_x", "theta_w", "s")
+
+#: The paper's steps: elevator -0.005 rad (Fig. 4), hinge moment +10 N m (Fig. 5).
+PAPER_STEPS = {"elevator": -0.005, "hinge_moment": 10.0}
+
+
+@dataclass(frozen=True)
+class StepResponse:
+    """Deviations from trim of :data:`STEP_OUTPUTS` (rad, m/s, rad/s, g) on ``time`` (s)."""
+
+    input: str
+    amplitude: float
+    time: np.ndarray
+    nonlinear: dict
+    linear: dict
+    locked: bool
+
+    def agreement(self) -> dict:
+        """Per output: max |nonlinear - linear| / max |linear| (0 = identical)."""
+        out = {}
+        for k in STEP_OUTPUTS:
+            peak = np.max(np.abs(self.linear[k]))
+            out[k] = float(np.max(np.abs(self.nonlinear[k] - self.linear[k])) / peak) if peak > 0 \
+                else 0.0
+        return out
+
+
+def _stepped(inputs: Inputs, name: str, amplitude: float) -> Inputs:
+    values = {"elevator": inputs.elevator, "thrust": inputs.thrust,
+              "hinge_moment": inputs.hinge_moment}  # fmt: skip
+    if name not in values:
+        raise ValueError(f"step input must be one of {tuple(values)}, got {name!r}")
+    values[name] += amplitude
+    return Inputs(**values, gust=inputs.gust)
+
+
+def step_response(
+    model: FreeWing, trim: TrimResult, input: str = "elevator", amplitude: float | None = None,
+    t_final: float = 30.0, n_points: int = 1501,
+) -> StepResponse:
+    """Response to a step of ``input`` ("elevator" rad, "thrust" N, "hinge_moment" N m) of
+    ``amplitude`` (default: the paper's step) at t = 0 from ``trim``, 0..t_final s."""
+    amplitude = PAPER_STEPS.get(input, 0.0) if amplitude is None else float(amplitude)
+    t = np.linspace(0.0, t_final, n_points)
+    u = _stepped(trim.inputs, input, amplitude)
+    x0 = model.state(trim.state)
+    _, y0 = model.evaluate(x0, trim.inputs)
+
+    def f(_t, x):
+        return model.derivatives(x, u)
+
+    sol = solve_ivp(f, (0.0, t_final), x0, method="DOP853", t_eval=t, rtol=1e-9, atol=1e-10)
+    if not sol.success:
+        raise RuntimeError(f"nonlinear step response failed: {sol.message}")
+    nl = {k: np.empty(t.size) for k in STEP_OUTPUTS}
+    for j in range(t.size):
+        _, y = model.evaluate(sol.y[:, j], u)
+        for k in STEP_OUTPUTS:
+            nl[k][j] = y[k] - y0[k]
+    lin = linearize(model, trim)
+    U = np.zeros((len(INPUT_NAMES), t.size))
+    U[INPUT_NAMES.index(input)] = amplitude
+    resp = control.forced_response(lin, T=t, U=U)
+    lin_out = {k: resp.outputs[OUTPUTS.index(k)] for k in STEP_OUTPUTS}
+    return StepResponse(input, amplitude, t, nl, lin_out, model.locked)

@@ -1,0 +1,36 @@
+"""Helpers shared by the commands: loading the aircraft, printing JSON."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import typer
+
+CONFIG_OPTION = typer.Option(
+    None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft)."
+)
+JSON_OPTION = typer.Option(False, "--json", help="Print machine-readable JSON (SI units, rad).")
+
+
+def load_aircraft(config: Path | None):
+    """The aircraft of --config, or the reference aircraft."""
+    from ..config import Aircraft
+
+    return Aircraft.reference() if config is None else Aircraft.from_toml(config)
+
+
+def _clean(obj):
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def print_json(obj) -> None:
+    """Print strict JSON (NaN/inf become null)."""
+    typer.echo(json.dumps(_clean(obj), indent=2, allow_nan=False))
