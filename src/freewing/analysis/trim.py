@@ -6,9 +6,9 @@ altitude (ISA), flight-path angle gamma and load factor n (a steady pull-up: q =
 g / V, Etkin & Reid, *Dynamics of Flight*, sec. 6.9). Free variables: for the free wing four of
 (alpha, gamma, theta_w, elevator, thrust, hinge_moment), by default (theta_w, elevator, thrust,
 hinge_moment) at a given fuselage alpha and gamma; for the locked wing three of (alpha, gamma,
-elevator, thrust). Fixing the elevator frees alpha; fixing the thrust frees gamma. The equations are solved with MINPACK's hybrid Powell
-method (scipy.optimize.root) and the result is checked against the aircraft's limits: a
-condition that cannot be met raises :class:`TrimError` naming the constraint and by how much.
+elevator, thrust). Fixing the elevator frees alpha; fixing the thrust frees gamma. The
+equations are solved with MINPACK's hybrid Powell method (scipy.optimize.root) and the result
+is checked against the aircraft's limits: a condition that cannot be met raises :class:`TrimError` naming the constraint and by how much.
 """
 
 from __future__ import annotations
@@ -115,10 +115,10 @@ def trim(
     g = model.g
     rows = [7, 9, 11] if model.locked else [7, 9, 11, 13]
     qbar_S = 0.5 * 1.225 * airspeed**2 * (model.aircraft.wing.area if model.aerodynamics else 1)
-    scale = {"alpha": 0.1, "gamma": 0.1, "theta_w": 0.1, "elevator": 0.1, "thrust": max(qbar_S * 0.03, 1.0),
-             "hinge_moment": max(qbar_S * 0.003, 1.0)}  # fmt: skip
-    guess = {"alpha": 0.02, "gamma": 0.0, "theta_w": 0.02, "elevator": 0.0, "thrust": scale["thrust"],
-             "hinge_moment": scale["hinge_moment"]}  # fmt: skip
+    scale = {"alpha": 0.1, "gamma": 0.1, "theta_w": 0.1, "elevator": 0.1,
+             "thrust": max(qbar_S * 0.03, 1.0), "hinge_moment": max(qbar_S * 0.003, 1.0)}
+    guess = {"alpha": 0.02, "gamma": 0.0, "theta_w": 0.02, "elevator": 0.0,
+             "thrust": scale["thrust"], "hinge_moment": scale["hinge_moment"]}
 
     def unpack(z):
         vals = dict(fixed)
