@@ -8,7 +8,8 @@ g / V, Etkin & Reid, *Dynamics of Flight*, sec. 6.9). Free variables: for the fr
 hinge_moment) at a given fuselage alpha and gamma; for the locked wing three of (alpha, gamma,
 elevator, thrust). Fixing the elevator frees alpha; fixing the thrust frees gamma. The
 equations are solved with MINPACK's hybrid Powell method (scipy.optimize.root) and the result
-is checked against the aircraft's limits: a condition that cannot be met raises :class:`TrimError` naming the constraint and by how much.
+is checked against the aircraft's limits: a condition that cannot be met raises
+:class:`TrimError` naming the constraint and by how much.
 """
 
 from __future__ import annotations
