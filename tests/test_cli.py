@@ -61,3 +61,14 @@ def test_help_lists_commands():
                          text=True, check=True).stdout
     for cmd in ("equations", "trim", "modes", "step"):
         assert cmd in out
+
+
+def test_init_writes_loadable_commented_copy(tmp_path, capsys):
+    from freewing.config import Aircraft
+
+    target = tmp_path / "mine.toml"
+    assert main(["init", str(target)]) == 0
+    assert "#" in target.read_text()
+    assert Aircraft.from_toml(target) == Aircraft.reference()
+    assert main(["init", str(target)]) == 2  # no silent overwrite
+    assert "exists" in capsys.readouterr().err

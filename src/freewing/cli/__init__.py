@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sys
 
-from . import analysis_cmd, equations_cmd  # noqa: F401  (each *_cmd module registers its command)
+from . import analysis_cmd, config_cmd, equations_cmd  # noqa: F401  (each *_cmd registers itself)
 from .app import app
 
 

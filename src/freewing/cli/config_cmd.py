@@ -1,0 +1,25 @@
+"""``freewing init``: a commented copy of the reference aircraft as a starting point."""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import typer
+
+from ..errors import FreewingError
+from ..io import atomic_write_text
+from .app import app
+
+
+@app.command()
+def init(
+    file: Path = typer.Argument(..., help="Aircraft TOML file to write."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
+) -> None:
+    """Write a commented copy of the reference aircraft (SI units, degrees in *_deg keys)."""
+    if file.exists() and not force:
+        raise FreewingError(f"{file}: exists; use --force to overwrite it")
+    text = resources.files("freewing.config").joinpath("reference.toml").read_text("utf-8")
+    atomic_write_text(file, text)
+    typer.echo(f"wrote {file}")
