@@ -70,3 +70,31 @@ def step_figure(responses: dict, title: str):
     fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def psd_figure(models, omega=None):
+    """Paper Fig. 10 layout: S_nxnx and S_nznz for u-gusts (a, b) and w-gusts (c, d), the four
+    configurations, log-log, per rad/s."""
+    from ..analysis.spectra import CONFIGURATIONS
+
+    omega = np.logspace(-3, 2.5, 2000) if omega is None else omega
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
+    for row, gust in enumerate(("u", "w")):
+        for col, resp in enumerate(("n_x", "n_z")):
+            ax = axes[row, col]
+            for conf in CONFIGURATIONS:
+                ax.loglog(omega, models.psd(conf, gust, resp, omega), color=COLOURS[conf],
+                          lw=1.2, label=conf)  # fmt: skip
+            sub = "x" if resp == "n_x" else "z"
+            ax.set_title(f"{'abcd'[2 * row + col]}) S_n{sub}n{sub}, {gust}-gust", loc="left",
+                         fontsize=9)  # fmt: skip
+            ax.set_ylabel(f"S_n{sub}n{sub} [g² s/rad]")
+            ax.grid(alpha=0.3, which="both")
+    for ax in axes[-1]:
+        ax.set_xlabel("ω [rad/s]")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(f"Power spectral densities in Dryden turbulence (L = "
+                 f"{models.turbulence.length_scales['w']:g} m, σ = "
+                 f"{models.turbulence.sigmas['w']:g} m/s, V = {models.turbulence.airspeed:g} m/s)")
+    fig.tight_layout()
+    return fig
