@@ -72,3 +72,19 @@ def test_init_writes_loadable_commented_copy(tmp_path, capsys):
     assert Aircraft.from_toml(target) == Aircraft.reference()
     assert main(["init", str(target)]) == 2  # no silent overwrite
     assert "exists" in capsys.readouterr().err
+
+
+def test_variance_json_has_exact_keys(capsys):
+    rows = run_json(capsys, "variance", "--json")
+    keys = {"configuration", "gust", "var_nx_psd", "var_nx_lyapunov", "var_nz_psd",
+            "var_nz_lyapunov"}  # fmt: skip
+    assert [set(r) for r in rows] == [keys] * 8
+    assert {r["configuration"] for r in rows} == {"fixed", "free", "free+alpha",
+                                                  "free+alpha+moment"}  # fmt: skip
+    assert {r["gust"] for r in rows} == {"u", "w"}
+
+
+def test_psd_writes_figures(tmp_path):
+    assert main(["psd", "--out", str(tmp_path)]) == 0
+    for name in ("psd.png", "transfer.png"):
+        assert (tmp_path / name).stat().st_size > 10_000

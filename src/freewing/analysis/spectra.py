@@ -89,34 +89,41 @@ class GustModels:
         o = sys.output_labels.index(response)
         both = sys.input_labels.index(f"{gust}_gust")
         tail = sys.input_labels.index(f"{gust}_gust_tail")
-        plant_b = control.ss(sys.A, sys.B[:, [both]], sys.C[[o], :], sys.D[o, both])
-        plant_t = control.ss(sys.A, sys.B[:, [tail]], sys.C[[o], :], sys.D[o, tail])
+        A, B, C = _stable_part(control.ss(sys.A, sys.B[:, [both, tail]], sys.C[[o], :],
+                                          sys.D[[o], :][:, [both, tail]]))
+        plant_b = control.ss(A, B[:, [0]], C, sys.D[o, both])
+        plant_t = control.ss(A, B[:, [1]], C, sys.D[o, tail])
         plant = plant_b + plant_t * (pade_delay(self.delay, PADE_ORDER) - 1)
         f = self.turbulence.shaping_filter(gust)
         total = plant * control.ss(f.A, f.B, f.C, f.D)
         if np.any(np.abs(total.D) > 0):
             raise ValueError("white noise reaches the output directly: the variance is infinite")
-        A, B, C = _stable_part(total)
         W = self.turbulence.noise_intensity
-        P = solve_continuous_lyapunov(A, -W * B @ B.T)
-        return float((C @ P @ C.T)[0, 0])
+        P = solve_continuous_lyapunov(total.A, -W * total.B @ total.B.T)
+        return float((total.C @ P @ total.C.T)[0, 0])
 
 
 def _stable_part(sys: control.StateSpace, tol: float = 1e-9):
     """(A11, B1, C1) of the asymptotically stable invariant subspace (ordered real Schur form,
-    A = Z T Z^T). Neutral or unstable modes are allowed only if the input does not excite them
-    (their block of Z^T B vanishes): then they stay at rest and drop out exactly. The closed
-    loop with both PI controllers has such a mode: holding alpha and n_z = 1 leaves the
-    flight-path angle neutral to first order (n_z = cos gamma)."""
+    A = Z T Z^T). A neutral mode (eigenvalue ~ 0) is allowed only if the input does not excite
+    it (its block of Z^T B vanishes to the accuracy of the linearization): it then stays at
+    rest and drops out. The closed loop with both PI controllers has such a mode: holding alpha
+    and n_z = 1 leaves the flight-path angle neutral to first order (n_z = cos gamma). An
+    unstable mode always raises: the variance is unbounded."""
     T, Z, k = schur(sys.A, output="real", sort=lambda re, im: re < -tol * max(1.0, abs(im)))
-    Bz = Z.T @ sys.B
-    Cz = sys.C @ Z
     if k < sys.nstates:
+        rest = np.linalg.eigvals(T[k:, k:])
+        worst = rest[np.argmax(rest.real)]
+        if worst.real > 1e-6:
+            raise ValueError(f"the closed loop is unstable (eigenvalue {worst:.4g} 1/s): the "
+                             "gust-response variance is unbounded")
+        Bz = Z.T @ sys.B
         excited = np.linalg.norm(Bz[k:]) / max(np.linalg.norm(Bz), 1e-300)
-        if excited > 1e-7:
-            raise ValueError(f"the gust excites a mode that is not asymptotically stable "
-                             f"(relative input {excited:.2g}): its variance is unbounded")
-    return T[:k, :k], Bz[:k], Cz[:, :k]
+        if excited > 1e-5:
+            raise ValueError(f"the gust excites a neutral mode (relative input {excited:.2g}): "
+                             "its variance is unbounded")
+    Bz = Z.T @ sys.B
+    return T[:k, :k], Bz[:k], (sys.C @ Z)[:, :k]
 
 
 def pade_delay(tau: float, order: int) -> control.StateSpace:

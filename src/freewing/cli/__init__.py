@@ -8,7 +8,13 @@ from __future__ import annotations
 
 import sys
 
-from . import analysis_cmd, config_cmd, equations_cmd  # noqa: F401  (each *_cmd registers itself)
+from . import (  # noqa: F401  (each registers)
+    analysis_cmd,
+    config_cmd,
+    equations_cmd,
+    gust_cmd,
+    simulate_cmd,  # noqa: F401
+)
 from .app import app
 
 

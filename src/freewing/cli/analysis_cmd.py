@@ -7,11 +7,10 @@ from enum import StrEnum
 from pathlib import Path
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, load_aircraft, print_json
+from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
 
 MODE_KEYS = ("name", "eigenvalue_real", "eigenvalue_imag", "damping", "natural_frequency",
              "period")  # fmt: skip
@@ -47,7 +46,7 @@ def trim(
                          ("wing deflection δw0 [rad]", r.wing_deflection),
                          ("residual max|ω̇|", r.residual)):  # fmt: skip
         t.add_row(label, f"{value:.6g}")
-    Console().print(t)
+    console().print(t)
 
 
 @app.command()
@@ -65,7 +64,7 @@ def modes(
     if json_out:
         print_json({k: [m.as_dict(MODE_KEYS) for m in v] for k, v in result.items()})
         return
-    console = Console()
+    out = console()
     for kind, ms in result.items():
         t = Table(title=f"{kind} wing")
         for col in ("mode", "eigenvalue [1/s]", "ζ", "ω0 [rad/s]", "period [s]", "T½ [s]"):
@@ -75,7 +74,7 @@ def modes(
                       f"{m.damping:.3g}", f"{m.natural_frequency:.4g}",
                       "-" if m.period is None else f"{m.period:.4g}",
                       "-" if m.time_to_half is None else f"{m.time_to_half:.4g}")  # fmt: skip
-        console.print(t)
+        out.print(t)
 
 
 class StepInput(StrEnum):
@@ -109,6 +108,6 @@ def step(
     agreements = {k: r.agreement() for k, r in resp.items()}
     for key in next(iter(agreements.values())):
         t.add_row(key, *[f"{agreements[k][key]:.2%}" for k in resp])
-    console = Console()
-    console.print(t)
-    console.print(f"wrote {', '.join(str(p) for p in paths)}")
+    c = console()
+    c.print(t)
+    c.print(f"wrote {', '.join(str(p) for p in paths)}")

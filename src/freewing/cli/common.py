@@ -34,3 +34,10 @@ def _clean(obj):
 def print_json(obj) -> None:
     """Print strict JSON (NaN/inf become null)."""
     typer.echo(json.dumps(_clean(obj), indent=2, allow_nan=False))
+
+
+def console():
+    """A rich console that prints text literally (units like "[N m]" are not markup)."""
+    from rich.console import Console
+
+    return Console(markup=False)

@@ -77,7 +77,7 @@ class AlphaController:
     alpha_ref: float = 0.0
     kp: float = 5.0
     ki: float = 5.0
-    servo_tau: float = 0.05
+    servo_tau: float = 0.005
     elevator_limits: tuple[float, float] | None = None
     rate_limit: float | None = None
     integrator0: float = 0.0

@@ -98,3 +98,87 @@ def psd_figure(models, omega=None):
                  f"{models.turbulence.sigmas['w']:g} m/s, V = {models.turbulence.airspeed:g} m/s)")
     fig.tight_layout()
     return fig
+
+
+def transfer_figure(models, omega=None):
+    """|H_nx,ug|, |H_nz,ug|, |H_nx,wg|, |H_nz,wg| (g per m/s) of the four configurations,
+    log-log, tail gust delayed."""
+    from ..analysis.spectra import CONFIGURATIONS
+
+    omega = np.logspace(-3, 2.5, 2000) if omega is None else omega
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
+    for row, gust in enumerate(("u", "w")):
+        for col, resp in enumerate(("n_x", "n_z")):
+            ax = axes[row, col]
+            for conf in CONFIGURATIONS:
+                ax.loglog(omega, np.abs(models.transfer(conf, gust, resp, omega)),
+                          color=COLOURS[conf], lw=1.2, label=conf)  # fmt: skip
+            ax.set_title(f"{'abcd'[2 * row + col]}) |H {resp}, {gust}_gust|", loc="left",
+                         fontsize=9)  # fmt: skip
+            ax.set_ylabel("[g / (m/s)]")
+            ax.grid(alpha=0.3, which="both")
+    for ax in axes[-1]:
+        ax.set_xlabel("ω [rad/s]")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle("Gust transfer functions (linearized closed loops)")
+    fig.tight_layout()
+    return fig
+
+
+def modes_figure(modes_by_kind: dict):
+    """Eigenvalues (1/s) of the free and the fixed wing in the complex plane, named; ``(a)``
+    every mode, ``(b)`` the slow modes (|λ| < 0.5 1/s: phugoid, spiral). ``modes_by_kind`` maps
+    "free"/"fixed" to lists of :class:`freewing.analysis.modes.Mode`."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
+    for ax, slow in zip(axes, (False, True), strict=True):
+        for kind, mode_list in modes_by_kind.items():
+            shown = [m for m in mode_list if (m.natural_frequency < 0.5) == slow
+                     and m.natural_frequency > 0]  # fmt: skip
+            re = np.array([m.eigenvalue_real for m in shown])
+            im = np.array([m.eigenvalue_imag for m in shown])
+            ax.scatter(np.r_[re, re], np.r_[im, -im], color=COLOURS[kind], marker="x"
+                       if kind == "fixed" else "o", facecolors="none" if kind == "free"
+                       else None, label=f"{kind} wing")  # fmt: skip
+            for m in shown:
+                ax.annotate(m.name, (m.eigenvalue_real, m.eigenvalue_imag), fontsize=7,
+                            color=COLOURS[kind], xytext=(4, 4 if kind == "free" else -10),
+                            textcoords="offset points")  # fmt: skip
+        ax.axvline(0.0, color="k", lw=0.6)
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_xlabel("real part [1/s]")
+        ax.set_ylabel("imaginary part [rad/s]")
+        ax.grid(alpha=0.3)
+        ax.set_title("b) slow modes (|λ| < 0.5 1/s)" if slow else "a) all modes", loc="left",
+                     fontsize=9)  # fmt: skip
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Eigenvalues of the linearized free and fixed wing")
+    fig.tight_layout()
+    return fig
+
+
+def reduced_g_figure(results: dict, g_level: float, title: str):
+    """Paper Figs. 7/8 layout for {case: SimulationResult} of the cases "none", "alpha",
+    "alpha+nz": a) n_z uncontrolled vs alpha control, b) n_z alpha vs alpha + n_z control,
+    c) elevator, d) hinge moment, e) fuselage α, f) wing deflection θ_w; set-point dotted."""
+    panels = [("a) n_z [g]", "n_z", ("none", "alpha"), 1.0),
+              ("b) n_z [g]", "n_z", ("alpha", "alpha+nz"), 1.0),
+              ("c) elevator δe [deg]", "elevator", None, 180.0 / np.pi),
+              ("d) hinge moment M [N m]", "hinge_moment", None, 1.0),
+              ("e) fuselage α [deg]", "alpha", None, 180.0 / np.pi),
+              ("f) wing deflection θ_w [deg]", "theta_w", None, 180.0 / np.pi)]  # fmt: skip
+    fig, axes = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
+    for ax, (label, key, cases, scale) in zip(axes.ravel(), panels, strict=True):
+        for case, res in results.items():
+            if cases is None or case in cases:
+                ax.plot(res.time, res[key] * scale, color=COLOURS[case], lw=1.1, label=case)
+        if key == "n_z":
+            ax.axhline(g_level, color="k", lw=0.7, ls=":", label="set-point")
+            ax.set_ylim(g_level - 0.15, g_level + 0.15)
+        ax.set_title(label, loc="left", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,70 @@
+"""Gust sensitivity in the frequency domain: PSDs and variances of the specific accelerations
+for the four configurations, two independent ways."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import freewing as fw
+from freewing.analysis.spectra import CONFIGURATIONS, gust_models, pade_delay, variance_table
+
+
+@pytest.fixture(scope="module")
+def models():
+    return gust_models(fw.Aircraft.reference())
+
+
+@pytest.fixture(scope="module")
+def table(models):
+    return variance_table(models)
+
+
+def test_psd_and_lyapunov_variances_agree_within_one_percent(table):
+    assert len(table) == 8
+    for row in table:
+        for resp in ("nx", "nz"):
+            a, b = row[f"var_{resp}_psd"], row[f"var_{resp}_lyapunov"]
+            assert a > 0 and b > 0
+            assert a == pytest.approx(b, rel=0.01), row
+
+
+@pytest.mark.parametrize("conf", ["fixed", "free+alpha+moment"])
+def test_transfer_function_matches_python_control(models, conf):
+    """The eigen-decomposition frequency response equals python-control's evaluation of
+    C (sI - A)^-1 B + D, with the tail channel delayed."""
+    sys = models.systems[conf]
+    o = sys.output_labels.index("n_z")
+    b, t = sys.input_labels.index("w_gust"), sys.input_labels.index("w_gust_tail")
+    w = np.logspace(-2, 2, 30)
+    ref = np.array([sys(1j * wk)[o, b] + sys(1j * wk)[o, t] * (np.exp(-1j * wk * models.delay)
+                                                               - 1) for wk in w])
+    np.testing.assert_allclose(models.transfer(conf, "w", "n_z", w), ref, rtol=1e-8,
+                               atol=1e-12)
+
+
+def test_pade_delay_matches_exact_delay_in_the_band(models):
+    w = np.logspace(-2, 2, 50)
+    P = pade_delay(models.delay, 8)
+    np.testing.assert_allclose(P(1j * w), np.exp(-1j * w * models.delay), atol=1e-9)
+
+
+def test_free_wing_less_sensitive_at_low_frequency(models):
+    """Paper sec. IV.C: lower lines on the left-hand sides of Fig. 10 for the free wing."""
+    w = np.logspace(-2, 0, 200)
+    for gust in ("u", "w"):
+        free = models.psd("free", gust, "n_z", w)
+        fixed = models.psd("fixed", gust, "n_z", w)
+        assert np.trapezoid(free, w) < 0.5 * np.trapezoid(fixed, w)
+
+
+def test_moment_control_removes_low_frequency_nz(models):
+    w = np.logspace(-3, 0, 200)
+    for gust in ("u", "w"):
+        with_moment = models.psd("free+alpha+moment", gust, "n_z", w)
+        alpha_only = models.psd("free+alpha", gust, "n_z", w)
+        assert np.trapezoid(with_moment, w) < 0.1 * np.trapezoid(alpha_only, w)
+
+
+def test_all_configurations_present(models):
+    assert tuple(models.systems) == CONFIGURATIONS
