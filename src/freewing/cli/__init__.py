@@ -13,6 +13,7 @@ from . import (  # noqa: F401  (each registers)
     config_cmd,
     equations_cmd,
     gust_cmd,
+    simulate_cmd,  # noqa: F401
 )
 from .app import app
 

@@ -10,8 +10,15 @@ augmented state is the 14 plant states followed by the four controller states of
       delta_c = delta_e,ff - (K_P e + K_I int e),   K_P = 5, K_I = 5 1/s (Table 2),
 
   delta_e,ff the held open-loop elevator (the trim value). An elevator servo, a first-order
-  lag of time constant ``servo_tau`` (default 0.05 s), follows delta_c clipped to the
-  deflection limits, its rate limited: d delta/dt = clip((sat(delta_c) - delta)/tau, +-rate).
+  lag of time constant ``servo_tau``, follows delta_c clipped to the deflection limits, its
+  rate limited: d delta/dt = clip((sat(delta_c) - delta)/tau, +-rate).
+
+  Default servo_tau = 0.005 s, not the textbook 0.05 s (20/(s + 20), e.g. Stevens & Lewis):
+  on the reference aircraft K_P = 5 puts the alpha-loop crossover near 19 rad/s, where a
+  0.05 s lag leaves no phase margin -- the linearised closed loop (150 m/s, x20 hinge damping)
+  has its short period at +1.8 +- 16.6j 1/s (unstable); 0.02 s gives -0.12 +- 18.6j, 0.01 s
+  -1.5 +- 19.0j (decaying no faster than the uncontrolled -1.4 +- 8.7j), 0.005 s
+  -2.3 +- 18.9j and an ideal elevator (the paper's, which models none) -3.0 +- 18.7j.
 - :class:`NzController` -- the hinge-moment actuator holds the normal specific acceleration
   n_z at the payload. With the sensor reading n_m (a first-order lag of n_z, ``sensor_tau``
   default 0.02 s, which also breaks the algebraic loop n_z -> moment -> n_z) and

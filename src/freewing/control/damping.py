@@ -17,18 +17,20 @@ from ..core.aero import N_DIAG, aero_forces
 from ..model import FreeWing, Inputs
 
 
-def hinge_force(model: FreeWing, x, inputs: Inputs = Inputs()) -> float:
-    """F_s (N m): generalized aerodynamic force about the hinge at state x (14,)."""
+def hinge_force(model: FreeWing, x, inputs: Inputs | None = None) -> float:
+    """F_s (N m): generalized aerodynamic force about the hinge at state x (14,) and inputs
+    (None = all zero)."""
     if not model.aerodynamics:
         raise ValueError("hinge_force needs the aerodynamic model (aerodynamics=True)")
     a = model.arrays
     F = np.zeros(7)
-    aero_forces(model.state(x), inputs.as_array(), a.JRC, a.JLC, a.RRC, a.RLC, a.ap, F,
-                np.zeros(7), np.zeros(N_DIAG))  # fmt: skip
+    ctrl = (inputs or Inputs()).as_array()
+    aero_forces(model.state(x), ctrl, a.JRC, a.JLC, a.RRC, a.RLC, a.ap, F, np.zeros(7),
+                np.zeros(N_DIAG))  # fmt: skip
     return float(F[6])
 
 
-def wing_aerodynamic_damping(model: FreeWing, x, inputs: Inputs = Inputs(),
+def wing_aerodynamic_damping(model: FreeWing, x, inputs: Inputs | None = None,
                              ds: float = 1e-2) -> float:
     """c_aero = -(F_s(s + ds) - F_s(s - ds)) / (2 ds), N m s/rad, at state x (e.g. a trim)."""
     x = np.array(x, dtype=np.float64)
@@ -38,7 +40,8 @@ def wing_aerodynamic_damping(model: FreeWing, x, inputs: Inputs = Inputs(),
     return -(hinge_force(model, xp, inputs) - hinge_force(model, xm, inputs)) / (2.0 * ds)
 
 
-def with_wing_damping(model: FreeWing, factor: float, x, inputs: Inputs = Inputs()) -> FreeWing:
+def with_wing_damping(model: FreeWing, factor: float, x,
+                      inputs: Inputs | None = None) -> FreeWing:
     """A copy of ``model`` whose mechanical hinge damping is its own plus ``factor`` times the
     wing's aerodynamic damping at (x, inputs): damping = c_mech + factor c_aero (the paper's
     "x20" is factor = 20; whether the paper meant total = 20 c_aero, i.e. factor 19, is not

@@ -127,13 +127,16 @@ def transfer_figure(models, omega=None):
 
 def modes_figure(modes_by_kind: dict):
     """Eigenvalues (1/s) of the free and the fixed wing in the complex plane, named; ``(a)``
-    every mode, ``(b)`` the slow modes (|λ| < 0.5 1/s: phugoid, spiral). ``modes_by_kind`` maps
-    "free"/"fixed" to lists of :class:`freewing.analysis.modes.Mode`."""
+    every mode, ``(b)`` the slow modes (|λ| < 0.5 1/s: phugoid, spiral); integrators
+    (|λ| < ZERO_EIG) left out. ``modes_by_kind`` maps "free"/"fixed" to lists of
+    :class:`freewing.analysis.modes.Mode`."""
+    from ..analysis.modes import ZERO_EIG
+
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
     for ax, slow in zip(axes, (False, True), strict=True):
         for kind, mode_list in modes_by_kind.items():
             shown = [m for m in mode_list if (m.natural_frequency < 0.5) == slow
-                     and m.natural_frequency > 0]  # fmt: skip
+                     and m.natural_frequency > ZERO_EIG]  # fmt: skip
             re = np.array([m.eigenvalue_real for m in shown])
             im = np.array([m.eigenvalue_imag for m in shown])
             ax.scatter(np.r_[re, re], np.r_[im, -im], color=COLOURS[kind], marker="x"
@@ -159,7 +162,8 @@ def modes_figure(modes_by_kind: dict):
 def reduced_g_figure(results: dict, g_level: float, title: str):
     """Paper Figs. 7/8 layout for {case: SimulationResult} of the cases "none", "alpha",
     "alpha+nz": a) n_z uncontrolled vs alpha control, b) n_z alpha vs alpha + n_z control,
-    c) elevator, d) hinge moment, e) fuselage α, f) wing deflection θ_w; set-point dotted."""
+    c) elevator, d) hinge moment, e) fuselage α, f) wing deflection θ_w; dotted: the set-point
+    and, per case, the end of the usable window (``res.metrics["window_end_s"]``)."""
     panels = [("a) n_z [g]", "n_z", ("none", "alpha"), 1.0),
               ("b) n_z [g]", "n_z", ("alpha", "alpha+nz"), 1.0),
               ("c) elevator δe [deg]", "elevator", None, 180.0 / np.pi),
@@ -171,6 +175,8 @@ def reduced_g_figure(results: dict, g_level: float, title: str):
         for case, res in results.items():
             if cases is None or case in cases:
                 ax.plot(res.time, res[key] * scale, color=COLOURS[case], lw=1.1, label=case)
+                if key == "n_z":
+                    ax.axvline(res.metrics["window_end_s"], color=COLOURS[case], lw=0.7, ls=":")
         if key == "n_z":
             ax.axhline(g_level, color="k", lw=0.7, ls=":", label="set-point")
             ax.set_ylim(g_level - 0.15, g_level + 0.15)

@@ -1,0 +1,128 @@
+"""The tidy result of a simulation, with CSV / Parquet output (atomic) and reading back."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..control.controllers import CONTROLLER_STATES
+from ..core.rhs import OUTPUTS
+from ..errors import FreewingError
+from ..io import atomic_write
+from ..model import STATE_NAMES
+
+#: Controls actually applied: elevator (rad), thrust (N), hinge moment (N m).
+CONTROL_NAMES: tuple[str, ...] = ("elevator", "thrust", "hinge_moment")
+_DERIVATIVES = tuple(f"d_{n}" for n in STATE_NAMES)
+_CSV_TAG = "# freewing-simulation "
+
+
+@dataclass
+class SimulationResult:
+    """Samples of one run at ``time`` (n,) s.
+
+    states (n, 14): :data:`freewing.STATE_NAMES`; controller_states (n, 4):
+    :data:`freewing.control.CONTROLLER_STATES`; state_derivatives (n, 14): d/dt of the states;
+    controls: dict of (n,) arrays, :data:`CONTROL_NAMES`; outputs: dict of (n,) arrays,
+    :data:`freewing.core.rhs.OUTPUTS` (rad, m/s, m, n_* in g). end_reason: a code of
+    :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "rk4" or
+    "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`.
+    ``result["n_z"]`` returns any state, controller state, control or output by name.
+    """
+
+    time: np.ndarray
+    states: np.ndarray
+    controller_states: np.ndarray
+    state_derivatives: np.ndarray
+    controls: dict
+    outputs: dict
+    end_reason: str
+    end_message: str
+    method: str
+    dt: float
+    metrics: dict | None = field(default=None)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name in self.outputs:
+            return self.outputs[name]
+        if name in self.controls:
+            return self.controls[name]
+        if name in STATE_NAMES:
+            return self.states[:, STATE_NAMES.index(name)]
+        if name in CONTROLLER_STATES:
+            return self.controller_states[:, CONTROLLER_STATES.index(name)]
+        raise KeyError(f"{name!r} is not a state, controller state, control or output")
+
+    @property
+    def end_time(self) -> float:
+        """Time of the last sample, s."""
+        return float(self.time[-1])
+
+    def to_frame(self):
+        """pandas DataFrame, one row per sample: time, states, controller states, state
+        derivatives (d_<state>), controls, and the outputs that are not states."""
+        import pandas as pd
+
+        cols = {"time": self.time}
+        cols.update(zip(STATE_NAMES, self.states.T, strict=True))
+        cols.update(zip(CONTROLLER_STATES, self.controller_states.T, strict=True))
+        cols.update(zip(_DERIVATIVES, self.state_derivatives.T, strict=True))
+        cols.update(self.controls)
+        cols.update({k: v for k, v in self.outputs.items() if k not in STATE_NAMES})
+        return pd.DataFrame(cols)
+
+    def _metadata(self) -> str:
+        return json.dumps({"end_reason": self.end_reason, "end_message": self.end_message,
+                           "method": self.method, "dt": self.dt, "metrics": self.metrics})
+
+    def to_csv(self, path) -> Path:
+        """Write a CSV file atomically: one JSON metadata comment line, then the frame."""
+        frame = self.to_frame()
+
+        def write(p):
+            with open(p, "w", encoding="utf-8", newline="") as f:
+                f.write(_CSV_TAG + self._metadata() + "\n")
+                frame.to_csv(f, index=False, float_format="%.17g")
+
+        return atomic_write(path, write)
+
+    def to_parquet(self, path) -> Path:
+        """Write a Parquet file atomically (pyarrow); metadata in the schema key 'freewing'."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.Table.from_pandas(self.to_frame(), preserve_index=False)
+        table = table.replace_schema_metadata({**(table.schema.metadata or {}),
+                                               b"freewing": self._metadata().encode()})
+        return atomic_write(path, lambda p: pq.write_table(table, p))
+
+    @classmethod
+    def read(cls, path) -> SimulationResult:
+        """Read a file written by :meth:`to_csv` or :meth:`to_parquet` (by its suffix)."""
+        import pandas as pd
+
+        path = Path(path)
+        if path.suffix == ".parquet":
+            import pyarrow.parquet as pq
+
+            table = pq.read_table(path)
+            meta = json.loads(table.schema.metadata[b"freewing"])
+            frame = table.to_pandas()
+        else:
+            with open(path, encoding="utf-8") as f:
+                first = f.readline()
+                if not first.startswith(_CSV_TAG):
+                    raise FreewingError(f"{path}: not a freewing simulation CSV file")
+                meta = json.loads(first[len(_CSV_TAG):])
+                frame = pd.read_csv(f)
+        states = frame[list(STATE_NAMES)].to_numpy(float)
+        outputs = {k: (states[:, STATE_NAMES.index(k)] if k in STATE_NAMES
+                       else frame[k].to_numpy(float)) for k in OUTPUTS}  # fmt: skip
+        return cls(time=frame["time"].to_numpy(float), states=states,
+                   controller_states=frame[list(CONTROLLER_STATES)].to_numpy(float),
+                   state_derivatives=frame[list(_DERIVATIVES)].to_numpy(float),
+                   controls={k: frame[k].to_numpy(float) for k in CONTROL_NAMES},
+                   outputs=outputs, **meta)  # fmt: skip
