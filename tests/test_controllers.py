@@ -105,7 +105,7 @@ def test_conditional_anti_windup():
 @pytest.mark.parametrize("with_reference", [False, True])
 def test_state_space_is_the_linearized_kernel(with_reference):
     """The python-control systems are the Jacobians of the compiled laws (no limits active)."""
-    alpha_c, nz_c = AlphaController(alpha_ref=0.01), NzController(nz_ref=0.2)
+    alpha_c, nz_c = AlphaController(alpha_ref=0.01, measurement="air"), NzController(nz_ref=0.2)
     p = pack(AC, alpha_c, nz_c)
     # servo at its command (DE0 - K_P e - K_I int e) so that the rate limit is inactive
     z0, a0, n0, h = np.array([1e-3, DE0 - 5 * 0.01 - 5e-3, 0.3, 0.5]), 0.0, 0.25, 1e-7

@@ -130,14 +130,15 @@ def test_jacobians_agree_with_finite_differences(pair, lins):
         e[j] = h
         col = (f(x0 + e) - f(x0 - e)) / (2 * h)
         np.testing.assert_allclose(lin.A[:, j], col[:14], rtol=1e-4, atol=1e-6, err_msg=name)
-        np.testing.assert_allclose(lin.C[:, j], col[14:], rtol=1e-4, atol=1e-6, err_msg=name)
+        np.testing.assert_allclose(lin.C[: len(OUTPUTS), j], col[14:], rtol=1e-4, atol=1e-6,
+                                   err_msg=name)
     h = 1e-5
     up = fw.Inputs(elevator=u0.elevator + h, thrust=u0.thrust, hinge_moment=u0.hinge_moment)
     dn = fw.Inputs(elevator=u0.elevator - h, thrust=u0.thrust, hinge_moment=u0.hinge_moment)
     col = (f(x0, up) - f(x0, dn)) / (2 * h)
     i = INPUT_NAMES.index("elevator")
     np.testing.assert_allclose(lin.B[:, i], col[:14], rtol=1e-5, atol=1e-7)
-    np.testing.assert_allclose(lin.D[:, i], col[14:], rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(lin.D[: len(OUTPUTS), i], col[14:], rtol=1e-5, atol=1e-7)
 
 
 def test_linear_model_has_named_signals_and_longitudinal_part(lins):

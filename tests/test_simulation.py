@@ -44,7 +44,8 @@ def python_rk4(model, y0, dt, n, u_open, a, nz, gust, gdt, delay):
         inp = fw.Inputs(elevator=z[1], thrust=u_open[1], hinge_moment=min(max(m_cmd, -m_lim),
                         m_lim), gust=wind(t), gust_tail=wind(t - delay))  # fmt: skip
         xdot, out = model.evaluate(y[:14], inp)
-        e = a.alpha_ref - out["alpha"]
+        alpha = math.atan2(y[9], y[7]) if a.measurement == "inertial" else out["alpha"]
+        e = a.alpha_ref - alpha
         d_cmd = u_open[0] - (a.kp * e + a.ki * z[0])
         servo = min(max((min(max(d_cmd, lo), hi) - z[1]) / a.servo_tau, -rate), rate)
         e_n = (nz.nz_ref - z[2]) * G0
@@ -63,14 +64,16 @@ def python_rk4(model, y0, dt, n, u_open, a, nz, gust, gdt, delay):
     return np.array(ys)
 
 
-def test_compiled_loop_equals_python_rk4(level):
+@pytest.mark.parametrize("measurement", ["inertial", "air"])
+def test_compiled_loop_equals_python_rk4(level, measurement):
     model, tr = level
     x0 = tr.state.copy()
     x0[4] = math.pi / 3
     gdt = 0.004  # not a multiple of dt: real interpolation
     gust = Dryden(sigma=3.0).sample(0.2, gdt, seed=7)
     inputs = fw.Inputs(elevator=tr.elevator, hinge_moment=5.0)
-    a, nz = AlphaController(alpha_ref=0.002), NzController(nz_ref=0.1)
+    a = AlphaController(alpha_ref=0.002, measurement=measurement)
+    nz = NzController(nz_ref=0.1)
     n, dt = 40, DEFAULT_DT
     res = simulate(model, x0, n * dt, dt=dt, controllers=[a, nz], inputs=inputs, gust=gust,
                    gust_dt=gdt)

@@ -45,8 +45,10 @@ def test_transfer_function_matches_python_control(models, conf):
 
 def test_pade_delay_matches_exact_delay_in_the_band(models):
     w = np.logspace(-2, 2, 50)
-    P = pade_delay(models.delay, 8)
+    P = pade_delay(models.delay)
     np.testing.assert_allclose(P(1j * w), np.exp(-1j * w * models.delay), atol=1e-9)
+    w = np.logspace(2, 2.5, 20)  # still good to 1e-6 at 300 rad/s
+    np.testing.assert_allclose(P(1j * w), np.exp(-1j * w * models.delay), atol=1e-6)
 
 
 def test_free_wing_less_sensitive_at_low_frequency(models):
@@ -68,3 +70,29 @@ def test_moment_control_removes_low_frequency_nz(models):
 
 def test_all_configurations_present(models):
     assert tuple(models.systems) == CONFIGURATIONS
+
+
+def test_controllers_reduce_the_w_gust_nz_variance(table):
+    """Paper sec. IV.C: alpha control suppresses the free wing's short-period response and the
+    hinge-moment controller reduces the gust sensitivity further (with the inertial alpha
+    measurement, the reading of the paper's model; see docs/against-the-paper.md)."""
+    var = {r["configuration"]: r["var_nz_lyapunov"] for r in table if r["gust"] == "w"}
+    assert var["free"] < var["fixed"]
+    assert var["free+alpha"] < var["free"]
+    assert var["free+alpha+moment"] < var["free+alpha"]
+
+
+def test_alpha_control_suppresses_the_short_period_peak(models):
+    w = np.linspace(3.0, 15.0, 400)
+    band = {c: np.trapezoid(models.psd(c, "w", "n_z", w), w) for c in ("free", "free+alpha")}
+    assert band["free+alpha"] < 0.2 * band["free"]
+
+
+def test_air_data_alpha_control_is_worse_in_gusts():
+    """With the vane (air-data) alpha the controller pitches the fuselage into every gust: the
+    n_z variance grows. Recorded so that a change of this finding is noticed."""
+    from freewing.control import AlphaController
+
+    air = gust_models(fw.Aircraft.reference(), alpha=AlphaController(measurement="air"))
+    assert air.variance_lyapunov("free+alpha", "w", "n_z") > 2 * air.variance_lyapunov(
+        "free", "w", "n_z")

@@ -26,8 +26,13 @@ INPUT_NAMES: tuple[str, ...] = (
 
 #: Longitudinal states, outputs and inputs (symmetric flight).
 LONGITUDINAL_STATES = ("theta", "theta_w", "u", "w", "q", "s")
-LONGITUDINAL_OUTPUTS = ("alpha", "airspeed", "theta", "q", "theta_w", "s", "n_x", "n_z",
-                        "alpha_wing", "altitude", "gamma")  # fmt: skip
+LONGITUDINAL_OUTPUTS = ("alpha", "alpha_inertial", "airspeed", "theta", "q", "theta_w", "s",
+                        "n_x", "n_z", "alpha_wing", "altitude", "gamma")  # fmt: skip
+
+#: Outputs of the linear model: those of the compiled model (:data:`freewing.core.rhs.OUTPUTS`,
+#: where ``alpha`` is the air-data angle of attack, gusts included) and ``alpha_inertial`` =
+#: atan(w/u) of the inertial velocity (what an inertial-navigation alpha estimate measures).
+LINEAR_OUTPUTS = (*OUTPUTS, "alpha_inertial")
 LONGITUDINAL_INPUTS = ("elevator", "thrust", "hinge_moment", "u_gust", "w_gust",
                        "u_gust_tail", "w_gust_tail")  # fmt: skip
 
@@ -42,7 +47,7 @@ def _inputs_from(u: np.ndarray) -> Inputs:
 
 def _evaluate(model: FreeWing, x: np.ndarray, u: np.ndarray) -> np.ndarray:
     xdot, out = model.evaluate(x, _inputs_from(u))
-    return np.concatenate([xdot, [out[k] for k in OUTPUTS]])
+    return np.concatenate([xdot, [out[k] for k in OUTPUTS], [np.arctan2(x[9], x[7])]])
 
 
 def _jacobian(f, z0: np.ndarray, scale: np.ndarray, rel_step: float = 1e-3) -> np.ndarray:
@@ -61,7 +66,7 @@ def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
     """Linear model about ``trim``: x' = A x + B u, y = C x + D u (deviations from trim).
 
     States: :data:`freewing.STATE_NAMES` (the locked-wing model drops theta_w and s).
-    Inputs: :data:`INPUT_NAMES` (rad, N, N m, m/s). Outputs: :data:`freewing.core.rhs.OUTPUTS`
+    Inputs: :data:`INPUT_NAMES` (rad, N, N m, m/s). Outputs: :data:`LINEAR_OUTPUTS`
     (n_x, n_y, n_z in g at the model's payload point, angles rad, airspeed m/s, altitude m).
     The trim must belong to the same kind of model (free or locked).
     """
@@ -83,7 +88,8 @@ def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
     A, C = Jx[:14][keep], Jx[14:]
     B, D = Ju[:14][keep], Ju[14:]
     names = [STATE_NAMES[i] for i in keep]
-    return control.ss(A, B, C, D, states=names, inputs=list(INPUT_NAMES), outputs=list(OUTPUTS),
+    return control.ss(A, B, C, D, states=names, inputs=list(INPUT_NAMES),
+                      outputs=list(LINEAR_OUTPUTS),
                       name="freewing-fixed" if model.locked else "freewing")  # fmt: skip
 
 

@@ -17,7 +17,9 @@ u, w, q, s; it is stable, unlike the full model with its neutral position and he
 
 The gust reaches the tail tau = l / V after the wing (frozen turbulence, Taylor's hypothesis;
 l the wing-to-tail distance): H = H_wing + H_tail exp(-j omega tau). The PSD route uses this
-exact delay; the Lyapunov route a Pade approximation of it (order :data:`PADE_ORDER`).
+exact delay; the Lyapunov route a Pade approximation of it (:data:`PADE_SECTIONS` cascaded
+sections of order :data:`PADE_ORDER`, each for a fraction of the delay: a single high-order
+Pade realization is too ill-conditioned to be useful beyond order ~6).
 
 Two ways to a variance (issue: they must agree within 1 %):
 1. integrate the one-sided PSD S_yy(omega) = |H(j omega)|^2 S_gg(omega) over 0..inf (on a fine
@@ -45,7 +47,8 @@ from .study import free_and_fixed
 CONFIGURATIONS = ("fixed", "free", "free+alpha", "free+alpha+moment")
 GUSTS = ("u", "w")
 RESPONSES = ("n_x", "n_z")
-PADE_ORDER = 8
+PADE_ORDER = 4
+PADE_SECTIONS = 4
 #: Frequency grid of the PSD integral, rad/s.
 INTEGRATION_GRID = np.logspace(-5, 5, 40001)
 
@@ -93,7 +96,7 @@ class GustModels:
                                           sys.D[[o], :][:, [both, tail]]))
         plant_b = control.ss(A, B[:, [0]], C, sys.D[o, both])
         plant_t = control.ss(A, B[:, [1]], C, sys.D[o, tail])
-        plant = plant_b + plant_t * (pade_delay(self.delay, PADE_ORDER) - 1)
+        plant = plant_b + plant_t * (pade_delay(self.delay) - 1)
         f = self.turbulence.shaping_filter(gust)
         total = plant * control.ss(f.A, f.B, f.C, f.D)
         if np.any(np.abs(total.D) > 0):
@@ -126,13 +129,21 @@ def _stable_part(sys: control.StateSpace, tol: float = 1e-9):
     return T[:k, :k], Bz[:k], (sys.C @ Z)[:, :k]
 
 
-def pade_delay(tau: float, order: int) -> control.StateSpace:
-    """Pade approximation of exp(-tau s) as a well-scaled state-space model: the unit-delay
-    approximant realized, then time-scaled (A/tau, B/tau), which avoids the 1e23-sized
-    polynomial coefficients of the direct realization."""
+def pade_delay(tau: float, order: int = PADE_ORDER, sections: int = PADE_SECTIONS
+               ) -> control.StateSpace:
+    """exp(-tau s) as ``sections`` cascaded Pade approximants of order ``order`` for tau /
+    sections each (the unit-delay approximant realized, then time-scaled: A, B / (tau /
+    sections)). The phase error of one section of order n grows like (w tau / sections)^(2n+1)
+    (Golub & Van Loan, sec. 11.3), so the cascade extends the accurate band ``sections``-fold
+    at no loss of conditioning."""
     num, den = control.pade(1.0, order)
     unit = control.ss(control.tf(num, den))
-    return control.ss(unit.A / tau, unit.B / tau, unit.C, unit.D)
+    h = tau / sections
+    sec = control.ss(unit.A / h, unit.B / h, unit.C, unit.D)
+    out = sec
+    for _ in range(sections - 1):
+        out = out * sec
+    return out
 
 
 def _freqresp(sys: control.StateSpace, out: int, inputs, omega: np.ndarray):

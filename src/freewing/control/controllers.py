@@ -52,7 +52,7 @@ CONTROLLER_STATES: tuple[str, ...] = ("alpha_integral", "elevator_servo", "n_z_s
 PARAMETERS: tuple[str, ...] = (
     "alpha_on", "alpha_ref", "alpha_kp", "alpha_ki", "servo_tau", "elevator_min",
     "elevator_max", "elevator_rate", "nz_on", "nz_ref", "nz_kp", "nz_ki", "sensor_tau",
-    "moment_limit",
+    "moment_limit", "alpha_inertial",
 )  # fmt: skip
 P = {name: i for i, name in enumerate(PARAMETERS)}
 
@@ -84,12 +84,15 @@ class AlphaController:
     alpha_ref: float = 0.0
     kp: float = 5.0
     ki: float = 5.0
+    measurement: str = "inertial"
     servo_tau: float = 0.005
     elevator_limits: tuple[float, float] | None = None
     rate_limit: float | None = None
     integrator0: float = 0.0
 
     def __post_init__(self):
+        if self.measurement not in ("inertial", "air"):
+            raise ValueError(f"measurement must be 'inertial' or 'air', got {self.measurement!r}")
         _finite("alpha_ref", self.alpha_ref)
         _finite("integrator0", self.integrator0)
         _finite("kp", self.kp)
@@ -102,6 +105,11 @@ class AlphaController:
             if not lo < hi:
                 raise ValueError(f"elevator_limits must be (lower, upper), got "
                                  f"{self.elevator_limits!r}")  # fmt: skip
+
+    @property
+    def signal(self) -> str:
+        """Name of the measured output: ``alpha_inertial`` or ``alpha`` (air data)."""
+        return "alpha_inertial" if self.measurement == "inertial" else "alpha"
 
     def limits(self, aircraft) -> tuple[float, float, float]:
         """(lower, upper, rate): deflection limits (rad) and rate limit (rad/s)."""
@@ -120,7 +128,7 @@ class AlphaController:
         tau = self.servo_tau
         A = [[0.0, 0.0], [-self.ki / tau, -1.0 / tau]]
         B = [[-1.0], [self.kp / tau]]
-        inputs = ["alpha"]
+        inputs = [self.signal]
         if with_reference:
             B = [[-1.0, 1.0], [self.kp / tau, -self.kp / tau]]
             inputs.append("alpha_ref")
@@ -190,6 +198,7 @@ def pack(aircraft, alpha: AlphaController | None, nz: NzController | None) -> np
         p[[P["alpha_on"], P["alpha_ref"], P["alpha_kp"], P["alpha_ki"], P["servo_tau"],
            P["elevator_min"], P["elevator_max"], P["elevator_rate"]]] = (
             1.0, alpha.alpha_ref, alpha.kp, alpha.ki, alpha.servo_tau, lo, hi, rate)
+        p[P["alpha_inertial"]] = 1.0 if alpha.measurement == "inertial" else 0.0
     if nz is not None:
         p[[P["nz_on"], P["nz_ref"], P["nz_kp"], P["nz_ki"], P["sensor_tau"],
            P["moment_limit"]]] = (1.0, nz.nz_ref, nz.kp, nz.ki, nz.sensor_tau, nz.limit(aircraft))

@@ -20,10 +20,13 @@ import math
 import numpy as np
 from numba import njit
 
+from ..control.controllers import P as _CP
 from ..control.kernels import apply_controls, controller_rates
 from ..core.aero import N_DIAG
 from ..core.rhs import N_OUT, free_wing_outputs
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
+
+ALPHA_INERTIAL = _CP["alpha_inertial"]
 
 _jit = njit(cache=True)
 N_AUG = 18
@@ -76,7 +79,8 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
     gust_at(gust, gdt, t - delay, ctrl, 6)
     free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
                       thrust_law, payload, g, dy[:14], diag, out)
-    controller_rates(z, out[0], out[8], u_open, m_cmd, cp, dy[14:N_AUG])
+    alpha_meas = math.atan2(y[9], y[7]) if cp[ALPHA_INERTIAL] != 0.0 else out[0]
+    controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:N_AUG])
     return 0
 
 
