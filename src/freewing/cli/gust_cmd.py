@@ -60,3 +60,39 @@ def variance(
         t.add_row(r["configuration"], r["gust"], *(f"{r[k]:.4g}" for k in (
             "var_nx_psd", "var_nx_lyapunov", "var_nz_psd", "var_nz_lyapunov")))
     console().print(t)
+
+
+@app.command()
+def gust(
+    config: Path | None = CONFIG_OPTION,
+    seed: int = typer.Option(1, "--seed", help="Seed of the turbulence realisation."),
+    t_final: float = typer.Option(60.0, "--t-final", help="Duration [s]."),
+    sigma: float = typer.Option(1.0, "--sigma", help="Gust intensity sigma [m/s]."),
+    length_scale: float = typer.Option(300.0, "--length-scale", help="Scale length L [m]."),
+    out: Path = typer.Option(Path("."), "--out", help="Folder for the figure and CSV files."),
+    json_out: bool = JSON_OPTION,
+) -> None:
+    """Free vs fixed wing (and free wing with alpha control) in one Dryden turbulence field:
+    n_z [g], alpha and wing deflection [deg], elevator [deg] (paper Fig. 9)."""
+    from ..scenarios.turbulence import gust_encounter, plot_gust_encounter
+
+    runs = gust_encounter(load_aircraft(config), t_final=t_final, seed=seed, sigma=sigma,
+                          length_scale=length_scale)  # fmt: skip
+    if json_out:
+        print_json({case: {"end_reason": r.end_reason, **r.metrics} for case, r in runs.items()})
+        return
+    paths = plot_gust_encounter(runs, out / f"gust_seed{seed}")
+    for case, r in runs.items():
+        paths.append(r.to_csv(out / f"gust_seed{seed}_{case.replace('+', '_')}.csv"))
+    t = Table(title=f"Dryden turbulence, seed {seed}: standard deviations")
+    for col in ("case", "σ n_z [g]", "σ n_x [g]", "σ α [rad]", "σ α_wing [rad]",
+                "σ elevator [rad]", "end"):
+        t.add_column(col, justify="right")
+    for case, r in runs.items():
+        m = r.metrics
+        t.add_row(case, *(f"{m[k]:.4g}" for k in ("std_n_z_g", "std_n_x_g", "std_alpha_rad",
+                                                  "std_alpha_wing_rad", "std_elevator_rad")),
+                  r.end_reason)  # fmt: skip
+    c = console()
+    c.print(t)
+    c.print(f"wrote {', '.join(str(p) for p in paths)}")
