@@ -11,6 +11,7 @@ import sys
 from . import (  # noqa: F401  (each registers)
     analysis_cmd,
     config_cmd,
+    design_cmd,
     equations_cmd,
     gust_cmd,
     simulate_cmd,  # noqa: F401
