@@ -36,13 +36,14 @@ class StepResponse:
     linear: dict
     locked: bool
 
-    def agreement(self) -> dict:
-        """Per output: max |nonlinear - linear| / max |linear| (0 = identical)."""
+    def agreement(self, floor: float = 1e-10) -> dict:
+        """Per output: max |nonlinear - linear| / max |linear| (0 = identical); outputs that
+        stay below ``floor`` in both (theta_w and s of a locked wing) count as identical."""
         out = {}
         for k in STEP_OUTPUTS:
             peak = np.max(np.abs(self.linear[k]))
-            out[k] = float(np.max(np.abs(self.nonlinear[k] - self.linear[k])) / peak) if peak > 0 \
-                else 0.0
+            diff = np.max(np.abs(self.nonlinear[k] - self.linear[k]))
+            out[k] = 0.0 if max(peak, diff) < floor else float(diff / peak)
         return out
 
 
