@@ -46,7 +46,7 @@ from freewing.analysis.trim import trim  # noqa: E402
 from freewing.control import with_wing_damping  # noqa: E402
 from freewing.design import Design, Evaluator, Study, parse_grid, sweep  # noqa: E402
 from freewing.design.evaluate import GUSTS  # noqa: E402
-from freewing.design.variance import closed_loop, gust_variances  # noqa: E402
+from freewing.analysis.spectra import closed_loop, gust_variances  # noqa: E402
 
 CONF = "free+alpha"
 
@@ -154,7 +154,7 @@ def main(argv=None):
                                for _ in range(20))  # fmt: skip
     for what, t in (("trim", t_trim), ("linearize (14 states, 9 inputs)", t_lin),
                     ("modes (full linearization)", t_modes),
-                    ("gust_variances: n_x, n_z for u and w (design.variance)", t_var),
+                    ("gust_variances: n_x, n_z for u and w (analysis.spectra)", t_var),
                     ("spectra variance_lyapunov, one output and gust", t_lyap),
                     ("trim + linearize + modes", t_trim + t_lin + t_modes)):  # fmt: skip
         print(f"  {what:<62} {1e3 * t:7.2f} ms")

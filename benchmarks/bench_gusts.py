@@ -35,6 +35,7 @@ def main():
                 for r in RESPONSES]
 
     def lyapunov():
+        models._lyapunov.clear()  # time the solves, not the per-model cache
         return [models.variance_lyapunov(c, g, r) for c in CONFIGURATIONS for g in GUSTS
                 for r in RESPONSES]
 

@@ -32,11 +32,11 @@ Two ways to a variance (issue: they must agree within 1 %):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import control
 import numpy as np
-from scipy.linalg import schur, solve_continuous_lyapunov
+from scipy.linalg import block_diag, schur, solve_continuous_lyapunov
 
 from ..aerodynamics.parameters import AERO_INDEX
 from ..control import AlphaController, NzController, with_wing_damping
@@ -49,6 +49,9 @@ GUSTS = ("u", "w")
 RESPONSES = ("n_x", "n_z")
 PADE_ORDER = 4
 PADE_SECTIONS = 4
+#: Relative gust input into a neutral mode below which it counts as unexcited (the
+#: finite-difference Jacobians resolve ~1e-10 of each entry; unexcited modes show ~1e-7).
+EXCITATION_TOL = 1e-5
 #: Frequency grid of the PSD integral, rad/s.
 INTEGRATION_GRID = np.logspace(-5, 5, 40001)
 
@@ -58,13 +61,14 @@ class GustModels:
     """Closed-loop longitudinal models of the four configurations and the gust field.
 
     systems: configuration -> StateSpace with inputs (u_gust, w_gust, u_gust_tail,
-    w_gust_tail) and outputs (n_x, n_z, alpha, theta_w, alpha_wing, elevator, hinge_moment);
+    w_gust_tail) and outputs (n_x, n_z, alpha, theta_w, alpha_wing);
     delay: wing-to-tail travel time (s); turbulence: the Dryden field.
     """
 
     systems: dict
     delay: float
     turbulence: Dryden
+    _lyapunov: dict = field(default_factory=dict, repr=False, compare=False)
 
     def transfer(self, configuration: str, gust: str, response: str, omega) -> np.ndarray:
         """H_{response, gust}(j omega) (g per m/s, or rad per m/s), tail delayed."""
@@ -88,45 +92,97 @@ class GustModels:
 
     def variance_lyapunov(self, configuration: str, gust: str, response: str) -> float:
         """Variance from the Lyapunov equation of plant + Pade delay + Dryden filter (g^2)."""
-        sys = self.systems[configuration]
-        o = sys.output_labels.index(response)
-        both = sys.input_labels.index(f"{gust}_gust")
-        tail = sys.input_labels.index(f"{gust}_gust_tail")
-        A, B, C = _stable_part(control.ss(sys.A, sys.B[:, [both, tail]], sys.C[[o], :],
-                                          sys.D[[o], :][:, [both, tail]]))
-        plant_b = control.ss(A, B[:, [0]], C, sys.D[o, both])
-        plant_t = control.ss(A, B[:, [1]], C, sys.D[o, tail])
-        plant = plant_b + plant_t * (pade_delay(self.delay) - 1)
-        f = self.turbulence.shaping_filter(gust)
-        total = plant * control.ss(f.A, f.B, f.C, f.D)
-        if np.any(np.abs(total.D) > 0):
-            raise ValueError("white noise reaches the output directly: the variance is infinite")
-        W = self.turbulence.noise_intensity
-        P = solve_continuous_lyapunov(total.A, -W * total.B @ total.B.T)
-        return float((total.C @ P @ total.C.T)[0, 0])
+        key = (configuration, gust)
+        if key not in self._lyapunov:
+            self._lyapunov[key] = gust_variances(self.systems[configuration], self.delay,
+                                                 self.turbulence, (gust,))  # fmt: skip
+        return self._lyapunov[key][response, gust]
 
 
-def _stable_part(sys: control.StateSpace, tol: float = 1e-9):
-    """(A11, B1, C1) of the asymptotically stable invariant subspace (ordered real Schur form,
-    A = Z T Z^T). A neutral mode (eigenvalue ~ 0) is allowed only if the input does not excite
-    it (its block of Z^T B vanishes to the accuracy of the linearization): it then stays at
-    rest and drops out. The closed loop with both PI controllers has such a mode: holding alpha
-    and n_z = 1 leaves the flight-path angle neutral to first order (n_z = cos gamma). An
-    unstable mode always raises: the variance is unbounded."""
-    T, Z, k = schur(sys.A, output="real", sort=lambda re, im: re < -tol * max(1.0, abs(im)))
-    if k < sys.nstates:
+def closed_loop(plant: control.StateSpace, controllers, inputs, outputs) -> control.StateSpace:
+    """``plant`` with strictly proper ``controllers`` (each one input and one output, named
+    after plant signals) in the loop; ``inputs``/``outputs``: plant signal names kept outside.
+    With controllers K_i (A_k, B_k, C_k, D_k = 0) reading y_k = C_y x + D_yu u + D_yg w and
+    driving u = C_k x_k::
+
+        A_cl = [[A, B_u C_k], [B_k C_y, A_k + B_k D_yu C_k]],  B_cl = [[B_g], [B_k D_yg]],
+        C_cl = [C_o, D_ou C_k],  D_cl = D_og.
+    """
+    P = plant
+    iu = [P.input_labels.index(k.output_labels[0]) for k in controllers]
+    iy = [P.output_labels.index(k.input_labels[0]) for k in controllers]
+    ig = [P.input_labels.index(s) for s in inputs]
+    io = [P.output_labels.index(s) for s in outputs]
+    if any(np.any(k.D) for k in controllers):
+        raise ValueError("closed_loop: the controllers must be strictly proper (D = 0)")
+    Ak = block_diag(*(k.A for k in controllers)) if controllers else np.zeros((0, 0))
+    Bk = block_diag(*(k.B for k in controllers)) if controllers else np.zeros((0, 0))
+    Ck = block_diag(*(k.C for k in controllers)) if controllers else np.zeros((0, 0))
+    Bu, Cy, Dyu = P.B[:, iu], P.C[iy], P.D[np.ix_(iy, iu)]
+    A = np.block([[P.A, Bu @ Ck], [Bk @ Cy, Ak + Bk @ Dyu @ Ck]])
+    B = np.vstack([P.B[:, ig], Bk @ P.D[np.ix_(iy, ig)]])
+    C = np.hstack([P.C[io], P.D[np.ix_(io, iu)] @ Ck])
+    states = list(P.state_labels) + [s for k in controllers for s in k.state_labels]
+    name = "+".join([P.name] + [k.name for k in controllers])
+    return control.ss(A, B, C, P.D[np.ix_(io, ig)], states=states, inputs=list(inputs),
+                      outputs=list(outputs), name=name)  # fmt: skip
+
+
+def gust_variances(loop: control.StateSpace, delay: float, turbulence, gusts=GUSTS
+                   ) -> dict[tuple[str, str], float]:
+    """{(output, gust): variance} of every output of ``loop`` (inputs ``<g>_gust`` at wing
+    and tail together, ``<g>_gust_tail`` at the tail only) for each gust component: one
+    Lyapunov equation per gust for all outputs. The loop is first reduced to its stable part
+    (:func:`_stable_part`), then augmented with the delayed tail channel (:func:`pade_delay`)
+    and the Dryden shaping filter driven by white noise of intensity W:
+    A P + P A^T + B W B^T = 0, sigma_y^2 = C_y P C_y^T."""
+    pade = pade_delay(delay)
+    Ad, Bd, Cd, Dd = pade.A, pade.B, pade.C, float(pade.D[0, 0])
+    out = {}
+    for g in gusts:
+        cols = [loop.input_labels.index(f"{g}_gust"), loop.input_labels.index(f"{g}_gust_tail")]
+        A0, B0, C0 = _stable_part(loop.A, loop.B[:, cols], loop.C)
+        n, nd = A0.shape[0], Ad.shape[0]
+        Bb, Bt = B0[:, [0]], B0[:, [1]]
+        Db, Dt = loop.D[:, [cols[0]]], loop.D[:, [cols[1]]]
+        f = turbulence.shaping_filter(g)
+        nf = f.nstates
+        A = np.zeros((n + nd + nf, n + nd + nf))
+        A[:n, :n] = A0
+        A[:n, n:n + nd] = Bt @ Cd
+        A[:n, n + nd:] = (Bb + Bt * (Dd - 1.0)) @ f.C
+        A[n:n + nd, n:n + nd] = Ad
+        A[n:n + nd, n + nd:] = Bd @ f.C
+        A[n + nd:, n + nd:] = f.A
+        B = np.vstack([np.zeros((n + nd, 1)), f.B])
+        C = np.hstack([C0, Dt @ Cd, (Db + Dt * (Dd - 1.0)) @ f.C])
+        P = solve_continuous_lyapunov(A, -turbulence.noise_intensity * (B @ B.T))
+        for i, name in enumerate(loop.output_labels):
+            out[name, g] = float(C[i] @ P @ C[i])
+    return out
+
+
+def _stable_part(A, B, C, tol: float = 1e-9):
+    """(A11, B1, C1) of the asymptotically stable invariant subspace of (A, B, C) (ordered real
+    Schur form, A = Z T Z^T). A neutral mode (eigenvalue ~ 0) is allowed only if the input does
+    not excite it (its block of Z^T B vanishes to the accuracy of the linearization,
+    :data:`EXCITATION_TOL`): it then stays at rest and drops out. The closed loop with both PI
+    controllers has such a mode: holding alpha and n_z = 1 leaves the flight-path angle neutral
+    to first order (n_z = cos gamma). An unstable mode always raises: the variance is
+    unbounded."""
+    T, Z, k = schur(A, output="real", sort=lambda re, im: re < -tol * max(1.0, abs(im)))
+    Bz = Z.T @ B
+    if k < A.shape[0]:
         rest = np.linalg.eigvals(T[k:, k:])
         worst = rest[np.argmax(rest.real)]
         if worst.real > 1e-6:
             raise ValueError(f"the closed loop is unstable (eigenvalue {worst:.4g} 1/s): the "
                              "gust-response variance is unbounded")
-        Bz = Z.T @ sys.B
         excited = np.linalg.norm(Bz[k:]) / max(np.linalg.norm(Bz), 1e-300)
-        if excited > 1e-5:
+        if excited > EXCITATION_TOL:
             raise ValueError(f"the gust excites a neutral mode (relative input {excited:.2g}): "
                              "its variance is unbounded")
-    Bz = Z.T @ sys.B
-    return T[:k, :k], Bz[:k], (sys.C @ Z)[:, :k]
+    return T[:k, :k], Bz[:k], (C @ Z)[:, :k]
 
 
 def pade_delay(tau: float, order: int = PADE_ORDER, sections: int = PADE_SECTIONS
@@ -177,25 +233,14 @@ def gust_models(
     plant_fixed = longitudinal(linearize(fixed, t_fixed))
     ca, cn = alpha.state_space(), nz.state_space()
     systems = {
-        "fixed": _close(plant_fixed, [], inputs, outputs),
-        "free": _close(plant_free, [], inputs, outputs),
-        "free+alpha": _close(plant_free, [ca], inputs, outputs),
-        "free+alpha+moment": _close(plant_free, [ca, cn], inputs, outputs),
+        "fixed": closed_loop(plant_fixed, [], inputs, outputs),
+        "free": closed_loop(plant_free, [], inputs, outputs),
+        "free+alpha": closed_loop(plant_free, [ca], inputs, outputs),
+        "free+alpha+moment": closed_loop(plant_free, [ca, cn], inputs, outputs),
     }
     delay = damped.arrays.ap[AERO_INDEX["downwash_arm"]] / airspeed
     turb = turbulence or Dryden(length_scale=300.0, sigma=1.0, airspeed=airspeed)
     return GustModels(systems, float(delay), turb)
-
-
-def _close(plant, controllers, inputs, outputs) -> control.StateSpace:
-    """Interconnect plant and controllers by signal name; unused plant inputs held at zero."""
-    ctrl_out = [c.output_labels[0] for c in controllers]
-    sig = {"elevator": "elevator", "hinge_moment": "hinge_moment"}
-    outlist = outputs + [sig[k] for k in ("elevator", "hinge_moment") if k in ctrl_out]
-    sys = control.interconnect([plant, *controllers], inplist=inputs, outlist=outlist,
-                               inputs=inputs, outputs=outlist, check_unused=False,
-                               name="+".join([plant.name] + [c.name for c in controllers]))
-    return sys
 
 
 def variance_table(models: GustModels) -> list[dict]:

@@ -5,8 +5,9 @@ default; :func:`freewing.analysis.trim.trim`), add the extra hinge damping
 (:func:`freewing.control.with_wing_damping`), linearize once (:func:`freewing.analysis.
 linearize.linearize`), close the longitudinal loops of the chosen configuration around the
 longitudinal subsystem, find the eigenmotions (:func:`freewing.analysis.modes.modes`) and the
-Lyapunov variances of n_x and n_z for Dryden u and w gusts (:mod:`freewing.design.variance`,
-the method of :meth:`freewing.analysis.spectra.GustModels.variance_lyapunov`; paper: L = 300 m,
+Lyapunov variances of n_x and n_z for Dryden u and w gusts
+(:func:`freewing.analysis.spectra.gust_variances`, the method of
+:meth:`freewing.analysis.spectra.GustModels.variance_lyapunov`; paper: L = 300 m,
 sigma = 1 m/s, isotropic, independent components, so the variances add).
 
 Requirements (defaults of :class:`Study`):
@@ -38,13 +39,13 @@ import numpy as np
 from ..aerodynamics.parameters import AERO_INDEX
 from ..analysis.linearize import linearize, longitudinal
 from ..analysis.modes import ZERO_EIG, modes
+from ..analysis.spectra import closed_loop, gust_variances
 from ..analysis.trim import trim
 from ..config import Aircraft
 from ..control import AlphaController, NzController, with_wing_damping
 from ..environment.turbulence import Dryden
 from ..errors import ConfigError, FreewingError
 from ..model import FreeWing
-from .variance import closed_loop, gust_variances
 
 #: Configurations a design is assessed in (paper sec. IV.C) -> the controllers that are on.
 CONFIGURATIONS = {"free": (), "free+alpha": ("alpha",), "free+alpha+moment": ("alpha", "nz")}
