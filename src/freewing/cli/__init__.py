@@ -14,13 +14,16 @@ from . import (  # noqa: F401  (each registers)
     design_cmd,
     equations_cmd,
     gust_cmd,
+    reproduce_cmd,
     simulate_cmd,  # noqa: F401
 )
 from .app import app
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Console-script entry point."""
+    """Console-script entry point: the command's exit code; one line on stderr for errors."""
+    import typer
+
     from ..errors import FreewingError
 
     args = list(sys.argv[1:] if argv is None else argv)
@@ -28,29 +31,24 @@ def main(argv: list[str] | None = None) -> int:
     if debug:
         args.remove("--debug")
     try:
-        app(args=args, standalone_mode=False, prog_name="freewing")
+        code = app(args=args, standalone_mode=False, prog_name="freewing")
     except FreewingError as exc:
         if debug:
             raise
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, typer.Abort):
         print("interrupted: nothing half-written was left behind", file=sys.stderr)
         return 130
-    except Exception as exc:  # click usage errors and unexpected failures
-        import click
-
-        if isinstance(exc, click.exceptions.Exit):
-            return exc.exit_code
-        if isinstance(exc, click.ClickException):
+    except typer.Exit as exc:
+        return int(exc.exit_code)
+    except Exception as exc:
+        if hasattr(exc, "show") and hasattr(exc, "exit_code"):  # usage errors (click's kind)
             exc.show()
-            return exc.exit_code
-        if isinstance(exc, click.exceptions.Abort):
-            print("aborted", file=sys.stderr)
-            return 130
+            return int(exc.exit_code)
         if debug:
             raise
         print(f"error: {type(exc).__name__}: {exc} (run with --debug for the traceback)",
               file=sys.stderr)
         return 1
-    return 0
+    return int(code or 0)

@@ -44,17 +44,17 @@ CONFIGURATION_OPTION = typer.Option(
 DAMPING_OPTION = typer.Option(
     20.0, "--damping-factor",
     help="Extra hinge damping of the base design, multiples of the wing's aerodynamic "
-         "damping \\[-] (paper: 20).",
+         "damping [-] (paper: 20).",
 )  # fmt: skip
 MIN_DAMPING_OPTION = typer.Option(
-    0.05, "--min-damping", help="Required damping ratio of every oscillatory mode \\[-].")
+    0.05, "--min-damping", help="Required damping ratio of every oscillatory mode [-].")
 LATERAL_OPTION = typer.Option(
     False, "--lateral",
     help="Also require the lateral modes: dutch roll damping, stable roll, spiral doubling "
          ">= 20 s (MIL-F-8785C Level 1).",
 )  # fmt: skip
 WEIGHT_OPTION = typer.Option(0.0, "--weight-nx",
-                             help="Objective sigma_nz + W sigma_nx \\[g]; W \\[-].")
+                             help="Objective sigma_nz + W sigma_nx [g]; W [-].")
 OUT_OPTION = typer.Option(Path("."), "--out", help="Folder for tables, figures and files.")
 PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
                                help="Progress bar with ETA on stderr.")
@@ -93,9 +93,9 @@ def sweep(
     config: Path | None = CONFIG_OPTION,
     out: Path = OUT_OPTION,
     configuration: Configuration = CONFIGURATION_OPTION,
-    airspeed: float = typer.Option(150.0, help="Trim airspeed \\[m/s]."),
-    altitude: float = typer.Option(0.0, help="Trim altitude \\[m] (ISA)."),
-    alpha_deg: float = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha \\[deg]."),
+    airspeed: float = typer.Option(150.0, help="Trim airspeed [m/s]."),
+    altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
+    alpha_deg: float = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha [deg]."),
     damping_factor: float = DAMPING_OPTION,
     min_damping: float = MIN_DAMPING_OPTION,
     lateral: bool = LATERAL_OPTION,
@@ -107,7 +107,7 @@ def sweep(
     progress: bool = PROGRESS_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
-    """Grid sweep of design parameters: trim, stability and Lyapunov sigma_nz, sigma_nx \\[g]
+    """Grid sweep of design parameters: trim, stability and Lyapunov sigma_nz, sigma_nx [g]
     (Dryden u + w, L 300 m, sigma 1 m/s) per point; writes sweep.csv, sensitivity.csv,
     sweep.png (line or contour map), sensitivity.png."""
     from ..design import parse_grid
@@ -154,9 +154,9 @@ def optimize(
     seed: int = typer.Option(0, "--seed", help="Seed of differential evolution."),
     popsize: int = typer.Option(8, "--popsize", min=2, help="DE population per variable."),
     configuration: Configuration = CONFIGURATION_OPTION,
-    airspeed: float = typer.Option(150.0, help="Trim airspeed \\[m/s]."),
-    altitude: float = typer.Option(0.0, help="Trim altitude \\[m] (ISA)."),
-    alpha_deg: float = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha \\[deg]."),
+    airspeed: float = typer.Option(150.0, help="Trim airspeed [m/s]."),
+    altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
+    alpha_deg: float = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha [deg]."),
     damping_factor: float = DAMPING_OPTION,
     min_damping: float = MIN_DAMPING_OPTION,
     lateral: bool = LATERAL_OPTION,
@@ -168,7 +168,7 @@ def optimize(
     progress: bool = PROGRESS_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
-    """Minimise sigma_nz (+ W sigma_nx) \\[g] over design variables within bounds, subject to
+    """Minimise sigma_nz (+ W sigma_nx) [g] over design variables within bounds, subject to
     trim, stability and damping requirements; compares the optimum with the reference and
     writes optimization.json, history.csv, convergence.png and optimum.toml."""
     from ..design import optimize as run

@@ -70,7 +70,7 @@ def gust_encounter(aircraft: Aircraft | None = None, t_final: float = 60.0, seed
     return out
 
 
-def plot_gust_encounter(results: dict, path: str | Path) -> list[Path]:
+def plot_gust_encounter(results: dict, path: str | Path, formats=("png", "svg")) -> list[Path]:
     """Fig. 9 layout: a) free wing: fuselage alpha, wing deflection (from trim) and their sum,
     the wing angle of attack; b) n_z free vs fixed; c) n_z free+alpha vs fixed; d) elevator
     activity with alpha control. Angles in degrees."""
@@ -107,4 +107,4 @@ def plot_gust_encounter(results: dict, path: str | Path) -> list[Path]:
             ax.legend(fontsize=8, loc="upper right")
     fig.suptitle("Free-wing and fixed-wing UAV in the same Dryden turbulence field")
     fig.tight_layout()
-    return save(fig, path)
+    return save(fig, path, formats)

@@ -1,0 +1,116 @@
+"""``freewing reproduce``: the paper's whole study into one self-contained HTML report."""
+
+from __future__ import annotations
+
+import signal
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+import typer
+
+from ..report.reproduce import DEFAULT_OUT, Listener
+from .app import app
+from .common import CONFIG_OPTION
+
+
+@app.command()
+def reproduce(
+    config: Path | None = CONFIG_OPTION,
+    out: Path = typer.Option(
+        DEFAULT_OUT, "--out",
+        help="Output folder: report.html, results.json (values with units: SI, rad, n in g, "
+             "variances in g^2), figures/*.png|svg, data/*.csv|parquet.",
+    ),
+    fresh: bool = typer.Option(
+        False, "--fresh", help="Recompute every stage instead of reusing OUT/.cache."
+    ),
+) -> None:
+    """Reproduce the paper's study into one HTML report with a verdict on each of its claims.
+
+    Trim (N m, rad, N), modes (1/s, rad/s), elevator and hinge-moment steps, zero-g and 0.38 g
+    trajectories (n_z in g), gust PSDs (g^2 s/rad) and variances (g^2); a second run reuses
+    OUT/.cache unless the aircraft file, the code or the parameters changed.
+    """
+    from rich.console import Console
+
+    from ..report.reproduce import prepare, reproduce
+
+    prepare(config, out)  # fails before any work, with one line
+    console = Console()
+    try:
+        with _progress(console) as listener, _sigterm_interrupts():
+            summary = reproduce(config, out, fresh, listener)
+    except KeyboardInterrupt:
+        # typer turns KeyboardInterrupt into a return value that main() does not pass on;
+        # exit here with the conventional 128 + SIGINT
+        print("interrupted: nothing half-written was left behind", file=sys.stderr)
+        raise SystemExit(130) from None
+    _print_summary(console, summary)
+
+
+class _RichListener(Listener):
+    """One rich progress task per stage, finished with "cached" or its time."""
+
+    def __init__(self, progress):
+        from ..report.stages import stages
+
+        self.progress = progress
+        self.tasks = {s.name: progress.add_task(s.title, total=1, start=False)
+                      for s in stages()}  # fmt: skip
+        self.tasks["write"] = progress.add_task("report, figures, data", total=1, start=False)
+
+    def start(self, name: str, title: str) -> None:
+        self.progress.start_task(self.tasks[name])
+
+    def finish(self, record) -> None:
+        how = "cached" if record.cached else f"{record.seconds:.1f} s"
+        self.progress.update(self.tasks[record.name], completed=1,
+                             description=f"{record.title} [dim]({how})[/dim]")  # fmt: skip
+
+
+@contextmanager
+def _progress(console):
+    from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(bar_width=12),
+                  TimeElapsedColumn(), console=console, transient=False) as progress:
+        yield _RichListener(progress)
+
+
+@contextmanager
+def _sigterm_interrupts():
+    """SIGTERM raises KeyboardInterrupt for the duration, so that a terminated run cleans up
+    its temporary files like Ctrl-C does (the previous handler is restored afterwards)."""
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _print_summary(console, summary) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    comp = summary.results["comparison"]
+    t = Table(title="Against the paper")
+    for col in ("", "ours (measured)", "verdict"):
+        t.add_column(col)
+
+    def show(leaf):
+        return f"{leaf['value']:.5g} {leaf['unit']}"
+
+    for row in comp["trim"]:
+        t.add_row(f"trim {row['symbol']} ({row['ref']})",
+                  f"{show(row['ours'])} (paper {show(row['paper'])})", row["verdict"])
+    for i, row in enumerate(comp["claims"], 1):
+        t.add_row(f"claim {i}: {row['key']}", escape(row["measured"]), row["verdict"])
+    console.print(t)
+    cached = sum(r.cached for r in summary.records)
+    console.print(f"{cached} of {len(summary.records) - 1} stages from the cache")
+    console.print(f"report: {summary.report}")

@@ -1,0 +1,161 @@
+"""``freewing reproduce``: the paper's whole study in one run, written as one report.
+
+:func:`reproduce` checks its inputs first (:func:`prepare`: the aircraft file loads and has the
+aerodynamic sections, the output folder can be created and written), then runs the stages of
+:mod:`freewing.report.stages`, each through the cache of :mod:`freewing.report.cache`
+(``<out>/.cache``), builds the results tree (:mod:`freewing.report.results`) and the
+comparison with the paper (:mod:`freewing.report.verdicts`), and writes into ``<out>``::
+
+    report.html           one self-contained page (freewing.report.html)
+    results.json          every number of the report, with units
+    figures/<name>.png    and .svg
+    data/<name>.csv       step responses, PSDs; data/<run>-<case>.parquet: trajectories and
+                          the flight through turbulence (SimulationResult.to_parquet)
+
+Each file is written to a temporary name and moved into place (:func:`freewing.io.
+atomic_write`), report.html last: an interrupted run leaves the previous report or none.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import FreewingError
+from ..io import atomic_write, atomic_write_text
+
+DEFAULT_OUT = Path("freewing-results")
+
+
+@dataclass(frozen=True)
+class StageRecord:
+    """How a stage ran: ``cached`` True if its result came from the cache; seconds wall time."""
+
+    name: str
+    title: str
+    cached: bool
+    seconds: float
+
+
+@dataclass(frozen=True)
+class Summary:
+    """The outcome of a run: the report's path, one record per stage, the results tree."""
+
+    out: Path
+    report: Path
+    records: tuple[StageRecord, ...]
+    results: dict
+
+
+class Listener:
+    """Progress callbacks of :func:`reproduce` (this base class ignores them)."""
+
+    def start(self, name: str, title: str) -> None:
+        """A stage begins (``name`` "write" for the output files)."""
+
+    def finish(self, record: StageRecord) -> None:
+        """A stage ended."""
+
+
+def _check_out(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise FreewingError(f"--out {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".freewing-probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise FreewingError(f"--out {out}: cannot write there ({exc.strerror})") from None
+
+
+def prepare(config: Path | None, out: Path):
+    """(aircraft, out) after checking both, before any work: raises ConfigError for a missing
+    or invalid aircraft file, FreewingError for an output folder that cannot be written."""
+    from ..config import Aircraft
+
+    aircraft = Aircraft.reference() if config is None else Aircraft.from_toml(config)
+    aircraft.require_aerodynamics(str(config or "reference aircraft"))
+    out = Path(out)
+    _check_out(out)
+    return aircraft, out
+
+
+def _meta(aircraft, config: Path | None, source: str) -> dict:
+    from .. import __version__
+
+    return {"freewing_version": __version__, "source_hash": source,
+            "aircraft": {"name": aircraft.name, "file": str(config or "reference.toml"),
+                         "content_hash": aircraft.content_hash()}}  # fmt: skip
+
+
+def _paper() -> dict:
+    from .paper import CLAIMS, CONDITIONS, SOURCE, TRIM
+
+    def leaf(v):
+        return {"value": v.value, "unit": v.unit, "ref": v.ref}
+
+    return {"title": SOURCE, "conditions": {k: leaf(v) for k, v in CONDITIONS.items()},
+            "trim": {v.key: leaf(v) for v in TRIM},
+            "claims": [{"key": c.key, "text": c.text, "ref": c.ref} for c in CLAIMS]}
+
+
+def _write(out: Path, outputs: dict, results: dict) -> None:
+    """Write figures, data, results.json and then report.html."""
+    from .html import render
+
+    written = []
+    for sub in ("figures", "data"):
+        (out / sub).mkdir(exist_ok=True)
+    for res in outputs.values():
+        for name, formats in res.figures.items():
+            for fmt, blob in formats.items():
+                atomic_write(out / "figures" / f"{name}.{fmt}", lambda p, b=blob: p.write_bytes(b))
+                written.append(f"figures/{name}.{fmt}")
+        for name, blob in res.files.items():
+            atomic_write(out / "data" / name, lambda p, b=blob: p.write_bytes(b))
+            written.append(f"data/{name}")
+    atomic_write_text(out / "results.json", json.dumps(results, indent=1, allow_nan=False))
+    written.append("results.json")
+    figures = {n: f for r in outputs.values() for n, f in r.figures.items()}
+    atomic_write_text(out / "report.html", render(results, figures, written))
+
+
+def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool = False,
+              listener: Listener | None = None) -> Summary:
+    """Run the study for the aircraft file ``config`` (None: the reference aircraft) into
+    ``out``; ``fresh`` recomputes every stage (and refreshes the cache)."""
+    from .. import __version__
+    from . import results as results_mod
+    from .cache import StageCache, source_hash
+    from .stages import stages
+    from .verdicts import compare
+
+    aircraft, out = prepare(config, out)
+    listener = listener or Listener()
+    src = source_hash()
+    cache = StageCache(out / ".cache", {"aircraft": aircraft.content_hash(),
+                                        "version": __version__, "source": src}, fresh)
+    outputs, records = {}, []
+    for st in stages():
+        listener.start(st.name, st.title)
+        t0 = time.perf_counter()
+        outputs[st.name], hit = cache.get(st.name, st.params,
+                                          lambda st=st: st.compute(aircraft, **st.params))
+        records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
+        listener.finish(records[-1])
+    listener.start("write", "report, figures, data")
+    t0 = time.perf_counter()
+    results = results_mod.build(_meta(aircraft, config, src),
+                                {k: v.data for k, v in outputs.items()})
+    results["paper"] = _paper()
+    results["comparison"] = compare(results)
+    _write(out, outputs, results)
+    records.append(StageRecord("write", "report, figures, data", False,
+                               time.perf_counter() - t0))
+    listener.finish(records[-1])
+    return Summary(out, out / "report.html", tuple(records), results)

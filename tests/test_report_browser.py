@@ -1,0 +1,79 @@
+"""report.html in a real browser (headless Chromium): every image decodes and nothing is logged
+as an error, with all network access blocked.
+
+A copy of the page gets a probe script at the very top of <head>: it records window errors
+(including failed resource loads, caught in the capture phase) and console.error calls, and on
+load writes them with each <img>'s naturalWidth into a <pre> that ``--dump-dom`` prints. Skipped
+when no Chromium is installed (CI installs Debian's ``chromium``, see .ci/run).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from freewing.report.reproduce import reproduce
+
+BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
+
+PROBE = """<script>
+window.__errors = [];
+window.addEventListener("error", function (e) {
+  var t = e.target && (e.target.src || e.target.href);
+  window.__errors.push("error: " + (e.message || ("failed to load " + t)));
+}, true);
+var __ce = console.error;
+console.error = function () {
+  window.__errors.push("console.error: " + Array.prototype.join.call(arguments, " "));
+  __ce.apply(console, arguments);
+};
+window.addEventListener("load", function () {
+  var p = document.createElement("pre");
+  p.id = "__probe";
+  p.textContent = JSON.stringify({
+    images: Array.prototype.map.call(document.images, function (i) {
+      return {width: i.naturalWidth, height: i.naturalHeight}; }),
+    errors: window.__errors});
+  document.body.appendChild(p);
+});
+</script>"""
+
+
+def browser() -> str:
+    for name in BROWSERS:
+        path = shutil.which(name)
+        if path:
+            return path
+    pytest.skip("no Chromium found (install Debian's 'chromium' package; CI does)")
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("browser") / "results"
+    reproduce(out=out)
+    return out / "report.html"
+
+
+def test_report_renders_every_image_without_errors(report, tmp_path):
+    exe = browser()
+    page = report.read_text(encoding="utf-8")
+    n_images = page.count("<img ")
+    assert n_images >= 8
+    probed = tmp_path / "probed.html"
+    probed.write_text(page.replace("<head>", "<head>" + PROBE, 1), encoding="utf-8")
+    cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+           "--disable-component-update", "--disable-sync", "--no-first-run",
+           "--host-resolver-rules=MAP * ~NOTFOUND", f"--user-data-dir={tmp_path / 'profile'}",
+           "--virtual-time-budget=10000", "--dump-dom", probed.as_uri()]  # fmt: skip
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=180).stdout
+    found = re.search(r'<pre id="__probe">(.*?)</pre>', dom, re.S)
+    assert found, f"the probe did not run; DOM starts {dom[:300]!r}"
+    probe = json.loads(html.unescape(found.group(1)))
+    assert probe["errors"] == []
+    assert len(probe["images"]) == n_images
+    assert all(img["width"] > 0 and img["height"] > 0 for img in probe["images"]), probe

@@ -1,0 +1,203 @@
+"""``freewing reproduce`` end to end on the reference aircraft: the files, results.json against
+the library, the cache (hit, --fresh), errors before any work, and interrupted runs."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import freewing as fw
+from freewing.cli import main
+
+#: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
+#: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
+FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
+           "transfer")  # fmt: skip
+DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
+        *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
+                                                                       "alpha+nz")),
+        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
+N_STAGES = 8
+
+
+def cli(*args, timeout=600):
+    """Run ``python -m freewing *args`` in a fresh process: (return code, stdout, stderr)."""
+    p = subprocess.run([sys.executable, "-m", "freewing", *args], capture_output=True,
+                       text=True, timeout=timeout)  # fmt: skip
+    return p.returncode, p.stdout, p.stderr
+
+
+@pytest.fixture(scope="module")
+def cold(tmp_path_factory):
+    """A first (cold) run into an empty folder: (folder, stdout)."""
+    out = tmp_path_factory.mktemp("reproduce") / "results"
+    rc, stdout, stderr = cli("reproduce", "--out", str(out))
+    assert rc == 0, stderr
+    return out, stdout
+
+
+def test_writes_report_results_figures_and_data(cold):
+    out, stdout = cold
+    assert f"report: {out / 'report.html'}" in stdout
+    assert f"0 of {N_STAGES} stages from the cache" in stdout
+    assert (out / "figures" / "gust_encounter.png").stat().st_size > 10_000
+    for name in FIGURES:
+        assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
+        assert (out / "figures" / f"{name}.svg").read_text().lstrip().startswith("<?xml")
+    for name in DATA:
+        assert (out / "data" / name).stat().st_size > 10_000
+    assert not list(out.rglob("*.tmp"))
+    html = (out / "report.html").read_text()
+    assert html.count('<img src="data:image/png;base64,') == len(FIGURES) + 1
+    assert html.count("<figcaption>") == len(FIGURES) + 1
+    assert html.count("<caption>") == html.count("<table>")
+    assert "<script" not in html and "http://" not in html and "https://" not in html
+    assert 'id="paper">Against the paper' in html
+
+
+def test_results_json_equals_the_library(cold):
+    from freewing.analysis.spectra import gust_models, variance_table
+    from freewing.analysis.study import free_and_fixed, free_and_fixed_modes
+    from freewing.simulation import SimulationResult
+
+    r = json.loads((cold[0] / "results.json").read_text())
+    ac = fw.Aircraft.reference()
+    (_, t_free), _ = free_and_fixed(ac)
+    for key, unit in (("hinge_moment", "N m"), ("elevator", "rad"), ("thrust", "N"),
+                      ("wing_deflection", "rad")):  # fmt: skip
+        assert r["trim"]["free"][key] == {"value": pytest.approx(getattr(t_free, key),
+                                                                  rel=1e-12), "unit": unit}
+    sp = next(m for m in free_and_fixed_modes(ac)["free"] if m.name == "short_period")
+    ours = next(m for m in r["modes"]["free"] if m["name"] == "short_period")
+    assert ours["damping"]["value"] == pytest.approx(sp.damping, rel=1e-9)
+    table = variance_table(gust_models(ac))
+    assert [x["var_nz_psd"]["value"] for x in r["gust"]["variances"]] == pytest.approx(
+        [x["var_nz_psd"] for x in table], rel=1e-9)
+    run = SimulationResult.read(cold[0] / "data" / "zero-g-alpha+nz.parquet")
+    m = r["trajectories"]["zero-g"]["cases"]["alpha+nz"]
+    assert m["settling_time_s"]["value"] == run.metrics["settling_time_s"]
+    assert r["meta"]["aircraft"]["content_hash"] == ac.content_hash()
+    comp = r["comparison"]
+    assert len(comp["claims"]) == 13 and len(comp["trim"]) == 4
+    assert {c["verdict"] for c in comp["claims"] + comp["trim"]} <= {"agrees", "disagrees"}
+    assert all(t["verdict"] == "agrees" for t in comp["trim"])
+
+
+def test_second_run_hits_the_cache_and_fresh_recomputes(cold):
+    out = cold[0]
+    before = (out / "report.html").read_bytes()
+    rc, stdout, stderr = cli("reproduce", "--out", str(out))
+    assert rc == 0, stderr
+    assert f"{N_STAGES} of {N_STAGES} stages from the cache" in stdout
+    assert (out / "report.html").read_bytes() == before
+    rc, stdout, stderr = cli("reproduce", "--out", str(out), "--fresh")
+    assert rc == 0, stderr
+    assert f"0 of {N_STAGES} stages from the cache" in stdout
+    assert (out / "report.html").read_bytes() == before
+    assert len(list((out / ".cache").glob("*.pkl"))) == N_STAGES
+
+
+def one_line_error(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and err.startswith("error: "), err
+    return err
+
+
+def test_bad_or_missing_config_fails_before_any_work(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[fuselage]\nmass = -1\n")
+    out = tmp_path / "out"
+    assert main(["reproduce", "--config", str(bad), "--out", str(out)]) == 2
+    assert "fuselage.mass" in one_line_error(capsys)
+    assert main(["reproduce", "--config", str(tmp_path / "nope.toml"), "--out", str(out)]) == 2
+    assert "file not found" in one_line_error(capsys)
+    assert not out.exists()
+
+
+def test_unwritable_out_fails_before_any_work(tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    assert main(["reproduce", "--out", str(blocker / "results")]) == 2
+    assert str(blocker) in one_line_error(capsys)
+    assert main(["reproduce", "--out", str(blocker)]) == 2
+    assert "not a folder" in one_line_error(capsys)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file"]
+    assert blocker.read_text() == "x"
+
+
+def interrupt(*args, **kwargs):
+    raise KeyboardInterrupt
+
+
+def interrupted_exit_code(argv) -> int:
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    return exc.value.code
+
+
+def test_interrupt_in_a_stage_leaves_no_report(tmp_path, monkeypatch, capsys):
+    from freewing.report import stages
+
+    monkeypatch.setattr(stages, "_modes", interrupt)
+    out = tmp_path / "out"
+    assert interrupted_exit_code(["reproduce", "--out", str(out)]) == 130
+    assert "interrupted" in capsys.readouterr().err
+    assert not (out / "report.html").exists() and not (out / "results.json").exists()
+    assert not list(out.rglob("*.tmp"))
+
+
+def test_interrupt_while_writing_keeps_the_old_report(cold, tmp_path, monkeypatch):
+    from freewing.report import html
+
+    out = tmp_path / "out"
+    shutil.copytree(cold[0], out)
+    old = (out / "report.html").read_bytes()
+    monkeypatch.setattr(html, "render", interrupt)
+    assert interrupted_exit_code(["reproduce", "--out", str(out)]) == 130
+    assert (out / "report.html").read_bytes() == old
+    assert not list(out.rglob("*.tmp"))
+
+
+def test_sigterm_leaves_no_half_written_files(tmp_path):
+    out = tmp_path / "out"
+    p = subprocess.Popen([sys.executable, "-m", "freewing", "reproduce", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / ".cache").is_dir() and time.monotonic() < deadline:
+        time.sleep(0.05)  # the first stage has been stored: the run is under way
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert "interrupted" in err
+    assert not (out / "report.html").exists()
+    assert not list(Path(out).rglob("*.tmp"))
+
+
+def test_stage_cache_keys_misses_and_replacement(tmp_path):
+    from freewing.report.cache import StageCache
+
+    cache = StageCache(tmp_path, {"aircraft": "a", "version": "v", "source": "s"})
+    calls = []
+
+    def compute(x):
+        calls.append(x)
+        return {"x": x}
+
+    assert cache.get("trim", {"V": 150.0}, lambda: compute(1)) == ({"x": 1}, False)
+    assert cache.get("trim", {"V": 150.0}, lambda: compute(2)) == ({"x": 1}, True)
+    assert cache.get("trim", {"V": 140.0}, lambda: compute(3)) == ({"x": 3}, False)
+    assert len(list(tmp_path.glob("trim-*.pkl"))) == 1  # the older entry was replaced
+    other = StageCache(tmp_path, {"aircraft": "b", "version": "v", "source": "s"})
+    assert other.get("trim", {"V": 140.0}, lambda: compute(4)) == ({"x": 4}, False)
+    next(tmp_path.glob("trim-*.pkl")).write_bytes(b"truncated")
+    assert other.get("trim", {"V": 140.0}, lambda: compute(5)) == ({"x": 5}, False)
+    fresh = StageCache(tmp_path, other.base, fresh=True)
+    assert fresh.get("trim", {"V": 140.0}, lambda: compute(6)) == ({"x": 6}, False)
+    assert calls == [1, 3, 4, 5, 6]
