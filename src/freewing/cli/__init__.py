@@ -10,6 +10,7 @@ import sys
 
 from . import (  # noqa: F401  (each registers)
     analysis_cmd,
+    campaign_cmd,
     config_cmd,
     design_cmd,
     equations_cmd,

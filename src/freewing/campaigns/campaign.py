@@ -1,0 +1,162 @@
+"""Running a Monte Carlo campaign into a folder: resume, stream to disk, stop cleanly.
+
+:func:`run_campaign` reads which runs the folder already holds (:mod:`.storage`), flies the
+others in tasks of ``batch`` runs on an engine (:mod:`.engines`), and writes the finished rows
+as a new chunk at least every ``flush_seconds`` and at the end; memory holds only the rows not
+yet written and the tasks in flight. A first SIGINT or SIGTERM stops submitting, waits for the
+tasks in flight and stores them (no finished run is lost, none is computed twice); a second
+aborts at once (the tasks in flight are then lost and computed again next time). Running the
+same call again continues; a complete folder is only summarised again.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import FreewingError
+from ..io import atomic_write_text
+from .engines import make_engine
+from .flights import fly_items, warm_up
+from .spec import CampaignSpec, code_version
+from .storage import CampaignStore, load_rows
+
+
+@dataclass
+class CampaignResult:
+    """folder; spec; rows: pandas DataFrame of the stored rows (no series); computed: rows
+    computed by this call; complete: every run stored; interrupted: stopped by a signal;
+    summary: :func:`freewing.campaigns.summary.summarize` (None unless complete); figures:
+    PNG paths; timing: {"engine", "workers", "warm_up_s", "wall_s"}."""
+
+    folder: Path
+    spec: CampaignSpec
+    rows: object
+    computed: int
+    complete: bool
+    interrupted: bool
+    summary: dict | None = None
+    figures: list = field(default_factory=list)
+    timing: dict = field(default_factory=dict)
+
+
+class _StopOnSignal:
+    """First SIGINT/SIGTERM: ``requested()`` turns true; second: KeyboardInterrupt. Handlers are
+    installed only in the main thread (elsewhere signals are not ours to take)."""
+
+    def __init__(self):
+        self.flag = False
+        self.old = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self.old[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        if self.flag:
+            raise KeyboardInterrupt
+        self.flag = True
+        print("stopping: storing the runs in progress (signal again to abort)", file=sys.stderr)
+
+    def requested(self) -> bool:
+        return self.flag
+
+    def __exit__(self, *exc):
+        for sig, handler in self.old.items():
+            signal.signal(sig, handler)
+
+
+@contextmanager
+def progress_bar(total: int, done: int, enabled: bool):
+    """Yield advance(n): a rich progress bar on stderr with rate and ETA (no-op if disabled)."""
+    if not enabled:
+        yield lambda n: None
+        return
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    cols = (TextColumn("runs"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+            TextColumn("ETA"), TimeRemainingColumn())  # fmt: skip
+    with Progress(*cols, console=Console(stderr=True)) as prog:
+        task = prog.add_task("runs", total=total, completed=done)
+        yield lambda n: prog.update(task, advance=n)
+
+
+def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = None,
+                 scheduler: str | None = None, batch: int = 4, flush_seconds: float = 10.0,
+                 progress: bool = False, on_progress=None, figures: bool = True
+                 ) -> CampaignResult:  # fmt: skip
+    """Run (or continue) ``spec`` in folder ``out``.
+
+    engine: "auto" (Dask LocalCluster if installed, else a process pool), "serial",
+    "processes", "dask" (``scheduler`` = address of an existing cluster, else a LocalCluster of
+    ``workers``), or an engine object of :mod:`freewing.campaigns.engines`. batch: runs per
+    task; flush_seconds: longest time finished rows wait in memory (a hard kill loses at most
+    that much work). progress: rich bar on stderr; on_progress(done, total) after every task.
+    Writes summary.json and the figures when complete.
+    """
+    from .figures import plot_distributions
+    from .summary import clean, summarize
+
+    if isinstance(batch, bool) or int(batch) != batch or batch < 1:
+        raise FreewingError(f"batch = {batch!r} must be an integer >= 1 (runs per task)")
+    batch = int(batch)
+    out = Path(out)
+    t0 = time.perf_counter()
+    timing = {"engine": None, "workers": 0, "warm_up_s": 0.0}
+    computed, stop = 0, _StopOnSignal()
+    with CampaignStore(out, spec) as store:
+        done = store.done_keys()
+        todo = [it for it in spec.items() if it.key not in done]
+        if todo:
+            timing["warm_up_s"] = warm_up(spec)
+            eng = make_engine(engine, workers, scheduler)
+            code = code_version()
+            tasks = ((spec, [tuple(it) for it in todo[i:i + batch]], code)
+                     for i in range(0, len(todo), batch))  # fmt: skip
+            store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
+            buffer, last, outcome = [], time.monotonic(), "aborted"  # by an error or 2nd signal
+            with stop, progress_bar(spec.total, len(done), progress) as advance:
+                try:
+                    with eng:
+                        timing.update(engine=eng.name, workers=eng.workers)
+                        for rows in eng.imap(fly_items, tasks, stop.requested):
+                            buffer += rows
+                            computed += len(rows)
+                            advance(len(rows))
+                            if on_progress is not None:
+                                on_progress(len(done) + computed, spec.total)
+                            if time.monotonic() - last >= flush_seconds:
+                                store.write(buffer)
+                                buffer, last = [], time.monotonic()
+                    outcome = "interrupted" if stop.flag else "finished"
+                finally:
+                    if buffer:
+                        store.write(buffer)
+                    store.log(outcome, computed=computed)
+        rows = load_rows(out)
+    timing["wall_s"] = time.perf_counter() - t0
+    res = CampaignResult(out, spec, rows, computed, len(rows) == spec.total, stop.flag,
+                         timing=timing)  # fmt: skip
+    if res.complete:
+        import json
+
+        res.summary = clean(summarize(spec, rows))
+        atomic_write_text(out / "summary.json", json.dumps(res.summary, indent=2) + "\n")
+        if figures:
+            res.figures = plot_distributions(spec, rows, out, summary=res.summary)
+    return res

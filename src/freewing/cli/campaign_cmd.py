@@ -1,0 +1,171 @@
+"""``freewing montecarlo``: Monte Carlo campaigns in Dryden turbulence (freewing.campaigns)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from ..errors import ConfigError
+from .app import app
+from .common import CONFIG_OPTION, console, load_aircraft, print_json
+
+#: Columns of the text table: metric, format.
+_SHOWN = {"reduced-g": (("rms_deviation_late_g", "{:.4f}"), ("peak_deviation_late_g", "{:.4f}"),
+                        ("settling_time_s", "{:.2f}"), ("usable_duration_s", "{:.1f}")),
+          "level": (("nz_var_g2", "{:.4g}"), ("nz_rms_g", "{:.4f}"), ("nz_peak_g", "{:.4f}"),
+                    ("nx_var_g2", "{:.3g}"))}  # fmt: skip
+
+
+def _engine(scheduler, local_cluster, serial, processes):
+    chosen = [n for n, on in (("--scheduler", scheduler is not None),
+                              ("--local-cluster", local_cluster), ("--serial", serial),
+                              ("--processes", processes)) if on]  # fmt: skip
+    if len(chosen) > 1:
+        raise ConfigError(f"choose one of {', '.join(chosen)}")
+    if serial:
+        return "serial"
+    if processes:
+        return "processes"
+    return "dask" if (local_cluster or scheduler is not None) else "auto"
+
+
+def _dispersions(items):
+    out = []
+    for text in items:
+        name, sep, value = text.partition("=")
+        if not sep:
+            raise ConfigError(f"--disperse {text!r}: expected STATE=SIGMA, e.g. theta=0.01")
+        out.append((name.strip(), value))
+    return tuple(out)
+
+
+@app.command()
+def montecarlo(
+    scenario: str = typer.Argument(..., help="zero-g, partial-g (g-level --g) or level "
+                                   "(trimmed level flight, thrust held, for gust variances)."),
+    runs: int = typer.Option(100, "--runs", help="Turbulence realisations N; every variant "
+                             "flies each (more runs later extend a campaign)."),
+    seed: int = typer.Option(0, "--seed", help="Root seed S: run i gets its own seed from "
+                             "numpy SeedSequence(S).spawn(N)[i]."),
+    g: float | None = typer.Option(None, "--g", help="g-level 0..1 of partial-g [g0]."),
+    config: Path | None = CONFIG_OPTION,
+    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
+                                    "./montecarlo-SCENARIO); run again to continue it."),
+    control: str = typer.Option("all", "--control", help="none, alpha, alpha+nz or all "
+                                "(or a comma-separated list)."),
+    compare_fixed: bool = typer.Option(False, "--compare-fixed", help="Also fly the locked "
+                                       "wing (same seeds), with the loops it can have."),
+    scheduler: str | None = typer.Option(None, "--scheduler", help="Existing Dask scheduler, "
+                                         "tcp://HOST:PORT."),
+    local_cluster: bool = typer.Option(False, "--local-cluster", help="Dask LocalCluster on "
+                                       "127.0.0.1 (the default when Dask is installed)."),
+    serial: bool = typer.Option(False, "--serial", help="Everything in this process."),
+    processes: bool = typer.Option(False, "--processes", help="Local process pool without "
+                                   "Dask (the default when Dask is not installed)."),
+    workers: int | None = typer.Option(None, "--workers", help="Worker processes of the pool "
+                                       "or LocalCluster (default: the available cores)."),
+    sigma: float = typer.Option(1.0, "--sigma", help="Dryden gust intensity [m/s]."),
+    length_scale: float = typer.Option(300.0, "--length-scale", help="Dryden scale L [m]."),
+    lateral: bool = typer.Option(False, "--lateral", help="Also lateral (v) gusts; default u "
+                                 "and w only, as the paper."),
+    t_final: float | None = typer.Option(None, "--t-final", help="Simulated time per run [s] "
+                                         "(default 30, level 60)."),
+    dt: float = typer.Option(1.0 / 800.0, "--dt", help="RK4 step [s] (default 1/800; see "
+                             "docs/performance.md for coarser steps)."),
+    gust_dt: float = typer.Option(1.0 / 800.0, "--gust-dt", help="Spacing of the Dryden "
+                                  "record [s]; independent of --dt, so that a run flies the "
+                                  "same turbulence at any step."),
+    transient: float = typer.Option(10.0, "--transient", help="Level flight: start discarded "
+                                    "from the statistics [s]."),
+    tolerance: float = typer.Option(0.01, "--tolerance", help="Settling band about the "
+                                    "g-level [g]."),
+    damping_factor: float = typer.Option(20.0, "--damping-factor", help="Extra hinge damping "
+                                         "in multiples of the wing's aerodynamic damping."),
+    disperse: list[str] = typer.Option([], "--disperse", help="STATE=SIGMA: Gaussian offset "
+                                       "of an initial state [SI, rad]; repeatable."),
+    series_dt: float | None = typer.Option(None, "--series-dt", help="Keep a decimated time "
+                                           "series per run at this spacing [s]."),
+    batch: int = typer.Option(4, "--batch", help="Runs per task."),
+    flush_seconds: float = typer.Option(10.0, "--flush-seconds", help="Longest time finished "
+                                        "rows stay in memory before a chunk is written [s]."),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar with "
+                                  "ETA on stderr."),
+    json_out: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+) -> None:
+    """Monte Carlo campaign: N turbulence realisations of a scenario, per control case (and
+    locked wing), streamed to Parquet in --out; metric distributions with confidence
+    intervals, paired comparisons, figures. Interrupt and run again to continue."""
+    from ..campaigns import CampaignSpec, run_campaign
+    from ..scenarios import CASES
+
+    cases = CASES if control == "all" else tuple(c.strip() for c in control.split(","))
+    spec = CampaignSpec(scenario=scenario, runs=runs, seed=seed, g=g, cases=cases,
+                        compare_fixed=compare_fixed, sigma=sigma, length_scale=length_scale,
+                        lateral=lateral, t_final=t_final, dt=dt, gust_dt=gust_dt,
+                        transient=transient,
+                        tolerance=tolerance, damping_factor=damping_factor,
+                        dispersions=_dispersions(disperse), series_dt=series_dt,
+                        aircraft=load_aircraft(config))  # fmt: skip
+    folder = out or Path(f"montecarlo-{scenario}")
+    res = run_campaign(spec, folder, engine=_engine(scheduler, local_cluster, serial,
+                                                    processes),
+                       workers=workers, scheduler=scheduler, batch=batch,
+                       flush_seconds=flush_seconds, progress=progress)  # fmt: skip
+    if not res.complete:
+        typer.echo(f"interrupted: {len(res.rows)} of {spec.total} runs stored in {folder}; "
+                   "run the same command again to continue", err=True)  # fmt: skip
+        raise SystemExit(130)
+    if json_out:
+        print_json({"folder": str(folder), "computed": res.computed, "timing": res.timing,
+                    "figures": [str(p) for p in res.figures], **res.summary})
+        return
+    _print(spec, res)
+
+
+def _fmt(fmt, v):
+    return "-" if v is None else (v if isinstance(v, str) else fmt.format(v + 0.0))
+
+
+def _print(spec, res) -> None:
+    from rich import box
+    from rich.table import Table
+
+    from ..campaigns.summary import kind
+
+    con = console()
+    s = res.summary
+    shown = _SHOWN[kind(spec)]
+    t = Table(title=f"{spec.scenario}: {spec.runs} runs, seed {spec.seed}; [95 % interval]: "
+                    "mean t-interval, percentiles by order statistics", box=box.SIMPLE_HEAD)
+    for head in ("variant", "metric", "n", "mean", "p50", "p95"):
+        t.add_column(head, justify="left" if head in ("variant", "metric") else "right")
+    for v in s["variants"]:
+        for i, (m, fmt) in enumerate(shown):
+            d = v["metrics"][m]
+            cells = [f"{_fmt(fmt, x['value' if 'value' in x else 'mean'])} "
+                     f"[{_fmt(fmt, x['ci'][0])}, {_fmt(fmt, x['ci'][1])}]"
+                     for x in (d, d["p50"], d["p95"])]  # fmt: skip
+            t.add_row(v["label"] if i == 0 else "", m, str(d["n"]), *cells,
+                      end_section=i == len(shown) - 1)  # fmt: skip
+    con.print(t)
+    for v in s["variants"]:
+        if "settled" in v:
+            p = v["settled"]
+            con.print(f"{v['label']}: settled within {spec.tolerance:g} g in {p['k']} of "
+                      f"{p['n']} runs [{p['ci'][0]:.3f}, {p['ci'][1]:.3f}]")  # fmt: skip
+        lin = v.get("lyapunov")
+        if lin and "nz_var_g2" in lin:
+            d = v["metrics"]["nz_var_g2"]
+            con.print(f"{v['label']}: n_z variance Monte Carlo {_fmt('{:.4g}', d['mean'])} g^2 "
+                      f"[{_fmt('{:.4g}', d['ci'][0])}, {_fmt('{:.4g}', d['ci'][1])}], Lyapunov "
+                      f"(linear, {lin['configuration']}) {lin['nz_var_g2']:.4g} g^2")  # fmt: skip
+    first = shown[0][0]
+    for c in s["comparisons"]:
+        if c["metric"] == first and c["n"] >= 2:
+            con.print(f"{first}: {c['a']} - {c['b']} = {c['mean_difference']:+.4g} "
+                      f"[{c['ci'][0]:+.4g}, {c['ci'][1]:+.4g}] (paired, {c['n']} runs)")
+    for path in res.figures:
+        con.print(f"wrote {path}")
+    con.print(f"runs in {res.folder} (computed now: {res.computed}; "
+              f"{res.timing['wall_s']:.1f} s)")
