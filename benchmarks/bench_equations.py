@@ -7,8 +7,9 @@ Run from the repository root::
 
 Prints one table. Every figure has its baseline measured in the same run:
 
-- compiled kernels (:func:`freewing.core.eom.state_derivative`, mechanics only, and
-  :func:`freewing.core.rhs.free_wing_rhs`, the full model with aerodynamics) timed inside a Numba
+- compiled kernels (:func:`freewing.core.eom.state_derivative`, mechanics only,
+  :func:`freewing.core.rhs.free_wing_rhs`, the full model with aerodynamics, and
+  :func:`freewing.core.rhs.free_wing_outputs`, that plus the outputs) timed inside a Numba
   loop of ``--calls`` evaluations over 64 different states (no Python call overhead, nothing
   loop-invariant to hoist), ns per evaluation, best of ``--repeat``; the same kernels called one
   at a time from Python, and ``FreeWing.derivatives``;
@@ -19,7 +20,8 @@ Prints one table. Every figure has its baseline measured in the same run:
   before timing;
 - cold derivation + code generation (``generate_source()``) in a fresh interpreter;
 - Numba compile time of the kernels with an empty cache (``NUMBA_CACHE_DIR`` = a new temporary
-  directory) and the first-call time with that cache filled;
+  directory) and the first-call time with that cache filled, as CPU time of a fresh
+  interpreter (compilation is single-threaded; wall time on a shared machine is noisier);
 - ``import freewing`` and ``import freewing; FreeWing(Aircraft.reference())`` wall times in
   fresh interpreters against ``python -c pass``.
 
@@ -78,34 +80,51 @@ def flight_states(rng, n):
     return X
 
 
+# The timed loops: n evaluations over the rows of X, flags passed at run time (as a simulation
+# loop does; literal constants would let Numba specialise the kernels on them).
 @njit
-def _loop_state_derivative(n, X, F, F_wdot, MC, GC, xdot):
+def _loop_state_derivative(n, X, F, F_wdot, MC, GC, locked, xdot):
     acc = 0.0
     for i in range(n):
-        eom.state_derivative(X[i % X.shape[0]], F, F_wdot, MC, GC, False, xdot)
+        eom.state_derivative(X[i % X.shape[0]], F, F_wdot, MC, GC, locked, xdot)
         acc += xdot[13]
     return acc
 
 
 @njit
-def _loop_free_wing_rhs(n, X, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, xdot, diag):
+def _loop_free_wing_rhs(n, X, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+                        thrust_law, xdot, diag):
     acc = 0.0
     for i in range(n):
         rhs.free_wing_rhs(X[i % X.shape[0]], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
-                          True, False, 0, xdot, diag)
+                          aero_on, locked, thrust_law, xdot, diag)
+        acc += xdot[13]
+    return acc
+
+
+@njit
+def _loop_free_wing_outputs(n, X, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
+                            locked, thrust_law, payload, g, xdot, diag, out):
+    acc = 0.0
+    for i in range(n):
+        rhs.free_wing_outputs(X[i % X.shape[0]], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
+                              aero_on, locked, thrust_law, payload, g, xdot, diag, out)
         acc += xdot[13]
     return acc
 
 
 def best_ns_per_call(fn, n, repeat):
-    """Best wall time per call (ns) of fn(n) that runs n evaluations, over ``repeat`` runs."""
+    """Best wall time and best thread CPU time per call (ns) of fn(n), which runs n evaluations,
+    over ``repeat`` runs (the CPU time leaves out time the thread was descheduled, which on a
+    shared machine is the larger part of the noise)."""
     fn(1000)  # compile and warm up
-    best = np.inf
+    wall = cpu = np.inf
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         fn(n)
-        best = min(best, time.perf_counter() - t0)
-    return best / n * 1e9
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.thread_time() - c0)
+    return wall / n * 1e9, cpu / n * 1e9
 
 
 def best_us_per_python_call(stmt, number, repeat):
@@ -156,21 +175,22 @@ def run_python(code, env=None):
 
 _COMPILE_SCRIPT = """
 import json, time
-t0 = time.perf_counter()
+clock = time.process_time  # CPU time: compilation is single-threaded, and this is less noisy
+t0 = clock()
 import numpy as np
 import freewing as fw
 from freewing.core import eom, rhs
-t1 = time.perf_counter()
+t1 = clock()
 model = fw.FreeWing(fw.Aircraft.reference())
-t2 = time.perf_counter()
+t2 = clock()
 x = np.zeros(14); x[2] = -1000.0; x[7] = 150.0
 model.derivatives(x)
-t3 = time.perf_counter()
+t3 = clock()
 a = model.arrays
 rhs.free_wing_rhs(x, np.zeros(9), *a.rhs_args(), 0.0, True, False, 0, np.empty(14),
                   np.zeros(12))
 eom.state_derivative(x, np.zeros(7), np.zeros(7), a.MC, a.GC, False, np.empty(14))
-t4 = time.perf_counter()
+t4 = clock()
 print(json.dumps({"import": t1 - t0, "coefficients": t2 - t1, "derivatives": t3 - t2,
                   "kernels": t4 - t3, "total": t4 - t1}))
 """
@@ -200,7 +220,7 @@ def main(argv=None):
 
     def row(what, value, unit, baseline=""):
         rows.append((what, value, unit, baseline))
-        print(f"  {what:<58} {value:>10} {unit:<6} {baseline}", flush=True)
+        print(f"  {what:<62} {value:>9} {unit:<3} {baseline}", flush=True)
 
     print(f"freewing {fw.__version__} equations-of-motion benchmark, "
           f"{datetime.datetime.now().isoformat(timespec='minutes')}")
@@ -224,31 +244,46 @@ def main(argv=None):
     # -- baseline agreement first: no timing of a wrong baseline
     base = LambdifyBaseline(a.mp)
     base_cse = LambdifyBaseline(a.mp, cse=True)
-    x0 = X[0]
-    eom.state_derivative(x0, F, F_wdot, a.MC, a.GC, False, xdot)
-    ref = base(x0, F)
-    err = float(np.max(np.abs(xdot - ref) / np.maximum(np.abs(ref), 1.0)))
-    err_cse = float(np.max(np.abs(base_cse(x0, F) - ref) / np.maximum(np.abs(ref), 1.0)))
+    err = err_cse = 0.0
+    for x in X[:8]:  # relative to max(|value|, 1)
+        eom.state_derivative(x, F, F_wdot, a.MC, a.GC, False, xdot)
+        ref = base(x, F)
+        err = max(err, float(np.max(np.abs(xdot - ref) / np.maximum(np.abs(ref), 1.0))))
+        err_cse = max(err_cse, float(np.max(np.abs(base_cse(x, F) - ref)
+                                            / np.maximum(np.abs(ref), 1.0))))  # fmt: skip
     if not (err <= AGREEMENT_TOL and err_cse <= AGREEMENT_TOL):
         sys.exit(f"compiled and lambdify right-hand sides disagree: {err:.2e}, {err_cse:.2e}")
+    x0 = X[0]
 
     print(f"Per evaluation (compiled: Numba loop of {n:.0e} calls, best of {rep}):")
-    t_sd = best_ns_per_call(
-        lambda k: _loop_state_derivative(k, X, F, F_wdot, a.MC, a.GC, xdot), n, rep)
-    t_rhs = best_ns_per_call(
-        lambda k: _loop_free_wing_rhs(k, X, ctrl, *a.rhs_args(), model.damping, xdot, diag),
+    t_sd, c_sd = best_ns_per_call(
+        lambda k: _loop_state_derivative(k, X, F, F_wdot, a.MC, a.GC, model.locked, xdot), n, rep)
+    t_rhs, c_rhs = best_ns_per_call(
+        lambda k: _loop_free_wing_rhs(k, X, ctrl, *a.rhs_args(), model.damping,
+                                      model.aerodynamics, model.locked, 0, xdot, diag),
+        n, rep)  # fmt: skip
+    outputs = np.empty(rhs.N_OUT)
+    t_out, c_out = best_ns_per_call(
+        lambda k: _loop_free_wing_outputs(k, X, ctrl, *a.rhs_args(), model.damping,
+                                          model.aerodynamics, model.locked, 0, model.payload,
+                                          model.g, xdot, diag, outputs),
         n, rep)  # fmt: skip
     n_py = max(2000, n // 50)
     t_base = best_us_per_python_call(lambda: base(x0, F), n_py // 10, rep)
     t_base_cse = best_us_per_python_call(lambda: base_cse(x0, F), n_py // 10, rep)
     row("state_derivative (mechanics only), compiled loop", f"{t_sd:.0f}", "ns",
-        f"target <= 1000 ns; lambdify {t_base * 1e3:.0f} ns = {t_base * 1e3 / t_sd:.0f}x")
+        f"CPU {c_sd:.0f} ns; target <= 1000 ns; lambdify {t_base / t_sd * 1e3:.0f}x slower")
     row("free_wing_rhs (full model, aerodynamics), compiled loop", f"{t_rhs:.0f}", "ns",
-        "target <= 1000 ns")
+        f"CPU {c_rhs:.0f} ns; target <= 1000 ns")
+    row("free_wing_outputs (rhs + outputs: the simulation loop's call)", f"{t_out:.0f}", "ns",
+        f"CPU {c_out:.0f} ns")
     row("baseline: sympy.lambdify + numpy.linalg.solve (mechanics)", f"{t_base:.1f}", "us",
         f"agrees to {err:.1e} (tol {AGREEMENT_TOL:.0e})")
     row("baseline: the same with lambdify(cse=True)", f"{t_base_cse:.1f}", "us",
-        f"= {t_base_cse * 1e3 / t_sd:.0f}x state_derivative")
+        f"{t_base_cse * 1e3 / t_sd:.0f}x slower than state_derivative")
+    print("  (state_derivative with F_wdot = 0, like the baseline: one solve; free_wing_rhs has "
+          "the tail's\n   downwash-lag term F_wdot != 0, a second solve, and gusts at wing and "
+          "tail)")
 
     args_rhs = (x0, ctrl, *a.rhs_args(), model.damping, True, False, 0, xdot, diag)
     t_py_sd = best_us_per_python_call(
@@ -273,10 +308,11 @@ def main(argv=None):
         cold = json.loads(out)
         _, out = run_python(_COMPILE_SCRIPT, env)
         warm = json.loads(out)
-    row("Numba compile, empty cache: FreeWing(ac) + first calls", f"{cold['total']:.2f}", "s",
+    row("Numba compile (CPU), empty cache: FreeWing(ac) + first calls", f"{cold['total']:.2f}",
+        "s",
         f"coefficients {cold['coefficients']:.2f} s, derivatives {cold['derivatives']:.2f} s, "
         f"other kernels {cold['kernels']:.2f} s")
-    row("  the same with the cache filled (warm first call)", f"{warm['total']:.3f}", "s",
+    row("  the same with the cache filled (warm first calls, CPU)", f"{warm['total']:.3f}", "s",
         f"= {cold['total'] / warm['total']:.0f}x faster than cold")
     t_pass = min(run_python("pass")[0] for _ in range(rep))
     t_imp = min(run_python("import freewing")[0] for _ in range(rep))

@@ -35,13 +35,14 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ..environment.atmosphere import isa_density_core
-from .eom import trig_basis
+from .eom import at_theta_w, borrow, stack_empty, state_trig
 
 _jit = njit(cache=True)
+#: Building blocks of :func:`aero_forces`, inlined into it (see :mod:`freewing.core.eom`).
+_inline = njit(cache=True, inline="always")
 
 #: Names of the diagnostic outputs filled by :func:`aero_forces`.
 DIAGNOSTICS: tuple[str, ...] = (
@@ -54,83 +55,97 @@ N_DIAG = len(DIAGNOSTICS)
 @_jit
 def geodetic_to_body(phi, theta, psi, vg, vb):
     """vb = R_g^f vg (3-2-1 Euler angles; paper Eq. 14, first block)."""
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    vb[0] = ct * cp * vg[0] + ct * sp * vg[1] - st * vg[2]
-    vb[1] = (sf * st * cp - cf * sp) * vg[0] + (sf * st * sp + cf * cp) * vg[1] + sf * ct * vg[2]
-    vb[2] = (cf * st * cp + sf * sp) * vg[0] + (cf * st * sp - sf * cp) * vg[1] + cf * ct * vg[2]
+    # as freewing.core.eom.state_trig, with theta_w (not used) zero
+    trig = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta),
+            math.cos(psi), math.sin(psi), 1.0, 0.0)  # fmt: skip
+    vb[0], vb[1], vb[2] = _to_body(trig, vg[0], vg[1], vg[2])
 
 
 @_jit
-def _add_fuselage_point_force(r, f, F):
+def _to_body(trig, g0, g1, g2):
+    """R_g^f (g0, g1, g2) as a tuple, from the values of :func:`freewing.core.eom.state_trig`."""
+    cf, sf, ct, st, cp, sp, _, _ = trig
+    return (
+        ct * cp * g0 + ct * sp * g1 - st * g2,
+        (sf * st * cp - cf * sp) * g0 + (sf * st * sp + cf * cp) * g1 + sf * ct * g2,
+        (cf * st * cp + sf * sp) * g0 + (cf * st * sp - sf * cp) * g1 + cf * ct * g2,
+    )
+
+
+@_jit
+def _direction(y, x):
+    """(sin, cos) of atan2(y, x) without trigonometric functions; (0, 1) for y = x = 0."""
+    r = math.sqrt(x * x + y * y)
+    if r == 0.0:
+        return 0.0, 1.0
+    return y / r, x / r
+
+
+@_inline
+def _add_fuselage_point_force(rx, ry, rz, fx, fy, fz, F):
     """F += J_P^T f for a force f (fuselage axes) at point r of the fuselage."""
-    F[0] += f[0]
-    F[1] += f[1]
-    F[2] += f[2]
-    F[3] += r[1] * f[2] - r[2] * f[1]
-    F[4] += r[2] * f[0] - r[0] * f[2]
-    F[5] += r[0] * f[1] - r[1] * f[0]
+    F[0] += fx
+    F[1] += fy
+    F[2] += fz
+    F[3] += ry * fz - rz * fy
+    F[4] += rz * fx - rx * fz
+    F[5] += rx * fy - ry * fx
 
 
-@_jit
-def _wing_half(x, b, db, JC, RC, wind_b, ap, rho, F, res):
-    """Loads of one wing half; adds its generalized forces to F. res = (alpha_w,
-    d alpha_w/d w, d alpha_w/d theta_w, lift)."""
-    om = x[7:14]
-    v = np.zeros(3)
-    dv = np.zeros(3)  # d v / d theta_w at fixed omega and wind
-    J = np.zeros((3, 7))
-    R = np.zeros((3, 3))
-    dR = np.zeros((3, 3))
-    for k in range(5):
-        for i in range(3):
-            for j in range(7):
-                J[i, j] += JC[k, i, j] * b[k]
-                dv[i] += JC[k, i, j] * db[k] * om[j]
-            for j in range(3):
-                R[i, j] += RC[k, i, j] * b[k]
-                dR[i, j] += RC[k, i, j] * db[k]
+@_inline
+def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
+    """Loads of one wing half; adds its generalized forces to F and returns (alpha_w,
+    d alpha_w/d w, d alpha_w/d theta_w, lift). basis: (cos, sin, cos 2, sin 2) of theta_w;
+    wind: fuselage axes."""
+    # J: partial velocities of the ac (wing axes), sum_k JC[k] b_k; columns 7 and 8: its air
+    # velocity v and dv/dtheta_w at fixed omega and wind
+    J = stack_empty(3, 9)
+    gusty = wind[0] != 0.0 or wind[1] != 0.0 or wind[2] != 0.0
     for i in range(3):
-        acc = 0.0
+        v = 0.0
+        dv = 0.0
         for j in range(7):
-            acc += J[i, j] * om[j]
-        for j in range(3):  # minus wind in wing axes: R^T wind_b
-            acc -= R[j, i] * wind_b[j]
-            dv[i] -= dR[j, i] * wind_b[j]
-        v[i] = acc
-    V2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+            J[i, j], dJ = at_theta_w(JC, i, j, basis)
+            v += J[i, j] * x[7 + j]
+            dv += dJ * x[7 + j]
+        if gusty:  # minus R^T wind (wing axes)
+            for j in range(3):
+                R, dR = at_theta_w(RC, j, i, basis)
+                v -= R * wind[j]
+                dv -= dR * wind[j]
+        J[i, 7] = v
+        J[i, 8] = dv
+    v0, v1, v2 = J[0, 7], J[1, 7], J[2, 7]
+    vh2 = v0 * v0 + v1 * v1
+    V2 = vh2 + v2 * v2
     V = math.sqrt(V2)
-    vh = math.sqrt(v[0] * v[0] + v[1] * v[1])
-    alpha = math.atan2(v[2], vh)
-    S, cbar = ap[0], ap[1]
+    vh = math.sqrt(vh2)
+    alpha = math.atan2(v2, vh)
     CL = ap[5] * (alpha - ap[6])
     CD = ap[7] + ap[8] * CL * CL
-    qS = 0.5 * rho * V2 * 0.5 * S
-    # lift: perpendicular to v, in the plane of v and the wing normal, pointing to -z_w
-    f = np.empty(3)
-    sa = v[2] / V
-    for i in range(3):
-        lift_dir = -((1.0 if i == 2 else 0.0) - sa * v[i] / V) * V / vh
-        f[i] = qS * (CL * lift_dir - CD * v[i] / V)
+    qS = 0.5 * rho * V2 * 0.5 * ap[0]
+    # lift along (v2 v0, v2 v1, -vh^2) / (V vh): perpendicular to v, in the plane of v and the
+    # wing normal, pointing to -z_w; drag along -v / V
+    k = qS / V
+    tan_alpha = v2 / vh
+    f_h = k * (CL * tan_alpha - CD)
+    f0 = f_h * v0
+    f1 = f_h * v1
+    f2 = -k * (CL * vh + CD * v2)
     for j in range(7):
-        acc = 0.0
-        for i in range(3):
-            acc += J[i, j] * f[i]
-        F[j] += acc
+        F[j] += J[0, j] * f0 + J[1, j] * f1 + J[2, j] * f2
     if ap[9] != 0.0:  # C_m_ac about the wing y axis, on the wing body: J_Omega^T (0, M, 0)
-        M = qS * cbar * ap[9]
+        M = qS * ap[1] * ap[9]
         for i in range(3):
-            F[3 + i] += R[i, 1] * M
+            F[3 + i] += at_theta_w(RC, i, 1, basis)[0] * M
         F[6] += M
-    # gradient of alpha w.r.t. the wing-axis air velocity
-    g0 = -v[2] * v[0] / (V2 * vh)
-    g1 = -v[2] * v[1] / (V2 * vh)
+    # gradient of alpha with respect to the wing-axis air velocity
+    g0 = -tan_alpha * v0 / V2
+    g1 = -tan_alpha * v1 / V2
     g2 = vh / V2
-    res[0] = alpha
-    res[1] = g0 * J[0, 2] + g1 * J[1, 2] + g2 * J[2, 2]
-    res[2] = g0 * dv[0] + g1 * dv[1] + g2 * dv[2]
-    res[3] = qS * CL
+    dadw = g0 * J[0, 2] + g1 * J[1, 2] + g2 * J[2, 2]
+    dadth = g0 * J[0, 8] + g1 * J[1, 8] + g2 * J[2, 8]
+    return alpha, dadw, dadth, qS * CL
 
 
 @_jit
@@ -142,67 +157,63 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     left wing ac; RRC/RLC (5,3,3): wing rotations; ap: aerodynamic parameters
     (:data:`freewing.aerodynamics.parameters.AERO_PARAMETERS`); diag (N_DIAG,): diagnostics.
     """
-    b = np.empty(5)
-    db = np.empty(5)
-    trig_basis(x[6], b, db)
+    x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag = (
+        borrow(x), borrow(ctrl), borrow(JRC), borrow(JLC), borrow(RRC), borrow(RLC), borrow(ap),
+        borrow(F), borrow(F_wdot), borrow(diag))  # fmt: skip
+    trig = state_trig(x)
+    cw, sw = trig[6], trig[7]
+    basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)
     rho = isa_density_core(-x[2])
-    wind_w = np.empty(3)
-    wind_t = np.empty(3)
-    geodetic_to_body(x[3], x[4], x[5], ctrl[3:6], wind_w)
-    geodetic_to_body(x[3], x[4], x[5], ctrl[6:9], wind_t)
-    om = x[7:14]
-    p, q, r = om[3], om[4], om[5]
+    wind_w = _to_body(trig, ctrl[3], ctrl[4], ctrl[5])
+    wt0, wt1, wt2 = _to_body(trig, ctrl[6], ctrl[7], ctrl[8])
+    u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
     S, cbar = ap[0], ap[1]
 
     # fuselage: drag and pitching moment at the cg
-    va = np.empty(3)
-    for i in range(3):
-        va[i] = om[i] - wind_w[i]
-    V = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
-    alpha = math.atan2(va[2], va[0])
+    va0, va1, va2 = u - wind_w[0], v - wind_w[1], w - wind_w[2]
+    V = math.sqrt(va0 * va0 + va1 * va1 + va2 * va2)
+    alpha = math.atan2(va2, va0)
     qbar = 0.5 * rho * V * V
-    for i in range(3):
-        F[i] -= qbar * S * ap[26] * va[i] / V
+    drag = qbar * S * ap[26] / V  # per unit air velocity
+    F[0] -= drag * va0
+    F[1] -= drag * va1
+    F[2] -= drag * va2
     F[4] += qbar * S * cbar * (ap[27] + ap[28] * alpha + ap[29] * q * cbar / (2.0 * V))
 
     # wing halves
-    res_r = np.empty(4)
-    res_l = np.empty(4)
-    _wing_half(x, b, db, JRC, RRC, wind_w, ap, rho, F, res_r)
-    _wing_half(x, b, db, JLC, RLC, wind_w, ap, rho, F, res_l)
+    res_r = _wing_half(x, basis, JRC, RRC, wind_w, ap, rho, F)
+    res_l = _wing_half(x, basis, JLC, RLC, wind_w, ap, rho, F)
     alpha_w = 0.5 * (res_r[0] + res_l[0])
     dadw = 0.5 * (res_r[1] + res_l[1])
     dadth = 0.5 * (res_r[2] + res_l[2])
 
     # tailplane
-    rt = ap[11:14]
-    vt = np.empty(3)
-    vt[0] = om[0] + q * rt[2] - r * rt[1] - wind_t[0]
-    vt[1] = om[1] + r * rt[0] - p * rt[2] - wind_t[1]
-    vt[2] = om[2] + p * rt[1] - q * rt[0] - wind_t[2]
-    Vt2 = vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]
-    alpha_t = math.atan2(vt[2], vt[0])
+    rx, ry, rz = ap[11], ap[12], ap[13]
+    vt0 = u + q * rz - r * ry - wt0
+    vt1 = v + r * rx - p * rz - wt1
+    vt2 = w + p * ry - q * rx - wt2
+    Vt2 = vt0 * vt0 + vt1 * vt1 + vt2 * vt2
+    alpha_t = math.atan2(vt2, vt0)
     lag = ap[19] / V
     eps = ap[18] * (alpha_w - ap[6] - lag * dadth * x[13])
     alpha_h = alpha_t + ap[15] - eps + ap[16] * ctrl[0]
     qSa = 0.5 * rho * Vt2 * ap[17] * ap[10] * ap[14]
     L_t = qSa * alpha_h
-    ldir = np.array([math.sin(alpha_t), 0.0, -math.cos(alpha_t)])
-    _add_fuselage_point_force(rt, L_t * ldir, F)
-    _add_fuselage_point_force(rt, qSa * ap[18] * lag * dadw * ldir, F_wdot)
+    s_t, c_t = _direction(vt2, vt0)  # lift direction (sin alpha_t, 0, -cos alpha_t)
+    _add_fuselage_point_force(rx, ry, rz, L_t * s_t, 0.0, -L_t * c_t, F)
+    k = qSa * ap[18] * lag * dadw
+    _add_fuselage_point_force(rx, ry, rz, k * s_t, 0.0, -k * c_t, F_wdot)
 
     # fin
-    rv = ap[21:24]
-    vf = np.empty(3)
-    vf[0] = om[0] + q * rv[2] - r * rv[1] - wind_t[0]
-    vf[1] = om[1] + r * rv[0] - p * rv[2] - wind_t[1]
-    vf[2] = om[2] + p * rv[1] - q * rv[0] - wind_t[2]
-    Vf2 = vf[0] * vf[0] + vf[1] * vf[1] + vf[2] * vf[2]
-    beta_f = math.asin(vf[1] / math.sqrt(Vf2))
-    beta_xy = math.atan2(vf[1], vf[0])
+    rx, ry, rz = ap[21], ap[22], ap[23]
+    vf0 = u + q * rz - r * ry - wt0
+    vf1 = v + r * rx - p * rz - wt1
+    vf2 = w + p * ry - q * rx - wt2
+    Vf2 = vf0 * vf0 + vf1 * vf1 + vf2 * vf2
+    beta_f = math.asin(vf1 / math.sqrt(Vf2))
     Y = 0.5 * rho * Vf2 * ap[25] * ap[20] * ap[24] * beta_f
-    sdir = np.array([math.sin(beta_xy), -math.cos(beta_xy), 0.0])
-    _add_fuselage_point_force(rv, Y * sdir, F)
+    s_f, c_f = _direction(vf1, vf0)  # side-force direction (sin beta_xy, -cos beta_xy, 0)
+    _add_fuselage_point_force(rx, ry, rz, Y * s_f, -Y * c_f, 0.0, F)
 
     diag[0] = alpha
     diag[1] = V
@@ -214,4 +225,4 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     diag[7] = L_t
     diag[8] = res_r[3] + res_l[3]
     diag[9] = rho
-    diag[10] = math.asin(va[1] / V)
+    diag[10] = math.asin(va1 / V)

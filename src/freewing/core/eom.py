@@ -11,6 +11,16 @@ M = sum_k C_k b_k and dM/dtheta_w = sum_k C_k b_k', the gyroscopic vector
 Cholesky factorisation written out for the 7x7 (6x6 locked) symmetric positive-definite matrix:
 for a matrix this small the call overhead of LAPACK through ``np.linalg.solve`` is larger than
 the factorisation itself. The kinematics are qdot = B^T omega (Eq. 16, with B as printed).
+
+Speed (docs/performance.md): one evaluation takes a few hundred nanoseconds, so the hot path
+avoids what costs as much as the arithmetic. The sines and cosines of the state are taken once
+per call (:func:`state_trig`); only the lower triangle of M is formed, in the same pass as
+M omega and (dM/dtheta_w) omega, skipping its entries that are zero for every theta_w, and dM is
+never stored; small vectors are scalars or tuples; the workspace is on the stack
+(:func:`stack_empty`), not the heap; the public kernels borrow their array arguments
+(:func:`borrow`), so that no atomic reference counting runs per evaluation; and their building
+blocks are inlined into them (``inline="always"``). The public functions keep their array
+interfaces.
 """
 
 from __future__ import annotations
@@ -18,11 +28,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 from ..equations import generated as _gen
 
 _jit = njit(cache=True, fastmath=False)
+#: Building blocks of the public kernels, inlined into them by Numba (its inlining, unlike
+#: LLVM's, also removes the per-call handling of their array arguments).
+_inline = njit(cache=True, fastmath=False, inline="always")
 
 mass_matrix_coefficients = _jit(_gen.mass_matrix_coefficients)
 gravity_coefficients = _jit(_gen.gravity_coefficients)
@@ -31,6 +48,53 @@ right_wing_point_jacobian_coefficients = _jit(_gen.right_wing_point_jacobian_coe
 left_wing_point_jacobian_coefficients = _jit(_gen.left_wing_point_jacobian_coefficients)
 right_wing_rotation_coefficients = _jit(_gen.right_wing_rotation_coefficients)
 left_wing_rotation_coefficients = _jit(_gen.left_wing_rotation_coefficients)
+
+
+@intrinsic
+def stack_empty(typingctx, rows, cols):
+    """An uninitialised float64 C-ordered array of shape (rows, cols), both integer literals, on
+    the stack of the calling kernel: no heap allocation and no reference counting, which in a
+    kernel of a few hundred nanoseconds cost as much as the arithmetic (each ``np.empty`` is a
+    malloc, a free and atomic reference-count updates, and it stops Numba from pruning the
+    reference counts of the other arrays). The array lives as long as the function that calls
+    this: never return it or store it in something that outlives the call."""
+    if not (isinstance(rows, types.IntegerLiteral) and isinstance(cols, types.IntegerLiteral)):
+        return None
+    n_rows, n_cols = rows.literal_value, cols.literal_value
+    array_type = types.Array(types.float64, 2, "C")
+
+    def codegen(context, builder, signature, args):
+        intp = context.get_value_type(types.intp)
+        data = cgutils.alloca_once(builder, context.get_value_type(types.float64),
+                                   size=n_rows * n_cols)  # fmt: skip
+        array = make_array(array_type)(context, builder)
+        populate_array(
+            array, data=data, shape=[ir.Constant(intp, n_rows), ir.Constant(intp, n_cols)],
+            strides=[ir.Constant(intp, 8 * n_cols), ir.Constant(intp, 8)],
+            itemsize=ir.Constant(intp, 8), meminfo=None,
+        )  # fmt: skip
+        return array._getvalue()
+
+    return array_type(rows, cols), codegen
+
+
+@intrinsic
+def borrow(typingctx, array):
+    """The same array (same data, shape and strides) without its owner: Numba does not count
+    references to it. A kernel that takes many arrays and inlines others spends more time in
+    atomic reference-count updates of them than in arithmetic when Numba cannot prune those
+    (large control-flow graphs); the borrowed view has none. Valid while the original is alive,
+    i.e. within the call that received it: never return or store it."""
+    if not isinstance(array, types.Array):
+        return None
+
+    def codegen(context, builder, signature, args):
+        view = make_array(array)(context, builder, value=args[0])
+        view.meminfo = cgutils.get_null_value(view.meminfo.type)
+        view.parent = cgutils.get_null_value(view.parent.type)
+        return view._getvalue()
+
+    return array(array), codegen
 
 
 @_jit
@@ -65,7 +129,7 @@ def combine(coef, b, out):
             out[i, j] = acc
 
 
-@_jit
+@_inline
 def cholesky_factor(A, n):
     """Overwrite the lower triangle of A[:n,:n] (symmetric positive definite) with its Cholesky
     factor L, A = L L^T (Golub & Van Loan, *Matrix Computations*, Alg. 4.2.1). A matrix that is
@@ -83,7 +147,7 @@ def cholesky_factor(A, n):
             A[i, j] = acc / d
 
 
-@_jit
+@_inline
 def cholesky_solve(L, rhs, n, x):
     """Solve L L^T x = rhs[:n] with the factor from :func:`cholesky_factor`."""
     for i in range(n):  # forward: L y = rhs
@@ -109,6 +173,38 @@ def matvec(A, x, out):
 
 
 @_jit
+def state_trig(x):
+    """(cos phi, sin phi, cos theta, sin theta, cos psi, sin psi, cos theta_w, sin theta_w) of the
+    state x: every trigonometric value one evaluation of the model needs, taken once."""
+    return (math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4]),
+            math.cos(x[5]), math.sin(x[5]), math.cos(x[6]), math.sin(x[6]))  # fmt: skip
+
+
+@_jit
+def at_theta_w(C, i, j, basis):
+    """(sum_k C[k, i, j] b_k, sum_k C[k, i, j] db_k/dtheta_w) on b = (1, cos, sin, cos 2, sin 2)
+    of theta_w, with basis = (cos, sin, cos 2, sin 2) of theta_w. The second harmonics are
+    skipped where zero: the wing rotation enters R, G and the partial velocities once, so they
+    have none, and only M does (the pattern is fixed, so the branch predicts perfectly)."""
+    cw, sw, c2, s2 = basis
+    value = C[0, i, j] + C[1, i, j] * cw + C[2, i, j] * sw
+    derivative = C[1, i, j] * -sw + C[2, i, j] * cw
+    if C[3, i, j] != 0.0 or C[4, i, j] != 0.0:
+        value = value + C[3, i, j] * c2 + C[4, i, j] * s2
+        derivative = derivative + C[3, i, j] * (-2.0 * s2) + C[4, i, j] * (2.0 * c2)
+    return value, derivative
+
+
+@_jit
+def is_zero(C, i, j):
+    """Whether entry (i, j) of the coefficient stack C is zero for every theta_w. Many of M are
+    (7 of the 28 in its lower triangle for a general configuration, 13 for the reference
+    aircraft); the pattern is the same at every call, so the branch predicts perfectly."""
+    return (C[0, i, j] == 0.0 and C[1, i, j] == 0.0 and C[2, i, j] == 0.0 and C[3, i, j] == 0.0
+            and C[4, i, j] == 0.0)  # fmt: skip
+
+
+@_jit
 def gravity_direction(phi, theta, n):
     """Unit vector of gravity (NED +z_g) in fuselage axes: third row of R_f^g (Eq. 14, R_g^f)."""
     n[0] = -math.sin(theta)
@@ -120,11 +216,14 @@ def gravity_direction(phi, theta, n):
 def kinematics(x, qdot):
     """qdot = B^T omega (paper Eq. 16): geodetic velocity R_f^g (u, v, w), 3-2-1 Euler rates,
     theta_w_dot = s."""
-    phi, theta, psi = x[3], x[4], x[5]
+    _kinematics(x, state_trig(x), qdot)
+
+
+@_inline
+def _kinematics(x, trig, qdot):
+    """:func:`kinematics` with the trigonometric values of :func:`state_trig` given."""
+    cf, sf, ct, st, cp, sp, _, _ = trig
     u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
     qdot[0] = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
     qdot[1] = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
     qdot[2] = -st * u + sf * ct * v + cf * ct * w
@@ -142,62 +241,101 @@ def accelerations(x, F, F_wdot, MC, GC, locked, wdot):
     x: state (14,); F: generalized applied forces (7,) in the directions of
     (u, v, w, p, q, r, s) (N, N m); F_wdot (7,): part of the applied forces proportional to
     w_dot (the downwash lag at the tail, an "alpha-dot" term), moved to the left-hand side
-    exactly with the Sherman-Morrison formula (one factorisation, two solves); MC (5,7,7),
-    GC (5,7,3): coefficient stacks of the mass and gravity matrices; locked: wing locked
-    (fixed-wing variant, 6 DOF with s = 0 held: the last row of Eq. 15 is the constraint torque
-    and is dropped), wdot[6] = 0 then.
+    exactly with the Sherman-Morrison formula (one factorisation; a second solve if F_wdot is
+    not zero); MC (5,7,7), GC (5,7,3): coefficient stacks of the mass and gravity matrices;
+    locked: wing locked (fixed-wing variant, 6 DOF with s = 0 held: the last row of Eq. 15 is
+    the constraint torque and is dropped), wdot[6] = 0 then.
     """
-    b = np.empty(5)
-    db = np.empty(5)
-    trig_basis(x[6], b, db)
-    M = np.empty((7, 7))
-    dM = np.empty((7, 7))
-    combine(MC, b, M)
-    combine(MC, db, dM)
-    om = x[7:14]
-    s = om[6]
-    h = np.empty(7)
-    dMw = np.empty(7)
-    matvec(M, om, h)  # generalized momentum dT/domega
-    matvec(dM, om, dMw)
-    c = s * dMw
+    x, F, F_wdot, MC, GC, wdot = (
+        borrow(x), borrow(F), borrow(F_wdot), borrow(MC), borrow(GC), borrow(wdot))  # fmt: skip
+    _accelerations(x, F, F_wdot, MC, GC, locked, state_trig(x), wdot)
+
+
+@_inline
+def _mass_products(MC, x, basis, M, h, dMw):
+    """Lower triangle of M(theta_w) into M[:7, :7] (the upper triangle is not written: only the
+    lower one is read), h = M omega and dMw = (dM/dtheta_w) omega with omega = x[7:14], in one
+    pass over the 28 independent entries. The sums run in the order of a dense matrix-vector
+    product (column index ascending)."""
+    for i in range(7):
+        h[i] = 0.0
+        dMw[i] = 0.0
+    for i in range(7):
+        om_i = x[7 + i]
+        for j in range(i + 1):
+            if is_zero(MC, i, j):
+                M[i, j] = 0.0
+                continue
+            m, dm = at_theta_w(MC, i, j, basis)
+            M[i, j] = m
+            om_j = x[7 + j]
+            h[i] += m * om_j
+            dMw[i] += dm * om_j
+            if j < i:  # the symmetric entry (j, i)
+                h[j] += m * om_i
+                dMw[j] += dm * om_i
+
+
+@_inline
+def _accelerations(x, F, F_wdot, MC, GC, locked, trig, wdot):
+    """:func:`accelerations` with the trigonometric values of :func:`state_trig` given."""
+    cf, sf, ct, st, _, _, cw, sw = trig
+    basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)  # cos, sin, cos 2, sin 2 of theta_w
+    # workspace: rows 0-6 M (then its Cholesky factor), 7 h = M omega, 8 (dM/dtheta_w) omega
+    # (then the gyroscopic vector c), 9 the Sherman-Morrison vector
+    ws = stack_empty(10, 7)
+    h, c, z = ws[7], ws[8], ws[9]
+    _mass_products(MC, x, basis, ws, h, c)
+    u, v, w, p, q, r, s = x[7], x[8], x[9], x[10], x[11], x[12], x[13]
+    wdMw = 0.0
+    for i in range(7):
+        wdMw += x[7 + i] * c[i]
+    for i in range(7):
+        c[i] *= s
     # A (M omega), Eq. (13): [skew(pqr) 0; skew(uvw) skew(pqr); 0]
-    u, v, w, p, q, r = om[0], om[1], om[2], om[3], om[4], om[5]
     c[0] += q * h[2] - r * h[1]
     c[1] += r * h[0] - p * h[2]
     c[2] += p * h[1] - q * h[0]
     c[3] += v * h[2] - w * h[1] + q * h[5] - r * h[4]
     c[4] += w * h[0] - u * h[2] + r * h[3] - p * h[5]
     c[5] += u * h[1] - v * h[0] + p * h[4] - q * h[3]
-    wdMw = 0.0
-    for i in range(7):
-        wdMw += om[i] * dMw[i]
     c[6] -= 0.5 * wdMw
-    n = np.empty(3)
-    gravity_direction(x[3], x[4], n)
-    G = np.empty((7, 3))
-    combine(GC, b, G)
-    rhs = np.empty(7)
-    matvec(G, n, rhs)
-    for i in range(7):
-        rhs[i] += F[i] - c[i]
+    n0, n1, n2 = -st, sf * ct, cf * ct  # gravity direction, as gravity_direction
+    for i in range(7):  # right-hand side G(theta_w) n + F - c, solved in place
+        g = 0.0
+        g += at_theta_w(GC, i, 0, basis)[0] * n0
+        g += at_theta_w(GC, i, 1, basis)[0] * n1
+        g += at_theta_w(GC, i, 2, basis)[0] * n2
+        wdot[i] = g + (F[i] - c[i])
     ndof = 6 if locked else 7
-    cholesky_factor(M, ndof)
-    cholesky_solve(M, rhs, ndof, wdot)
-    zvec = np.empty(7)
-    cholesky_solve(M, F_wdot, ndof, zvec)
-    w_dot = wdot[2] / (1.0 - zvec[2])  # (M - F_wdot e_3^T) omega_dot = rhs
-    for i in range(ndof):
-        wdot[i] += zvec[i] * w_dot
+    cholesky_factor(ws, ndof)
+    cholesky_solve(ws, wdot, ndof, wdot)
+    if _any_nonzero(F_wdot, ndof):  # (M - F_wdot e_3^T) omega_dot = rhs
+        cholesky_solve(ws, F_wdot, ndof, z)
+        w_dot = wdot[2] / (1.0 - z[2])
+        for i in range(ndof):
+            wdot[i] += z[i] * w_dot
     if locked:
         wdot[6] = 0.0
 
 
 @_jit
+def _any_nonzero(a, n):
+    """Whether any of a[:n] is non-zero."""
+    for i in range(n):
+        if a[i] != 0.0:
+            return True
+    return False
+
+
+@_jit
 def state_derivative(x, F, F_wdot, MC, GC, locked, xdot):
     """xdot (14,) = (qdot, omega_dot) for generalized applied forces F + F_wdot w_dot (7,)."""
-    kinematics(x, xdot[0:7])
-    accelerations(x, F, F_wdot, MC, GC, locked, xdot[7:14])
+    x, F, F_wdot, MC, GC, xdot = (
+        borrow(x), borrow(F), borrow(F_wdot), borrow(MC), borrow(GC), borrow(xdot))  # fmt: skip
+    trig = state_trig(x)
+    _kinematics(x, trig, xdot[0:7])
+    _accelerations(x, F, F_wdot, MC, GC, locked, trig, xdot[7:14])
     if locked:
         xdot[6] = 0.0
 

@@ -1,13 +1,16 @@
 """The complete compiled right-hand side: mechanics (:mod:`.eom`) + loads (:mod:`.aero`), and
-the specific acceleration at a payload point."""
+the specific acceleration at a payload point. How the kernels are kept fast is described in
+:mod:`freewing.core.eom` and docs/performance.md."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
 
 from .aero import aero_forces
-from .eom import gravity_direction, state_derivative
+from .eom import borrow, stack_empty, state_derivative
 
 _jit = njit(cache=True)
 
@@ -25,8 +28,14 @@ def free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, loc
     never negative); diag: aerodynamic diagnostics (:data:`freewing.core.aero.DIAGNOSTICS`),
     with the thrust applied in diag[11].
     """
-    F = np.zeros(7)
-    F_wdot = np.zeros(7)
+    x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, xdot, diag = (
+        borrow(x), borrow(ctrl), borrow(MC), borrow(GC), borrow(JRC), borrow(JLC), borrow(RRC),
+        borrow(RLC), borrow(ap), borrow(xdot), borrow(diag))  # fmt: skip
+    loads = stack_empty(2, 7)  # generalized forces F and their w_dot part F_wdot
+    F, F_wdot = loads[0], loads[1]
+    for i in range(7):
+        F[i] = 0.0
+        F_wdot[i] = 0.0
     if aero_on:
         aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag)
     T = ctrl[1] if thrust_law == 0 else max(-F[0], 0.0)
@@ -52,11 +61,10 @@ def specific_force(x, xdot, r, g, out):
     a0 = ud + q * w - r_ * v + qd * r[2] - rd * r[1] + q * wxr2 - r_ * wxr1
     a1 = vd + r_ * u - p * w + rd * r[0] - pd * r[2] + r_ * wxr0 - p * wxr2
     a2 = wd + p * v - q * u + pd * r[1] - qd * r[0] + p * wxr1 - q * wxr0
-    n = np.empty(3)
-    gravity_direction(x[3], x[4], n)
-    out[0] = a0 - g * n[0]
-    out[1] = a1 - g * n[1]
-    out[2] = a2 - g * n[2]
+    cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
+    out[0] = a0 - g * -st  # minus g n_f, n_f as in freewing.core.eom.gravity_direction
+    out[1] = a1 - g * (sf * ct)
+    out[2] = a2 - g * (cf * ct)
 
 
 #: Names of the outputs filled by :func:`free_wing_outputs` (SI, rad; n_* in units of g0,
@@ -73,10 +81,13 @@ G0 = 9.80665  # standard gravity for load factors, m/s^2
 def free_wing_outputs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
                       thrust_law, payload, g, xdot, diag, out):
     """Evaluate the model and fill ``out`` (:data:`OUTPUTS`) and ``xdot``."""
-    free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law,
-                  xdot, diag)
-    f = np.empty(3)
-    specific_force(x, xdot, payload, g, f)
+    x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, payload, xdot, diag, out = (
+        borrow(x), borrow(ctrl), borrow(MC), borrow(GC), borrow(JRC), borrow(JLC), borrow(RRC),
+        borrow(RLC), borrow(ap), borrow(payload), borrow(xdot), borrow(diag), borrow(out))
+    free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+                  thrust_law, xdot, diag)  # fmt: skip
+    f = stack_empty(1, 3)[0]
+    specific_force(x, xdot, payload, g, f)  # at the payload
     if aero_on:
         out[0] = diag[0]
         out[1] = diag[1]
