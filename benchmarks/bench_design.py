@@ -41,12 +41,11 @@ import numpy as np  # noqa: E402
 import freewing as fw  # noqa: E402
 from freewing.analysis.linearize import linearize, longitudinal  # noqa: E402
 from freewing.analysis.modes import modes  # noqa: E402
-from freewing.analysis.spectra import gust_models  # noqa: E402
+from freewing.analysis.spectra import closed_loop, gust_models, gust_variances  # noqa: E402
 from freewing.analysis.trim import trim  # noqa: E402
 from freewing.control import with_wing_damping  # noqa: E402
 from freewing.design import Design, Evaluator, Study, parse_grid, sweep  # noqa: E402
 from freewing.design.evaluate import GUSTS  # noqa: E402
-from freewing.analysis.spectra import closed_loop, gust_variances  # noqa: E402
 
 CONF = "free+alpha"
 

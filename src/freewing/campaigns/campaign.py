@@ -15,12 +15,12 @@ import signal
 import sys
 import threading
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import FreewingError
 from ..io import atomic_write_text
+from ..progress import progress_bar
 from .engines import make_engine
 from .flights import fly_items, warm_up
 from .spec import CampaignSpec, code_version
@@ -73,29 +73,6 @@ class _StopOnSignal:
             signal.signal(sig, handler)
 
 
-@contextmanager
-def progress_bar(total: int, done: int, enabled: bool):
-    """Yield advance(n): a rich progress bar on stderr with rate and ETA (no-op if disabled)."""
-    if not enabled:
-        yield lambda n: None
-        return
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    cols = (TextColumn("runs"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-            TextColumn("ETA"), TimeRemainingColumn())  # fmt: skip
-    with Progress(*cols, console=Console(stderr=True)) as prog:
-        task = prog.add_task("runs", total=total, completed=done)
-        yield lambda n: prog.update(task, advance=n)
-
-
 def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = None,
                  scheduler: str | None = None, batch: int = 4, flush_seconds: float = 10.0,
                  progress: bool = False, on_progress=None, figures: bool = True
@@ -130,7 +107,7 @@ def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = N
                      for i in range(0, len(todo), batch))  # fmt: skip
             store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
             buffer, last, outcome = [], time.monotonic(), "aborted"  # by an error or 2nd signal
-            with stop, progress_bar(spec.total, len(done), progress) as advance:
+            with stop, progress_bar("runs", spec.total, progress, len(done)) as advance:
                 try:
                     with eng:
                         timing.update(engine=eng.name, workers=eng.workers)

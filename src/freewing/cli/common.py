@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import typer
+
+from ..io import json_safe
 
 CONFIG_OPTION = typer.Option(
     None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft)."
@@ -21,19 +22,9 @@ def load_aircraft(config: Path | None):
     return Aircraft.reference() if config is None else Aircraft.from_toml(config)
 
 
-def _clean(obj):
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    return obj
-
-
 def print_json(obj) -> None:
     """Print strict JSON (NaN/inf become null)."""
-    typer.echo(json.dumps(_clean(obj), indent=2, allow_nan=False))
+    typer.echo(json.dumps(json_safe(obj), indent=2, allow_nan=False))
 
 
 def console():

@@ -37,9 +37,9 @@ import pandas as pd
 from scipy.optimize import NonlinearConstraint, differential_evolution, minimize
 
 from ..errors import FreewingError
-from ..io import atomic_write, atomic_write_text
+from ..io import atomic_write, atomic_write_text, json_safe
+from ..progress import progress_bar
 from .evaluate import METRICS, Design, Evaluator, Study
-from .progress import progress_bar
 
 METHODS = ("slsqp", "de")
 #: Forward-difference step of SLSQP's gradients, in the scaled variables z.
@@ -146,7 +146,7 @@ class OptimizationResult:
 
         out = Path(out)
         paths = [atomic_write_text(out / "optimization.json",
-                                   json.dumps(_clean(self.report()), indent=2)),
+                                   json.dumps(json_safe(self.report()), indent=2)),
                  atomic_write(out / "history.csv", lambda p: self.history.to_csv(p, index=False))]
         paths += save(convergence_figure(self.history, self.reference_row["objective"],
                                          self.method), out / "convergence")  # fmt: skip
@@ -166,18 +166,6 @@ def _settings(design: Design) -> dict:
     return {"damping_factor": design.damping_factor, "alpha.kp": design.alpha.kp,
             "alpha.ki": design.alpha.ki, "alpha.servo_tau": design.alpha.servo_tau,
             "nz.kp": design.nz.kp, "nz.ki": design.nz.ki}  # fmt: skip
-
-
-def _clean(obj):
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, np.generic):
-        return _clean(obj.item())
-    return obj
 
 
 def optimize(variables, base: Design | None = None, study: Study | None = None,

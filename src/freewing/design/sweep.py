@@ -29,9 +29,9 @@ import pandas as pd
 
 from ..errors import ConfigError
 from ..io import atomic_write
+from ..progress import progress_bar
 from .evaluate import METRICS, Design, Evaluator, Study
 from .parameters import Parameter
-from .progress import progress_bar
 
 #: Sensitivity step as a fraction of the swept range.
 SENSITIVITY_STEP = 0.01

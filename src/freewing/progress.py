@@ -1,5 +1,5 @@
-"""Progress bars with an ETA (rich.progress) for sweeps and optimisations, on stderr so that
-``--json`` output on stdout stays clean."""
+"""Progress bars with an ETA (rich.progress) for sweeps, optimisations and campaigns, on
+stderr so that ``--json`` output on stdout stays clean."""
 
 from __future__ import annotations
 
@@ -8,10 +8,11 @@ from contextlib import contextmanager
 
 
 @contextmanager
-def progress_bar(description: str, total: int | None, enabled: bool = True
+def progress_bar(description: str, total: int | None, enabled: bool = True, completed: int = 0
                  ) -> Iterator[Callable[..., None]]:
     """Yield ``advance(n=1, **fields)``; a no-op when ``enabled`` is False. ``total`` None
-    shows a spinner-like bar without ETA."""
+    shows a spinner-like bar without ETA; ``completed`` work already done (a resumed
+    campaign)."""
     if not enabled:
         yield lambda n=1, **fields: None
         return
@@ -29,5 +30,5 @@ def progress_bar(description: str, total: int | None, enabled: bool = True
                MofNCompleteColumn(), TextColumn("{task.fields[note]}"), TimeElapsedColumn(),
                TextColumn("ETA"), TimeRemainingColumn())  # fmt: skip
     with Progress(*columns, console=Console(stderr=True), transient=False) as prog:
-        task = prog.add_task(description, total=total, note="")
+        task = prog.add_task(description, total=total, completed=completed, note="")
         yield lambda n=1, **fields: prog.update(task, advance=n, **fields)
