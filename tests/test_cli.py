@@ -88,3 +88,8 @@ def test_psd_writes_figures(tmp_path):
     assert main(["psd", "--out", str(tmp_path)]) == 0
     for name in ("psd.png", "transfer.png"):
         assert (tmp_path / name).stat().st_size > 10_000
+
+
+def test_modes_writes_eigenvalue_map(tmp_path, capsys):
+    assert main(["modes", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "modes.png").stat().st_size > 10_000

@@ -54,6 +54,9 @@ def modes(
     config: Path | None = CONFIG_OPTION,
     airspeed: float = typer.Option(150.0, help="Trim airspeed [m/s]."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m]."),
+    out: Path | None = typer.Option(
+        None, "--out", help="Also write the eigenvalue map modes.png into this folder."
+    ),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Eigenmotions of the free wing and of the same aircraft with the wing locked (eigenvalue
@@ -61,6 +64,10 @@ def modes(
     from ..analysis.study import free_and_fixed_modes
 
     result = free_and_fixed_modes(load_aircraft(config), airspeed=airspeed, altitude=altitude)
+    if out is not None:
+        from ..report.figures import modes_figure, save
+
+        save(modes_figure(result), out / "modes")
     if json_out:
         print_json({k: [m.as_dict(MODE_KEYS) for m in v] for k, v in result.items()})
         return

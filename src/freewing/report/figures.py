@@ -149,6 +149,7 @@ def modes_figure(modes_by_kind: dict):
         ax.axvline(0.0, color="k", lw=0.6)
         ax.axhline(0.0, color="k", lw=0.6)
         ax.set_xlabel("real part [1/s]")
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(6))
         ax.set_ylabel("imaginary part [rad/s]")
         ax.grid(alpha=0.3)
         ax.set_title("b) slow modes (|λ| < 0.5 1/s)" if slow else "a) all modes", loc="left",
