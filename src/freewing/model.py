@@ -52,16 +52,16 @@ class ModelArrays:
 
     def __init__(self, aircraft, aerodynamics: bool, g: float):
         from .aerodynamics.parameters import AERO_PARAMETERS, aero_parameters_of
-        from .core import eom
+        from .equations import generated as gen  # plain Python: runs once per configuration
 
         self.g = float(g)
         self.mp = mass_parameters_of(aircraft, g)
         self.MC = np.empty((5, 7, 7))
         self.GC = np.empty((5, 7, 3))
         self.FC = np.empty((5, 3))
-        eom.mass_matrix_coefficients(self.mp, self.MC)
-        eom.gravity_coefficients(self.mp, self.GC)
-        eom.first_moment_coefficients(self.mp, self.FC)
+        gen.mass_matrix_coefficients(self.mp, self.MC)
+        gen.gravity_coefficients(self.mp, self.GC)
+        gen.first_moment_coefficients(self.mp, self.FC)
         if aerodynamics:
             self.ap, self.coefficients = aero_parameters_of(aircraft)
             ac = np.asarray(aircraft.wing.ac, float)
@@ -73,11 +73,11 @@ class ModelArrays:
         self.JLC = np.empty((5, 3, 7))
         self.RRC = np.empty((5, 3, 3))
         self.RLC = np.empty((5, 3, 3))
-        eom.right_wing_point_jacobian_coefficients(self.mp, ac, self.JRC)
-        eom.left_wing_point_jacobian_coefficients(self.mp, ac * np.array([1.0, -1.0, 1.0]),
+        gen.right_wing_point_jacobian_coefficients(self.mp, ac, self.JRC)
+        gen.left_wing_point_jacobian_coefficients(self.mp, ac * np.array([1.0, -1.0, 1.0]),
                                                   self.JLC)
-        eom.right_wing_rotation_coefficients(self.mp, self.RRC)
-        eom.left_wing_rotation_coefficients(self.mp, self.RLC)
+        gen.right_wing_rotation_coefficients(self.mp, self.RRC)
+        gen.left_wing_rotation_coefficients(self.mp, self.RLC)
         self.total_mass = aircraft.total_mass
         self.damping = float(aircraft.hinge.damping)
 
