@@ -37,6 +37,7 @@ import statistics  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from machine import cpu_model  # noqa: E402
 
 import freewing as fw  # noqa: E402
 from freewing.analysis.linearize import linearize, longitudinal  # noqa: E402
@@ -48,17 +49,6 @@ from freewing.design import Design, Evaluator, Study, parse_grid, sweep  # noqa:
 from freewing.design.evaluate import GUSTS  # noqa: E402
 
 CONF = "free+alpha"
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def timed(fn, reps):

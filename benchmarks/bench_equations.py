@@ -44,6 +44,7 @@ import timeit
 import numba
 import numpy as np
 import sympy as sp
+from machine import cpu_model
 from numba import njit
 
 import freewing as fw
@@ -52,18 +53,6 @@ from freewing.core.aero import N_DIAG
 
 N_STATES = 64  # distinct states cycled through in the compiled loops
 AGREEMENT_TOL = 1e-9
-
-
-def cpu_model() -> str:
-    """CPU model name from /proc/cpuinfo (Linux), else platform.processor()."""
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def flight_states(rng, n):

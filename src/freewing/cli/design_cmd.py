@@ -41,6 +41,9 @@ CONFIGURATION_OPTION = typer.Option(
     Configuration.free_alpha, "--configuration",
     help="Closed loop assessed: free wing, + alpha controller, + n_z (hinge-moment) controller.",
 )  # fmt: skip
+AIRSPEED_OPTION = typer.Option(150.0, help="Trim airspeed [m/s].")
+ALTITUDE_OPTION = typer.Option(0.0, help="Trim altitude [m] (ISA).")
+ALPHA_OPTION = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha [deg].")
 DAMPING_OPTION = typer.Option(
     20.0, "--damping-factor",
     help="Extra hinge damping of the base design, multiples of the wing's aerodynamic "
@@ -93,9 +96,9 @@ def sweep(
     config: Path | None = CONFIG_OPTION,
     out: Path = OUT_OPTION,
     configuration: Configuration = CONFIGURATION_OPTION,
-    airspeed: float = typer.Option(150.0, help="Trim airspeed [m/s]."),
-    altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
-    alpha_deg: float = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha [deg]."),
+    airspeed: float = AIRSPEED_OPTION,
+    altitude: float = ALTITUDE_OPTION,
+    alpha_deg: float = ALPHA_OPTION,
     damping_factor: float = DAMPING_OPTION,
     min_damping: float = MIN_DAMPING_OPTION,
     lateral: bool = LATERAL_OPTION,
@@ -154,9 +157,9 @@ def optimize(
     seed: int = typer.Option(0, "--seed", help="Seed of differential evolution."),
     popsize: int = typer.Option(8, "--popsize", min=2, help="DE population per variable."),
     configuration: Configuration = CONFIGURATION_OPTION,
-    airspeed: float = typer.Option(150.0, help="Trim airspeed [m/s]."),
-    altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
-    alpha_deg: float = typer.Option(0.0, "--alpha-deg", help="Trim fuselage alpha [deg]."),
+    airspeed: float = AIRSPEED_OPTION,
+    altitude: float = ALTITUDE_OPTION,
+    alpha_deg: float = ALPHA_OPTION,
     damping_factor: float = DAMPING_OPTION,
     min_damping: float = MIN_DAMPING_OPTION,
     lateral: bool = LATERAL_OPTION,

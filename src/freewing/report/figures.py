@@ -72,9 +72,10 @@ def step_figure(responses: dict, title: str):
     return fig
 
 
-def psd_figure(models, omega=None):
-    """Paper Fig. 10 layout: S_nxnx and S_nznz for u-gusts (a, b) and w-gusts (c, d), the four
-    configurations, log-log, per rad/s."""
+def _gust_grid(models, curve, title, ylabel, suptitle, omega=None):
+    """The 2 x 2 layout of paper Fig. 10: rows u and w gusts, columns n_x and n_z, the four
+    configurations log-log against omega (rad/s); ``curve(conf, gust, resp, omega)`` gives
+    the plotted values, ``title(gust, resp)`` each panel's title after its letter."""
     from ..analysis.spectra import CONFIGURATIONS
 
     omega = np.logspace(-3, 2.5, 2000) if omega is None else omega
@@ -83,46 +84,42 @@ def psd_figure(models, omega=None):
         for col, resp in enumerate(("n_x", "n_z")):
             ax = axes[row, col]
             for conf in CONFIGURATIONS:
-                ax.loglog(omega, models.psd(conf, gust, resp, omega), color=COLOURS[conf],
-                          lw=1.2, label=conf)  # fmt: skip
-            sub = "x" if resp == "n_x" else "z"
-            ax.set_title(f"{'abcd'[2 * row + col]}) S_n{sub}n{sub}, {gust}-gust", loc="left",
+                ax.loglog(omega, curve(conf, gust, resp, omega), color=COLOURS[conf], lw=1.2,
+                          label=conf)  # fmt: skip
+            ax.set_title(f"{'abcd'[2 * row + col]}) {title(gust, resp)}", loc="left",
                          fontsize=9)  # fmt: skip
-            ax.set_ylabel(f"S_n{sub}n{sub} [g² s/rad]")
+            ax.set_ylabel(ylabel(resp))
             ax.grid(alpha=0.3, which="both")
     for ax in axes[-1]:
         ax.set_xlabel("ω [rad/s]")
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle(f"Power spectral densities in Dryden turbulence (L = "
-                 f"{models.turbulence.length_scales['w']:g} m, σ = "
-                 f"{models.turbulence.sigmas['w']:g} m/s, V = {models.turbulence.airspeed:g} m/s)")
+    fig.suptitle(suptitle)
     fig.tight_layout()
     return fig
+
+
+def psd_figure(models, omega=None):
+    """Paper Fig. 10: S_nxnx and S_nznz (g^2 s/rad) for u-gusts (a, b) and w-gusts (c, d)."""
+    def sub(resp):
+        return "x" if resp == "n_x" else "z"
+
+    t = models.turbulence
+    return _gust_grid(
+        models, models.psd,
+        lambda gust, resp: f"S_n{sub(resp)}n{sub(resp)}, {gust}-gust",
+        lambda resp: f"S_n{sub(resp)}n{sub(resp)} [g² s/rad]",
+        f"Power spectral densities in Dryden turbulence (L = {t.length_scales['w']:g} m, "
+        f"σ = {t.sigmas['w']:g} m/s, V = {t.airspeed:g} m/s)", omega,
+    )  # fmt: skip
 
 
 def transfer_figure(models, omega=None):
-    """|H_nx,ug|, |H_nz,ug|, |H_nx,wg|, |H_nz,wg| (g per m/s) of the four configurations,
-    log-log, tail gust delayed."""
-    from ..analysis.spectra import CONFIGURATIONS
-
-    omega = np.logspace(-3, 2.5, 2000) if omega is None else omega
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
-    for row, gust in enumerate(("u", "w")):
-        for col, resp in enumerate(("n_x", "n_z")):
-            ax = axes[row, col]
-            for conf in CONFIGURATIONS:
-                ax.loglog(omega, np.abs(models.transfer(conf, gust, resp, omega)),
-                          color=COLOURS[conf], lw=1.2, label=conf)  # fmt: skip
-            ax.set_title(f"{'abcd'[2 * row + col]}) |H {resp}, {gust}_gust|", loc="left",
-                         fontsize=9)  # fmt: skip
-            ax.set_ylabel("[g / (m/s)]")
-            ax.grid(alpha=0.3, which="both")
-    for ax in axes[-1]:
-        ax.set_xlabel("ω [rad/s]")
-    axes[0, 0].legend(fontsize=8)
-    fig.suptitle("Gust transfer functions (linearized closed loops)")
-    fig.tight_layout()
-    return fig
+    """|H_nx,ug|, |H_nz,ug|, |H_nx,wg|, |H_nz,wg| (g per m/s), tail gust delayed."""
+    return _gust_grid(
+        models, lambda *a: np.abs(models.transfer(*a)),
+        lambda gust, resp: f"|H {resp}, {gust}_gust|", lambda resp: "[g / (m/s)]",
+        "Gust transfer functions (linearized closed loops)", omega,
+    )  # fmt: skip
 
 
 def modes_figure(modes_by_kind: dict):
