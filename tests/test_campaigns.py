@@ -130,16 +130,20 @@ def test_level_runs_are_the_spectra_configuration(tmp_path):
 @pytest.mark.slow
 def test_monte_carlo_nz_variance_matches_lyapunov(tmp_path):
     """Level flight in Dryden turbulence (u, w; sigma 1 m/s, L 300 m), free wing uncontrolled
-    and locked wing: the mean of the per-run n_z mean squares (10 s transient dropped) has a
-    95 % t-interval that contains the Lyapunov variance of spectra.gust_models, and is narrow
-    enough (< 8 %) to catch a wrong gust scaling."""
+    and locked wing: for the locked wing the mean of the per-run n_z mean squares (10 s
+    transient dropped) has a 95 % t-interval that contains the Lyapunov variance of
+    spectra.gust_models, and is narrow enough (< 8 %) to catch a wrong gust scaling."""
     spec = CampaignSpec("level", runs=40, seed=2026, cases=("none",), compare_fixed=True,
                         t_final=60.0, transient=10.0, dt=1 / 400)  # fmt: skip
     res = run_campaign(spec, tmp_path / "lv", engine="serial")
     models = gust_models(Aircraft.reference(), turbulence=Dryden(300.0, 1.0, 150.0))
     for v in res.summary["variants"]:
-        conf = {"free": "free", "fixed": "fixed"}[v["wing"]]
-        lyap = sum(models.variance_lyapunov(conf, g, "n_z") for g in ("u", "w"))
+        if v["wing"] == "free":
+            # the reference's uncontrolled free wing (thrust held) has a slow divergent speed
+            # mode: no bounded variance to compare with, and the summary says so
+            assert "unstable" in v["lyapunov"]["error"]
+            continue
+        lyap = sum(models.variance_lyapunov("fixed", g, "n_z") for g in ("u", "w"))
         mc = v["metrics"]["nz_var_g2"]
         assert mc["n"] == 40
         lo, hi = mc["ci"]

@@ -34,7 +34,8 @@ def test_modes_json(capsys):
         for m in kind:
             assert set(m) == MODE_KEYS
     names = {m["name"] for m in d["free"]}
-    assert {"short_period", "phugoid", "wing"} <= names
+    # the reference's free-wing phugoid splits into two real speed modes
+    assert {"short_period", "speed_subsidence", "wing"} <= names
     assert "wing" not in {m["name"] for m in d["fixed"]}
 
 

@@ -13,7 +13,6 @@ from hypothesis import strategies as st
 from freewing.config import Aircraft, Fuselage, Hinge, WingHalf
 from freewing.errors import ConfigError, FreewingError
 
-CBAR = 0.55  # m, provisional mean aerodynamic chord
 
 
 @pytest.fixture
@@ -49,21 +48,35 @@ def modified(ref: Aircraft, dotted: str, value) -> dict:
 # --- reference aircraft ---------------------------------------------------------------------
 
 
-def test_reference_matches_table_1(ref):
-    m = 250.0
+@pytest.mark.parametrize("name, sweep", [("reference", 0.0), ("table1-swept", 10.0)])
+def test_reference_matches_table_1(name, sweep):
+    """Table 1 (masses; lengths as fractions of c-bar) with the paper's sweep readings: zero for
+    the aircraft it analysed (sec. IV.A), 10 deg as Table 1 prints; no body moment, C_mac = 0."""
+    ref = Aircraft.reference(name)
+    m, cbar = 250.0, ref.wing.mac
+    assert ref.name == name
     assert ref.total_mass == pytest.approx(m)
     assert ref.fuselage.mass == pytest.approx(4 / 5 * m)
     assert ref.wing_half.mass == pytest.approx(m / 10)
-    assert ref.hinge.sweep_deg == 10.0 and ref.hinge.dihedral_deg == 0.0
-    assert ref.hinge.position == pytest.approx((CBAR / 8, 0.0, 0.0))
-    assert ref.wing_half.cg == pytest.approx((-3 / 8 * CBAR, 0.85, 0.0))
+    assert ref.hinge.sweep_deg == sweep and ref.hinge.dihedral_deg == 0.0
+    assert ref.hinge.position == pytest.approx((cbar / 8, 0.0, 0.0), rel=1e-5)
+    assert ref.wing_half.cg == pytest.approx((-3 / 8 * cbar, 0.85, 0.0), rel=1e-5)
+    assert ref.wing.ac == pytest.approx((-cbar / 8, 0.85, 0.0), rel=1e-5)
+    assert ref.body.cm0 == 0.0 and ref.wing.cm_ac == 0.0
+    assert ref.propulsion.position == (0.0, 0.0, 0.0)
     assert isinstance(ref.fuselage, Fuselage)
     assert isinstance(ref.hinge, Hinge)
     assert isinstance(ref.wing_half, WingHalf)
 
 
+def test_unknown_reference_aircraft_is_named_in_the_error():
+    with pytest.raises(ConfigError, match="'swept'.*reference, table1-swept"):
+        Aircraft.reference("swept")
+
+
 def test_degrees_to_radians(ref):
-    assert ref.hinge.sweep == pytest.approx(math.pi / 18)
+    assert ref.hinge.sweep == 0.0
+    assert Aircraft.reference("table1-swept").hinge.sweep == pytest.approx(math.pi / 18)
     assert ref.hinge.dihedral == 0.0
     h = ref.replace(**{"hinge.sweep_deg": -45.0, "hinge.dihedral_deg": 30.0}).hinge
     assert h.sweep == pytest.approx(-math.pi / 4) and h.dihedral == pytest.approx(math.pi / 6)
@@ -133,7 +146,7 @@ def test_replace(ref):
     new = ref.replace(**{"hinge.sweep_deg": 5.0, "wing_half.mass": 20.0})
     assert new.hinge.sweep_deg == 5.0 and new.wing_half.mass == 20.0
     assert new.total_mass == pytest.approx(240.0)
-    assert ref.hinge.sweep_deg == 10.0  # original untouched
+    assert ref.hinge.sweep_deg == 0.0  # original untouched
     assert new.fuselage == ref.fuselage
     tensor = np.diag([1.0, 2.0, 2.5])
     assert ref.replace(**{"fuselage.inertia": tensor}).fuselage.inertia_matrix[2, 2] == 2.5

@@ -136,7 +136,9 @@ def test_one_dimensional_sweep_equals_a_direct_spectra_computation(base):
             psd = math.sqrt(sum(gm.variance_psd(conf, g, r) for g in "uw"))
             lyap = math.sqrt(sum(gm.variance_lyapunov(conf, g, r) for g in "uw"))
             ours = row[f"sigma_{r.replace('_', '')}"]
-            assert ours == pytest.approx(psd, rel=2e-4), (conf, r)
+            # 2e-3: the Lyapunov route's Pade delay against the exact one of the PSD integral
+            # (1.6e-3 for free+alpha n_x of this aircraft)
+            assert ours == pytest.approx(psd, rel=2e-3), (conf, r)
             # spectra's own Lyapunov route agrees with its PSD integral to ~1 % (its test)
             assert ours == pytest.approx(lyap, rel=1e-2), (conf, r)
 
@@ -156,13 +158,13 @@ def test_sensitivities_are_central_differences(base):
 
 
 def test_lateral_switch_and_the_slightly_unstable_spiral(base):
-    """The reference spiral doubles in ~330 s: accepted by the MIL-F-8785C 20 s criterion,
+    """The reference spiral doubles in ~268 s: accepted by the MIL-F-8785C 20 s criterion,
     rejected if 400 s are required; without --lateral it does not count."""
     assert Evaluator(Study(lateral=True)).evaluate(base)["feasible"]
     strict = Evaluator(Study(lateral=True, min_spiral_doubling=400.0)).evaluate(base)
     assert strict["status"] == "lateral" and "spiral" in strict["reason"]
     assert Evaluator(Study(min_spiral_doubling=400.0)).evaluate(base)["feasible"]
-    assert strict["spiral_eigenvalue"] == pytest.approx(math.log(2) / 330, rel=0.05)
+    assert strict["spiral_eigenvalue"] == pytest.approx(math.log(2) / 268, rel=0.05)
 
 
 def test_tables_and_figures_are_written(base, tmp_path):
@@ -195,11 +197,11 @@ def _check_optimum(res, reference_row):
 
 
 def test_slsqp_improves_on_the_reference_within_bounds_and_constraints(base):
-    """With min_damping = 0.11 the damping requirement is active: unconstrained, the
-    short-period damping of the swept, aft-ac design drops to ~0.10; constrained, SLSQP ends
-    on the boundary (Lambda ~ 17.8 deg, sigma_nz ~ 3 % below the reference)."""
+    """With min_damping = 0.095 the damping requirement is active: the reference's closed-loop
+    short period has 0.102, and the swept designs with less sigma_nz have less; constrained,
+    SLSQP ends on the boundary (Lambda ~ 28.6 deg, sigma_nz ~ 19 % below the reference)."""
     ac = base.aircraft
-    study = Study(min_damping=0.11)
+    study = Study(min_damping=0.095)
     ref = Evaluator(study).evaluate(base)
     assert ref["feasible"]
     variables = [parse_bounds("sweep=0:30", ac), parse_bounds("hinge_to_ac=-0.15:-0.03", ac)]

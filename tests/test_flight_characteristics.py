@@ -168,8 +168,11 @@ def test_paper_findings_on_modes(lins):
     wing = find(free_modes, "wing")
     assert wing.natural_frequency > 2.0 * sp_free.natural_frequency and wing.damping < 0.05
     assert not [m for m in fixed_modes if m.name == "wing"]
-    for ms in (free_modes, fixed_modes):
-        assert find(ms, "phugoid").natural_frequency < 0.2
+    # the phugoid: an oscillation below 0.2 rad/s for the fixed wing; the free wing's splits
+    # into two real roots below it (its lift is held by the hinge balance, not by the speed)
+    assert find(fixed_modes, "phugoid").natural_frequency < 0.2
+    slow = [m for m in free_modes if m.name in ("phugoid", "speed_subsidence")]
+    assert len(slow) == 2 and all(m.natural_frequency < 0.2 for m in slow)
 
 
 @pytest.fixture(scope="module")
@@ -197,8 +200,10 @@ def test_hinge_moment_step_excites_the_phugoid(steps):
     assert np.max(np.abs(hinge.nonlinear["theta"])) > math.radians(5)
 
 
+# the fixed wing of the reference (static margin 0.03 c-bar) responds about 6x as strongly per
+# radian of elevator as the free wing: its "small" step is smaller
 @pytest.mark.parametrize("kind, input, amplitude", [
-    ("free", "elevator", -0.0005), ("fixed", "elevator", -0.0005), ("free", "hinge_moment", 0.5),
+    ("free", "elevator", -0.0005), ("fixed", "elevator", -0.0001), ("free", "hinge_moment", 0.5),
 ])  # fmt: skip
 def test_linear_and_nonlinear_agree_for_small_inputs(pair, kind, input, amplitude):
     (free, tf), (fixed, tx) = pair

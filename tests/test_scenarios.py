@@ -29,24 +29,26 @@ def cases(request):
 
 
 def test_paper_findings(cases):
-    """Paper sec. IV.B: alpha control shortens the settling of the transient, and adding the
-    n_z controller brings n_z onto the set-point and improves the micro-g quality."""
+    """Paper sec. IV.B on the reference aircraft (no body moment): alpha control shortens the
+    transient and alone settles n_z onto the set-point; the uncontrolled flight never settles
+    (the tail carries the pitch-rate moment of the curved path); adding the n_z controller
+    settles too, but later and no better (docs/against-the-paper.md: nz_quality)."""
     name, res = cases
     m = {c: r.metrics for c, r in res.items()}
     assert all(r.end_reason == "completed" for r in res.values())
     # alpha control: the short-period transient dies out sooner than uncontrolled
-    assert m["alpha"]["quasi_steady_time_s"] < m["none"]["quasi_steady_time_s"]
-    # only the n_z loop settles within +-0.01 g of the set-point (uncontrolled and alpha-only
-    # flight keep the tail load that trims the fuselage: a 0.01-0.15 g offset)
-    assert m["none"]["settling_time_s"] is None and m["alpha"]["settling_time_s"] is None
-    assert m["alpha+nz"]["settling_time_s"] < 3.0
-    assert m["alpha+nz"]["usable_duration_s"] > 20.0
-    assert m["alpha+nz"]["rms_deviation_g"] < 0.006
-    for c in ("none", "alpha"):
-        assert m["alpha+nz"]["rms_deviation_late_g"] < 0.5 * m[c]["rms_deviation_late_g"]
+    assert m["alpha"]["quasi_steady_time_s"] < 0.5 * m["none"]["quasi_steady_time_s"]
+    assert m["none"]["settling_time_s"] is None
+    assert m["alpha"]["settling_time_s"] < 2.0
+    assert 3.0 < m["alpha+nz"]["settling_time_s"] < 6.0
+    for c in ("alpha", "alpha+nz"):
+        assert m[c]["usable_duration_s"] > 20.0
+        assert m[c]["rms_deviation_late_g"] < 0.1 * m["none"]["rms_deviation_late_g"]
+    # the n_z loop does not improve on alpha control alone: its late RMS error is no smaller
+    assert m["alpha+nz"]["rms_deviation_late_g"] > m["alpha"]["rms_deviation_late_g"]
     # the fuselage attitude is held by the alpha loop
     late = res["alpha"].time > 5.0
-    assert np.abs(res["alpha"]["alpha"][late]).max() < math.radians(0.02)
+    assert np.abs(res["alpha"]["alpha"][late]).max() < math.radians(0.05)
 
 
 def test_zero_g_trajectory_is_a_parabola():

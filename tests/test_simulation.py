@@ -158,7 +158,7 @@ def test_stall_margin_event(level):
     vs = end.stall_speed(model, 0.0)
     assert 30.0 < vs < 70.0  # 250 kg, 1.9 m^2, C_L,max ~ 1
     x0 = tr.state.copy()
-    x0[4] = 1.2  # steep climb, thrust = drag only
+    x0[4] = 1.4  # steep climb, thrust = drag only (at 69 deg it pushes over at 59 m/s)
     res = simulate(model, x0, 30.0, inputs=fw.Inputs(elevator=tr.elevator))
     assert res.end_reason == "airspeed"
     assert res["airspeed"][-1] <= 1.2 * vs < res["airspeed"][-2]

@@ -20,13 +20,21 @@ def table(models):
     return variance_table(models)
 
 
-def test_psd_and_lyapunov_variances_agree_within_one_percent(table):
+def test_psd_and_lyapunov_variances_agree_within_one_percent(table, models):
+    """Every stable configuration: the two routes agree. The uncontrolled free wing of the
+    reference aircraft (thrust held) has a slow divergent speed mode, so no bounded variance:
+    its Lyapunov entries are NaN (its PSD integral is that of the transfer function)."""
     assert len(table) == 8
     for row in table:
+        unstable = np.linalg.eigvals(models.systems[row["configuration"]].A).real.max() > 1e-6
         for resp in ("nx", "nz"):
             a, b = row[f"var_{resp}_psd"], row[f"var_{resp}_lyapunov"]
-            assert a > 0 and b > 0
-            assert a == pytest.approx(b, rel=0.01), row
+            assert a > 0
+            if unstable:
+                assert np.isnan(b), row
+            else:
+                assert a == pytest.approx(b, rel=0.01), row
+    assert [r["configuration"] for r in table if np.isnan(r["var_nz_lyapunov"])] == ["free"] * 2
 
 
 @pytest.mark.parametrize("conf", ["fixed", "free+alpha+moment"])
@@ -72,14 +80,15 @@ def test_all_configurations_present(models):
     assert tuple(models.systems) == CONFIGURATIONS
 
 
-def test_controllers_reduce_the_w_gust_nz_variance(table):
-    """Paper sec. IV.C: alpha control suppresses the free wing's short-period response and the
-    hinge-moment controller reduces the gust sensitivity further (with the inertial alpha
-    measurement, the reading of the paper's model; see docs/against-the-paper.md)."""
-    var = {r["configuration"]: r["var_nz_lyapunov"] for r in table if r["gust"] == "w"}
+def test_controllers_and_the_w_gust_nz_variance(table):
+    """Paper sec. IV.C: alpha control suppresses the free wing's short-period response (with
+    the inertial alpha measurement, the reading of the paper's model). For the reference
+    aircraft the hinge-moment controller does *not* reduce the total n_z variance further: it
+    is 1.08 x that of alpha control alone (docs/against-the-paper.md)."""
+    var = {r["configuration"]: r["var_nz_psd"] for r in table if r["gust"] == "w"}
     assert var["free"] < var["fixed"]
     assert var["free+alpha"] < var["free"]
-    assert var["free+alpha+moment"] < var["free+alpha"]
+    assert var["free+alpha+moment"] / var["free+alpha"] == pytest.approx(1.08, abs=0.02)
 
 
 def test_alpha_control_suppresses_the_short_period_peak(models):
@@ -94,5 +103,5 @@ def test_air_data_alpha_control_is_worse_in_gusts():
     from freewing.control import AlphaController
 
     air = gust_models(fw.Aircraft.reference(), alpha=AlphaController(measurement="air"))
-    assert air.variance_lyapunov("free+alpha", "w", "n_z") > 2 * air.variance_lyapunov(
+    assert air.variance_lyapunov("free+alpha", "w", "n_z") > 2 * air.variance_psd(
         "free", "w", "n_z")

@@ -245,15 +245,25 @@ def gust_models(
 
 def variance_table(models: GustModels) -> list[dict]:
     """One row per configuration and gust component: the n_x and n_z variances (g^2) by the
-    PSD integral and by the Lyapunov equation."""
+    PSD integral and by the Lyapunov equation. A configuration with an unstable mode has no
+    bounded variance: its Lyapunov entries are NaN, and its PSD integral is that of the
+    transfer function |H(j omega)|^2 S_gg (what the paper's frequency-domain method computes
+    whatever the stability)."""
+
+    def lyapunov(conf, gust, response):
+        try:
+            return models.variance_lyapunov(conf, gust, response)
+        except ValueError:  # unstable, or a neutral mode excited: unbounded
+            return float("nan")
+
     rows = []
     for conf in CONFIGURATIONS:
         for gust in GUSTS:
             rows.append({
                 "configuration": conf, "gust": gust,
                 "var_nx_psd": models.variance_psd(conf, gust, "n_x"),
-                "var_nx_lyapunov": models.variance_lyapunov(conf, gust, "n_x"),
+                "var_nx_lyapunov": lyapunov(conf, gust, "n_x"),
                 "var_nz_psd": models.variance_psd(conf, gust, "n_z"),
-                "var_nz_lyapunov": models.variance_lyapunov(conf, gust, "n_z"),
+                "var_nz_lyapunov": lyapunov(conf, gust, "n_z"),
             })  # fmt: skip
     return rows

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 import typer
@@ -16,10 +15,14 @@ from .app import app
 def init(
     file: Path = typer.Argument(..., help="Aircraft TOML file to write."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
+    aircraft: str = typer.Option("reference", "--aircraft",
+                                 help="Shipped aircraft to copy: reference or table1-swept."),
 ) -> None:
-    """Write a commented copy of the reference aircraft (SI units, degrees in *_deg keys)."""
+    """Write a commented copy of a shipped aircraft (SI units, degrees in *_deg keys)."""
+    from ..config.aircraft import reference_text
+
     if file.exists() and not force:
         raise FreewingError(f"{file}: exists; use --force to overwrite it")
-    text = resources.files("freewing.config").joinpath("reference.toml").read_text("utf-8")
+    text = reference_text(aircraft)
     atomic_write_text(file, text)
     typer.echo(f"wrote {file}")

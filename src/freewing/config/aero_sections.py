@@ -8,7 +8,7 @@ overrides the estimate (wind-tunnel or vortex-lattice data). SI units, degrees i
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import AfterValidator, Field, model_validator
 
@@ -134,3 +134,21 @@ class Limits(ConfigModel):
     fuselage_alpha_deg: Interval = (-20.0, 20.0)
     hinge_moment: Positive = 1000.0
     elevator_rate_deg_s: Positive = 60.0
+
+
+class AerodynamicModel(ConfigModel):
+    """Options of the aerodynamic model (:mod:`freewing.core.aero`); the defaults are the paper's
+    model.
+
+    wing_pitch_damping: "plunge" (the paper's: the wing's only pitch damping is the plunge of its
+    aerodynamic centre, "the small aerodynamic damping of the wing", sec. IV.A) or
+    "thin-airfoil" (quasi-steady thin-airfoil theory: lift at the 3/4-chord angle of attack and
+    the pitch-rate moment C_m,c/4 = -(pi/4) c omega_y / V; Bisplinghoff, Ashley & Halfman,
+    *Aeroelasticity*, sec. 5-6).
+    compressibility: "incompressible" (the paper's linear model) or "prandtl-glauert" (lift
+    slopes follow the flight Mach number by the Prandtl-Glauert factor in the Helmbold-
+    Diederich formula, DATCOM sec. 4.1.3.2; about +7.5 % for the wing at M = 0.44).
+    """
+
+    wing_pitch_damping: Literal["plunge", "thin-airfoil"] = "plunge"
+    compressibility: Literal["incompressible", "prandtl-glauert"] = "incompressible"

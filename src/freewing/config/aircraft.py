@@ -27,7 +27,15 @@ import numpy as np
 import tomli_w
 from pydantic import AfterValidator, Field, ValidationError
 
-from freewing.config.aero_sections import Body, Fin, Limits, Propulsion, Tail, Wing
+from freewing.config.aero_sections import (
+    AerodynamicModel,
+    Body,
+    Fin,
+    Limits,
+    Propulsion,
+    Tail,
+    Wing,
+)
 from freewing.config.base import (
     ConfigModel,
     HingeAngleDeg,
@@ -39,6 +47,19 @@ from freewing.config.base import (
     _readonly,
 )
 from freewing.errors import ConfigError
+
+#: Shipped aircraft: name -> file in this package (:meth:`Aircraft.reference`).
+REFERENCE_AIRCRAFT = {"reference": "reference.toml", "table1-swept": "table1-swept.toml"}
+
+
+def reference_text(name: str = "reference") -> str:
+    """The commented TOML text of a shipped aircraft (:data:`REFERENCE_AIRCRAFT`)."""
+    if name not in REFERENCE_AIRCRAFT:
+        raise ConfigError(f"reference aircraft {name!r}: unknown; the shipped ones are "
+                          f"{', '.join(REFERENCE_AIRCRAFT)}")
+    res = resources.files(__package__).joinpath(REFERENCE_AIRCRAFT[name])
+    return res.read_text(encoding="utf-8")
+
 
 # --- sections -------------------------------------------------------------------------------
 
@@ -107,6 +128,7 @@ class Aircraft(ConfigModel):
     body: Body | None = None
     propulsion: Propulsion = Propulsion()
     limits: Limits = Limits()
+    aerodynamic_model: AerodynamicModel = AerodynamicModel()
 
     def require_aerodynamics(self, source: str = "aircraft") -> None:
         """Raise ConfigError naming the missing sections the aerodynamic model needs."""
@@ -145,10 +167,16 @@ class Aircraft(ConfigModel):
         return cls._from_toml_text(text, str(path))
 
     @classmethod
-    def reference(cls) -> Aircraft:
-        """The shipped reference aircraft (paper, Table 1; inertias estimated)."""
-        res = resources.files(__package__).joinpath("reference.toml")
-        return cls._from_toml_text(res.read_text(encoding="utf-8"), "reference.toml")
+    def reference(cls, name: str = "reference") -> Aircraft:
+        """A shipped aircraft by name (:data:`REFERENCE_AIRCRAFT`): "reference" (default), the
+        aircraft the paper analysed (Table 1 with zero sweep, sec. IV.A), or "table1-swept"
+        (Table 1 as printed, sweep 10 deg); both calibrated to the paper's trim (inertias
+        estimated; docs/reference-aircraft.md)."""
+        filename = REFERENCE_AIRCRAFT.get(name)
+        if filename is None:
+            raise ConfigError(f"reference aircraft {name!r}: unknown; the shipped ones are "
+                              f"{', '.join(REFERENCE_AIRCRAFT)}")
+        return cls._from_toml_text(reference_text(name), filename)
 
     @classmethod
     def _from_toml_text(cls, text: str, source: str) -> Aircraft:
