@@ -16,6 +16,9 @@ AERO_PARAMETERS: tuple[str, ...] = (
     "S_v", "fin_x", "fin_y", "fin_z", "CLa_v", "eta_v",
     "cd0_b", "cm0_b", "cma_b", "cmq_b",
     "thrust_x", "thrust_y", "thrust_z",
+    "thin_airfoil", "prandtl_glauert",
+    "pg_w_a2", "pg_w_t2", "pg_w_den", "pg_h_a2", "pg_h_t2", "pg_h_den",
+    "pg_v_a2", "pg_v_t2", "pg_v_den",
 )  # fmt: skip
 
 AERO_INDEX = {name: i for i, name in enumerate(AERO_PARAMETERS)}
@@ -27,6 +30,13 @@ def aero_parameters_of(aircraft) -> tuple[np.ndarray, AeroCoefficients]:
     The downwash lag arm is the x distance from the wing's aerodynamic centre (right half, at
     theta_w = 0) to the tailplane's; the lag time is arm / V (Mulder et al., ch. 8: the
     "alpha-dot" tail contribution).
+
+    Options (``aircraft.aerodynamic_model``): ``thin_airfoil`` 1 for the quasi-steady
+    thin-airfoil wing pitch damping, ``prandtl_glauert`` 1 for Mach-dependent lift slopes; then
+    ``pg_<s>_a2`` = (A / kappa)^2, ``pg_<s>_t2`` = tan^2 Lambda_c/2 and ``pg_<s>_den`` = the
+    Helmbold-Diederich denominator 2 + sqrt(4 + a2 (1 - M_design^2 + t2)) of wing (w),
+    tailplane (h) and fin (v) (:func:`freewing.aerodynamics.estimation.lift_slope_datcom`; the
+    same geometry as their estimates in :func:`freewing.aerodynamics.estimation.resolve`).
     """
     aircraft.require_aerodynamics()
     co = resolve(aircraft)
@@ -51,5 +61,16 @@ def aero_parameters_of(aircraft) -> tuple[np.ndarray, AeroCoefficients]:
         "cd0_b": body.cd0, "cm0_b": body.cm0, "cma_b": co.body_cm_alpha, "cmq_b": body.cm_q,
         "thrust_x": aircraft.propulsion.position[0], "thrust_y": aircraft.propulsion.position[1],
         "thrust_z": aircraft.propulsion.position[2],
+        "thin_airfoil": float(aircraft.aerodynamic_model.wing_pitch_damping == "thin-airfoil"),
+        "prandtl_glauert": float(aircraft.aerodynamic_model.compressibility == "prandtl-glauert"),
     }  # fmt: skip
+    b2 = 1.0 - wing.design_mach**2
+    for s, (aspect, kappa, sweep) in {
+        "w": (wing.aspect_ratio, wing.section_lift_slope / (2.0 * math.pi), L),
+        "h": (tail.span**2 / tail.area, 1.0, math.radians(tail.sweep_deg)),
+        "v": (1.55 * fin.span**2 / fin.area, 1.0, 0.0),
+    }.items():
+        a2, t2 = (aspect / kappa) ** 2, math.tan(sweep) ** 2
+        values.update({f"pg_{s}_a2": a2, f"pg_{s}_t2": t2,
+                       f"pg_{s}_den": 2.0 + math.sqrt(4.0 + a2 * (b2 + t2))})
     return np.array([values[k] for k in AERO_PARAMETERS], dtype=np.float64), co

@@ -8,17 +8,34 @@ Loads, all as generalized forces by virtual work (partial velocities from the ge
   the local velocity (paper sec. III, effect 1). alpha_w is the angle between the local air
   velocity and the wing plane, C_L = C_L_alpha (alpha_w - alpha_0), C_D = C_D0 + k C_L^2, on
   half the wing area each; an optional C_m_ac acts on the wing body. These forces act on the
-  wing bodies, so they produce the hinge moment;
+  wing bodies, so they produce the hinge moment. The wing's only pitch damping is then the
+  plunge of its ac (the paper's model: "the small aerodynamic damping of the wing");
+- optional quasi-steady thin-airfoil pitch damping of each half (aerodynamic parameter
+  ``thin_airfoil`` = 1; quasi-steady Theodorsen, i.e. C(k) = 1 without apparent mass:
+  Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, 1955, sec. 5-6, Eqs. 5-308/5-309; Katz &
+  Plotkin, *Low-Speed Aerodynamics*, 2nd ed., sec. 13.8): with omega_y the half's inertial
+  pitch rate about its own y axis (fuselage rate plus s), the lift follows the angle of attack
+  at the 3/4-chord point, alpha + (c/2) omega_y / V, and a pitching moment
+  C_m,c/4 = -(pi/4) c omega_y / V acts about the ac (the quarter chord);
+- optional Prandtl-Glauert compressibility (aerodynamic parameter ``prandtl_glauert`` = 1): the
+  lift slopes of wing, tailplane and fin (and the downwash, proportional to the wing's lift
+  slope) follow the flight Mach number M = V / a(h) through the compressible Helmholtz-
+  Diederich formula of :func:`freewing.aerodynamics.estimation.lift_slope_datcom` (DATCOM sec.
+  4.1.3.2: the Prandtl-Glauert factor beta = sqrt(1 - M^2) applied to a finite wing), as the
+  ratio C_L_alpha(M) / C_L_alpha(M_design) of each surface;
 - tailplane: lift at its ac from the local air velocity (fuselage velocity plus the pitch-rate
   term q x r_tail: the tail's C_Z_q / C_m_q), with downwash epsilon = (d eps/d alpha_w)
   (alpha_w - alpha_0) that depends on the wing's angle of attack, so on theta_w as well as on
   alpha (effect 2), and elevator tau_e delta_e;
-- unsteady effect (effect 3): the downwash reaches the tail after the lag l/V, and only the
-  changes of alpha_w through w and through theta_w are lagged:
-  eps(t) = deps/dalpha (alpha_w - alpha_0 - l/V (d alpha_w/d w  w_dot + d alpha_w/d theta_w s))
-  (the classical tail C_Z_alpha_dot / C_m_alpha_dot, Mulder et al. ch. 8). The w_dot part is
-  returned separately (F_wdot) and moved to the left-hand side of the equations of motion;
-  the wing's own unsteady aerodynamics are neglected, as in the paper;
+- unsteady effect (effect 3): the downwash reaches the tail after the lag tau = l/V. The
+  changes of alpha_w through the aircraft's own motion are lagged to first order:
+  eps(t) = deps/dalpha (alpha_w* - alpha_0 - l/V (d alpha_w/d w  w_dot + d alpha_w/d theta_w s))
+  (the classical tail C_Z_alpha_dot / C_m_alpha_dot, Mulder et al. ch. 8), and the change of
+  alpha_w through the gust is delayed exactly, like the gust itself: alpha_w* is the wing's
+  angle of attack with the wind the *tail* sees (``gust_tail``), which in a frozen field
+  (Taylor) is the wind the wing saw tau earlier, so the downwash the wing shed then reaches the
+  tail now. The w_dot part is returned separately (F_wdot) and moved to the left-hand side of
+  the equations of motion; the wing's own unsteady aerodynamics are neglected, as in the paper;
 - fin: side force at its ac from the local sideslip (the paper models symmetric flight only;
   the fin gives the lateral motion weathercock stability and yaw damping);
 - fuselage: drag of body, tailplane and fin (C_D0, wing reference area) along the air velocity
@@ -37,7 +54,7 @@ import math
 
 from numba import njit
 
-from ..environment.atmosphere import isa_density_core
+from ..environment.atmosphere import isa_core
 from .eom import at_theta_w, borrow, stack_empty, state_trig
 
 _jit = njit(cache=True)
@@ -93,14 +110,19 @@ def _add_fuselage_point_force(rx, ry, rz, fx, fy, fz, F):
 
 
 @_inline
-def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
+def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, F):
     """Loads of one wing half; adds its generalized forces to F and returns (alpha_w,
-    d alpha_w/d w, d alpha_w/d theta_w, lift). basis: (cos, sin, cos 2, sin 2) of theta_w;
-    wind: fuselage axes."""
+    d alpha_w/d w, d alpha_w/d theta_w, lift, alpha_w*). basis: (cos, sin, cos 2, sin 2) of
+    theta_w; wind, wind_t: the wind at the wing and at the tail, fuselage axes; alpha_w* the
+    effective angle of attack with wind_t (for the downwash, see the module docstring);
+    lift_factor: compressibility factor of the lift slope (1 = incompressible)."""
     # J: partial velocities of the ac (wing axes), sum_k JC[k] b_k; columns 7 and 8: its air
-    # velocity v and dv/dtheta_w at fixed omega and wind
+    # velocity v and dv/dtheta_w at fixed omega and wind; T: the difference of the air velocity
+    # with the tail's wind, R^T (wind - wind_t)
     J = stack_empty(3, 9)
+    T = stack_empty(1, 3)[0]
     gusty = wind[0] != 0.0 or wind[1] != 0.0 or wind[2] != 0.0
+    gust_differs = wind[0] != wind_t[0] or wind[1] != wind_t[1] or wind[2] != wind_t[2]
     for i in range(3):
         v = 0.0
         dv = 0.0
@@ -108,11 +130,13 @@ def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
             J[i, j], dJ = at_theta_w(JC, i, j, basis)
             v += J[i, j] * x[7 + j]
             dv += dJ * x[7 + j]
-        if gusty:  # minus R^T wind (wing axes)
+        T[i] = 0.0
+        if gusty or gust_differs:  # minus R^T wind (wing axes)
             for j in range(3):
                 R, dR = at_theta_w(RC, j, i, basis)
                 v -= R * wind[j]
                 dv -= dR * wind[j]
+                T[i] += R * (wind[j] - wind_t[j])
         J[i, 7] = v
         J[i, 8] = dv
     v0, v1, v2 = J[0, 7], J[1, 7], J[2, 7]
@@ -121,7 +145,13 @@ def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
     V = math.sqrt(V2)
     vh = math.sqrt(vh2)
     alpha = math.atan2(v2, vh)
-    CL = ap[5] * (alpha - ap[6])
+    alpha_q = 0.0  # 3/4-chord angle-of-attack increment (thin-airfoil pitch damping)
+    if ap[33] != 0.0:
+        omega_y = x[13]
+        for i in range(3):
+            omega_y += at_theta_w(RC, i, 1, basis)[0] * x[10 + i]
+        alpha_q = 0.5 * ap[1] * omega_y / V
+    CL = lift_factor * ap[5] * (alpha + alpha_q - ap[6])
     CD = ap[7] + ap[8] * CL * CL
     qS = 0.5 * rho * V2 * 0.5 * ap[0]
     # lift along (v2 v0, v2 v1, -vh^2) / (V vh): perpendicular to v, in the plane of v and the
@@ -134,8 +164,10 @@ def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
     f2 = -k * (CL * vh + CD * v2)
     for j in range(7):
         F[j] += J[0, j] * f0 + J[1, j] * f1 + J[2, j] * f2
-    if ap[9] != 0.0:  # C_m_ac about the wing y axis, on the wing body: J_Omega^T (0, M, 0)
-        M = qS * ap[1] * ap[9]
+    if ap[9] != 0.0 or alpha_q != 0.0:  # C_m_ac (and the thin-airfoil pitch-rate moment
+        # -(pi/4) c omega_y / V = -(pi/2) alpha_q) about the wing y axis, on the wing body:
+        # J_Omega^T (0, M, 0)
+        M = qS * ap[1] * (ap[9] - 0.5 * math.pi * alpha_q)
         for i in range(3):
             F[3 + i] += at_theta_w(RC, i, 1, basis)[0] * M
         F[6] += M
@@ -145,7 +177,20 @@ def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
     g2 = vh / V2
     dadw = g0 * J[0, 2] + g1 * J[1, 2] + g2 * J[2, 2]
     dadth = g0 * J[0, 8] + g1 * J[1, 8] + g2 * J[2, 8]
-    return alpha, dadw, dadth, qS * CL
+    alpha_t = alpha
+    if gust_differs:  # the same air velocity with the tail's wind
+        t0, t1, t2 = v0 + T[0], v1 + T[1], v2 + T[2]
+        alpha_t = math.atan2(t2, math.sqrt(t0 * t0 + t1 * t1))
+    return alpha, dadw, dadth, qS * CL, alpha_t + alpha_q
+
+
+@_inline
+def _compressibility(ap, b2, offset):
+    """C_L_alpha(M) / C_L_alpha(M_design) of a surface by the compressible Helmbold-Diederich
+    formula (:func:`freewing.aerodynamics.estimation.lift_slope_datcom`), with b2 = beta^2 =
+    1 - M^2 and the surface's (A / kappa)^2, tan^2 Lambda_c/2 and denominator at M_design in
+    ap[offset:offset + 3]: 2 pi A / (2 + sqrt(4 + (A/kappa)^2 (beta^2 + tan^2)))."""
+    return ap[offset + 2] / (2.0 + math.sqrt(4.0 + ap[offset] * (b2 + ap[offset + 1])))
 
 
 @_jit
@@ -163,7 +208,7 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     trig = state_trig(x)
     cw, sw = trig[6], trig[7]
     basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)
-    rho = isa_density_core(-x[2])
+    rho, _, _, sound = isa_core(-x[2])
     wind_w = _to_body(trig, ctrl[3], ctrl[4], ctrl[5])
     wt0, wt1, wt2 = _to_body(trig, ctrl[6], ctrl[7], ctrl[8])
     u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
@@ -180,10 +225,22 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     F[2] -= drag * va2
     F[4] += qbar * S * cbar * (ap[27] + ap[28] * alpha + ap[29] * q * cbar / (2.0 * V))
 
+    # compressibility factors of wing, tailplane and fin lift slopes
+    mach = V / sound
+    k_w = k_h = k_v = 1.0
+    if ap[34] != 0.0:
+        b2 = 1.0 - mach * mach
+        if b2 < 0.01:  # the linear theory's limit: hold beta at 0.1 (M = 0.995) and above
+            b2 = 0.01
+        k_w = _compressibility(ap, b2, 35)
+        k_h = _compressibility(ap, b2, 38)
+        k_v = _compressibility(ap, b2, 41)
+
     # wing halves
-    res_r = _wing_half(x, basis, JRC, RRC, wind_w, ap, rho, F)
-    res_l = _wing_half(x, basis, JLC, RLC, wind_w, ap, rho, F)
-    alpha_w = 0.5 * (res_r[0] + res_l[0])
+    wind_t = (wt0, wt1, wt2)
+    res_r = _wing_half(x, basis, JRC, RRC, wind_w, wind_t, ap, rho, k_w, F)
+    res_l = _wing_half(x, basis, JLC, RLC, wind_w, wind_t, ap, rho, k_w, F)
+    alpha_w = 0.5 * (res_r[4] + res_l[4])
     dadw = 0.5 * (res_r[1] + res_l[1])
     dadth = 0.5 * (res_r[2] + res_l[2])
 
@@ -195,13 +252,14 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     Vt2 = vt0 * vt0 + vt1 * vt1 + vt2 * vt2
     alpha_t = math.atan2(vt2, vt0)
     lag = ap[19] / V
-    eps = ap[18] * (alpha_w - ap[6] - lag * dadth * x[13])
+    deps = k_w * ap[18]
+    eps = deps * (alpha_w - ap[6] - lag * dadth * x[13])
     alpha_h = alpha_t + ap[15] - eps + ap[16] * ctrl[0]
-    qSa = 0.5 * rho * Vt2 * ap[17] * ap[10] * ap[14]
+    qSa = 0.5 * rho * Vt2 * ap[17] * ap[10] * k_h * ap[14]
     L_t = qSa * alpha_h
     s_t, c_t = _direction(vt2, vt0)  # lift direction (sin alpha_t, 0, -cos alpha_t)
     _add_fuselage_point_force(rx, ry, rz, L_t * s_t, 0.0, -L_t * c_t, F)
-    k = qSa * ap[18] * lag * dadw
+    k = qSa * deps * lag * dadw
     _add_fuselage_point_force(rx, ry, rz, k * s_t, 0.0, -k * c_t, F_wdot)
 
     # fin
@@ -211,7 +269,7 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     vf2 = w + p * ry - q * rx - wt2
     Vf2 = vf0 * vf0 + vf1 * vf1 + vf2 * vf2
     beta_f = math.asin(vf1 / math.sqrt(Vf2))
-    Y = 0.5 * rho * Vf2 * ap[25] * ap[20] * ap[24] * beta_f
+    Y = 0.5 * rho * Vf2 * ap[25] * ap[20] * k_v * ap[24] * beta_f
     s_f, c_f = _direction(vf1, vf0)  # side-force direction (sin beta_xy, -cos beta_xy, 0)
     _add_fuselage_point_force(rx, ry, rz, Y * s_f, -Y * c_f, 0.0, F)
 
