@@ -24,7 +24,8 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-N_STAGES = 8
+#: 8 stages and one cached outcome per reading (freewing.report.readings.READINGS)
+N_STAGES = 8 + 4
 
 
 def cli(*args, timeout=600):
@@ -55,8 +56,15 @@ def test_writes_report_results_figures_and_data(cold):
         assert (out / "data" / name).stat().st_size > 10_000
     assert not list(out.rglob("*.tmp"))
     html = (out / "report.html").read_text()
-    assert html.count('<img src="data:image/png;base64,') == len(FIGURES) + 1
-    assert html.count("<figcaption>") == len(FIGURES) + 1
+    # one compact figure per reading that changes a verdict
+    r = json.loads((out / "results.json").read_text())
+    changing = [x["key"] for x in r["robustness"]["readings"] if x["changed"]]
+    for key in changing:
+        assert (out / "figures" / f"reading_{key}.png").stat().st_size > 10_000
+    n_figures = len(FIGURES) + 1 + len(changing)
+    assert html.count('<img src="data:image/png;base64,') == n_figures
+    assert html.count("<figcaption>") == n_figures
+    assert r["robustness"]["headline"]["text"] in html.replace("&#x27;", "'")
     assert html.count("<caption>") == html.count("<table>")
     assert "<script" not in html and "http://" not in html and "https://" not in html
     assert 'id="paper">Against the paper' in html
@@ -85,7 +93,15 @@ def test_results_json_equals_the_library(cold):
     assert m["settling_time_s"]["value"] == run.metrics["settling_time_s"]
     assert r["meta"]["aircraft"]["content_hash"] == ac.content_hash()
     comp = r["comparison"]
-    assert len(comp["claims"]) == 13 and len(comp["trim"]) == 4
+    assert len(comp["claims"]) == 14 and len(comp["trim"]) == 4
+    rob = r["robustness"]
+    assert [x["key"] for x in rob["readings"]] == ["sweep", "m0", "alpha", "hinge_damping"]
+    assert set(rob["baseline"]["claims"]) == {c["key"] for c in comp["claims"]}
+    for x in rob["readings"]:
+        assert set(x["claims"]) == set(rob["baseline"]["claims"])
+        assert x["changed"] == [k for k in x["claims"]
+                                if x["claims"][k]["verdict"] != rob["baseline"]["claims"][k]
+                                ["verdict"]]  # fmt: skip
     assert {c["verdict"] for c in comp["claims"] + comp["trim"]} <= {"agrees", "disagrees"}
     assert all(t["verdict"] == "agrees" for t in comp["trim"])
 

@@ -56,11 +56,18 @@ class _RichListener(Listener):
         from ..report.stages import stages
 
         self.progress = progress
+        from ..report.readings import READINGS
+
         self.tasks = {s.name: progress.add_task(s.title, total=1, start=False)
                       for s in stages()}  # fmt: skip
+        for r in READINGS.values():
+            self.tasks[f"reading-{r.key}"] = progress.add_task(f"reading: {r.question}", total=1,
+                                                               start=False)  # fmt: skip
         self.tasks["write"] = progress.add_task("report, figures, data", total=1, start=False)
 
     def start(self, name: str, title: str) -> None:
+        if name not in self.tasks:
+            self.tasks[name] = self.progress.add_task(title, total=1, start=False)
         self.progress.start_task(self.tasks[name])
 
     def finish(self, record) -> None:

@@ -73,7 +73,8 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
     a "png" in each) and the relative paths of the written ``files``."""
     m = results["meta"]
     fig = Figures(figures)
-    body = [_against(results), sections.modes(results, fig), sections.steps(results, fig),
+    body = [_against(results), sections.robustness(results, fig),
+            sections.modes(results, fig), sections.steps(results, fig),
             sections.trajectories(results, fig), sections.encounter(results, fig),
             sections.gust(results, fig)]
     listing = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)

@@ -29,7 +29,8 @@ class Value:
 @dataclass(frozen=True)
 class Claim:
     """A qualitative statement of the paper; ``key`` names its criterion in
-    :mod:`freewing.report.verdicts`."""
+    :data:`freewing.report.verdicts.CRITERIA` (registered with
+    :func:`freewing.report.verdicts.criterion`)."""
 
     key: str
     text: str
@@ -92,4 +93,7 @@ CLAIMS: tuple[Claim, ...] = (
           "the free wing's short period).", "sec. IV.C, Fig. 10"),
     Claim("gust_moment", "The hinge-moment (n_z) controller reduces the gust sensitivity "
           "further.", "sec. IV.C, Fig. 10"),
+    Claim("gust_high", "In the high-frequency range the free wing has a disadvantage over the "
+          "fixed wing because of its high natural frequency (the wing mode).",
+          "sec. IV.C, Fig. 10 (its last sentence)"),
 )  # fmt: skip

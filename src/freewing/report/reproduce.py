@@ -132,7 +132,8 @@ def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool =
     from .. import __version__
     from . import results as results_mod
     from .cache import StageCache, source_hash
-    from .stages import stages
+    from .readings import run_readings
+    from .stages import StageResult, model_of, stages
     from .verdicts import compare
 
     aircraft, out = prepare(config, out)
@@ -148,12 +149,20 @@ def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool =
                                           lambda st=st: st.compute(aircraft, **st.params))
         records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
         listener.finish(records[-1])
-    listener.start("write", "report, figures, data")
-    t0 = time.perf_counter()
     results = results_mod.build(_meta(aircraft, config, src),
                                 {k: v.data for k, v in outputs.items()})
+    results["model"] = model_of(aircraft)
     results["paper"] = _paper()
     results["comparison"] = compare(results)
+    readings = run_readings(aircraft, {}, results, results["comparison"]["claims"],
+                            lambda ac: StageCache(out / ".cache", {**cache.base, "aircraft":
+                                                                   ac.content_hash()}, fresh),
+                            listener)  # fmt: skip
+    results["robustness"] = readings.table
+    outputs["readings"] = StageResult({}, readings.figures)
+    records.extend(readings.timings)
+    listener.start("write", "report, figures, data")
+    t0 = time.perf_counter()
     _write(out, outputs, results)
     records.append(StageRecord("write", "report, figures, data", False,
                                time.perf_counter() - t0))

@@ -75,6 +75,7 @@ def _gust(d: dict) -> dict:
                            for r in rows],
         "short_period": {k: quantities({n: m[n] for n in ("damping", "natural_frequency")})
                          for k, m in d["short_period"].items()},
+        "wing_mode_frequency": q(d["wing_mode_frequency"], "rad/s"),
         "bands": {b: {"from": q(lo, "rad/s"), "to": q(hi, "rad/s")}
                   for b, (lo, hi) in d["bands"].items()},
         "band_variance_nz": {b: {c: {g: q(v, "g^2") for g, v in by_g.items()}

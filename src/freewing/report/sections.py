@@ -6,7 +6,27 @@ from __future__ import annotations
 
 from html import escape
 
-from .markup import num, table
+from .markup import num, table, verdict
+
+#: Where the report's readers find the readings explained (relative to the repository).
+DOCS = "docs/against-the-paper.md"
+
+
+def _alpha_words(r: dict) -> str:
+    """Which alpha each controller measures, in words, from results["model"]."""
+    m = r.get("model", {}).get("alpha_measurement", "inertial")
+    how = ("inertially: atan(w/u) of the inertial velocity, blind to gusts" if m == "inertial"
+           else "by air data (a vane): the gusts included")  # fmt: skip
+    return (f"The alpha controller measures the fuselage α {how}; the n_z controller measures "
+            f"n_z at the payload (see {DOCS}, 'What α is').")
+
+
+def _damping_words(r: dict) -> str:
+    m = r.get("model", {})
+    k = m.get("damping_factor")
+    aero = ("quasi-steady thin-airfoil wing damping" if m.get("wing_pitch_damping") ==
+            "thin-airfoil" else "the wing's aerodynamic (ac plunge) damping")  # fmt: skip
+    return f"Hinge damping: {aero}" + (f" + {k:g} × it added mechanically." if k else ".")
 
 _MODE_KEYS = ("damping", "natural_frequency", "period", "time_to_half")
 _METRICS = ("settling_time_s", "quasi_steady_time_s", "rms_deviation_g", "rms_deviation_late_g",
@@ -64,7 +84,9 @@ def trajectories(r: dict, fig) -> str:
         out += f"<h3>{escape(name)}, set-point {num(t['g_level'])}</h3>" + fig(
             name, f"Injected at θ0 = {num(cases['none']['theta0'])}, "
                   f"{num(r['trim']['free']['airspeed'])} with thrust cancelling drag: "
-                  f"uncontrolled, alpha and alpha + n_z control (paper Fig. {paper_fig}).")
+                  f"uncontrolled, alpha and alpha + n_z control (paper Fig. {paper_fig}). "
+                  f"{_alpha_words(r)} Without wind the two α are the same. "
+                  f"{_damping_words(r)}")
         out += table(f"Micro-g quality of the {name} cases (n_z of the payload).",
                      ["metric", *cases], [[k, *(num(cases[c][k]) for c in cases)]
                                           for k in _METRICS], set(range(1, len(cases) + 1)))
@@ -85,7 +107,7 @@ def encounter(r: dict, fig) -> str:
             fig("gust_encounter", f"Trimmed at {num(r['trim']['free']['airspeed'])} and flown "
                 f"{num(e['t_final'])} through one Dryden field (L = {num(g['length'])}, σ = "
                 f"{num(g['sigma'])}, seed {num(e['seed'])}): free, fixed and free wing with "
-                "alpha control (paper Fig. 9).") +
+                f"alpha control (paper Fig. 9). {_alpha_words(r)} {_damping_words(r)}") +
             table("Standard deviations over the flight through the same field.",
                   ["quantity", *cases], [[k, *(num(cases[c][k]) for c in cases)] for k in keys],
                   set(range(1, len(cases) + 1))))  # fmt: skip
@@ -110,7 +132,8 @@ def gust(r: dict, fig) -> str:
     turb = f"L = {num(g['length'])}, σ = {num(g['sigma'])}"
     return ('<h2 id="gust">Gust sensitivity (sec. IV.C)</h2>' +
             fig("psd", f"PSDs of n_x and n_z in Dryden turbulence ({turb}) for u and w gusts, "
-                       "four configurations (paper Fig. 10).") +
+                       f"four configurations (paper Fig. 10). {_alpha_words(r)} "
+                       f"{_damping_words(r)}") +
             fig("transfer", f"Gust transfer-function magnitudes, tail gust delayed by "
                             f"{num(g['tail_delay'], 3)}.") +
             table(f"Variances of n_x and n_z per gust component ({turb}), by the PSD integral "
@@ -119,3 +142,39 @@ def gust(r: dict, fig) -> str:
                   rows(g["ratio_to_fixed"]), {2, 3, 4, 5}) +
             table("n_z variance by frequency band (PSD integrated over the band).", band_head,
                   band_rows, set(range(1, len(band_head)))))  # fmt: skip
+
+
+def _cell(j: dict, changed: bool = False) -> str:
+    """A verdict badge with its headline number (a changed verdict in bold)."""
+    n = j["number"]
+    text = "never" if n is None else f"{n:.3g}" + ("" if j["unit"] == "-" else f" {j['unit']}")
+    badge = verdict(j["verdict"])
+    return f"<b>{badge}</b> {escape(text)}" if changed else f"{badge} {escape(text)}"
+
+
+def robustness(r: dict, fig) -> str:
+    """The robustness table (claim x reading -> verdict with its headline number), its
+    headline, the readings in words, and a figure per reading that changes a verdict."""
+    rb = r["robustness"]
+    readings, base = rb["readings"], rb["baseline"]["claims"]
+    claims = r["comparison"]["claims"]
+    head = ["#", "claim", "headline number", "baseline",
+            *(f"{x['key']}: {x['alternative']}" for x in readings)]
+    rows = [[str(i), escape(c["key"]), escape(c["number_label"]), _cell(base[c["key"]]),
+             *(_cell(x["claims"][c["key"]], c["key"] in x["changed"]) for x in readings)]
+            for i, c in enumerate(claims, 1)]  # fmt: skip
+    listing = "".join(
+        f"<li><b>{escape(x['key'])}</b>, {escape(x['question'])} ({escape(x['where'])}): "
+        f"baseline {escape(x['baseline'])}; changed to {escape(x['alternative'])}.</li>"
+        for x in readings)  # fmt: skip
+    figs = "".join(
+        fig(f"reading_{x['key']}", f"Reading '{x['key']}' ({x['alternative']}): the headline "
+            "number of each claim whose verdict it changes, baseline and reading; dashed: "
+            "where the verdict turns.") for x in readings if x["changed"])  # fmt: skip
+    return ('<h3 id="robustness">Robustness: every claim under every reading</h3>'
+            f"<p><b>{escape(rb['headline']['text'])}</b></p>"
+            "<p>Each reading is a choice the paper leaves open, changed one at a time from the "
+            "baseline; an aircraft changed by a reading is recalibrated to the baseline's trim. "
+            f"Explained in {DOCS}.</p><ul>{listing}</ul>" +
+            table("Verdict and headline number of every claim under the baseline and under "
+                  "each reading changed alone (bold: the verdict changes).", head, rows) + figs)

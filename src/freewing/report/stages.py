@@ -8,6 +8,11 @@ trim (free and fixed wing), modes (free vs fixed), the elevator and the hinge-mo
 :mod:`freewing.scenarios.turbulence`) and the gust spectra and variances (Fig. 10,
 :mod:`freewing.analysis.spectra`). A stage's ``compute(aircraft, **params)`` returns a
 :class:`StageResult`; its ``params`` are part of its cache key.
+
+:func:`stages` takes the model options that are not part of the aircraft (:data:`OPTIONS`: the
+hinge damping factor, what the alpha controller measures) and ``figures``: False computes only
+the numbers (no figures, time series or spectra files, no Lyapunov cross-check of the
+variances), which is all the verdicts read; :mod:`freewing.report.readings` runs the stages so.
 """
 
 from __future__ import annotations
@@ -33,8 +38,25 @@ METRICS = ("scenario", "case", "theta0", "hinge_damping", "g_level", "tolerance_
            "rms_deviation_late_g", "peak_deviation_late_g", "min_airspeed", "altitude_gained_m",
            "altitude_lost_m", "end_reason", "wing_interaction_peak_g",
            "wing_interaction_rms_late_g")  # fmt: skip
+#: Modes that make up the phugoid in the step figures' modal decomposition: the oscillatory
+#: phugoid, or its two real roots ("speed_subsidence") when it splits, as for the free wing of
+#: the reference aircraft, whose lift is held by the hinge balance rather than by the speed.
+PHUGOID_MODES = ("phugoid", "speed_subsidence")
 #: Frequency grid of the PSD figure and CSV (rad/s).
 PSD_GRID = (-3.0, 2.5, 2000)
+#: The gust frequency bands (rad/s) of the claims of sec. IV.C, as multiples of a mode's natural
+#: frequency: "low", from the PSD integral's lowest frequency to LOW_BAND x the lower of the two
+#: short periods (quasi-steady, a decade below); "short_period", SHORT_PERIOD_BAND x the free
+#: wing's short period (where the paper's mechanism, the free wing's higher short-period
+#: frequency, acts); "above_wing_mode", ABOVE_WING_MODE_BAND x the free wing's wing mode.
+LOW_BAND = 0.1
+SHORT_PERIOD_BAND = (0.8, 1.25)
+ABOVE_WING_MODE_BAND = (1.0, 10.0)
+#: Model options of a study that are not part of the aircraft file, with their defaults (the
+#: paper's; None: from :data:`freewing.report.paper.CONDITIONS`): hinge damping added as a
+#: multiple of the wing's aerodynamic damping (sec. IV.B), and the alpha controller's
+#: measurement ("inertial" or "air", :class:`freewing.control.AlphaController`).
+OPTIONS = {"damping_factor": None, "alpha_measurement": "inertial"}
 
 
 @dataclass
@@ -74,20 +96,41 @@ def _rendered(figures: dict) -> dict:
     return out
 
 
-def _trim(aircraft, airspeed, altitude) -> StageResult:
+def model_of(aircraft, options: dict | None = None) -> dict:
+    """What a study's model is, in the words its criteria and captions use: the options of
+    :func:`stages` and the aircraft's aerodynamic-model options."""
+    o = _options(options)
+    return {"damping_factor": o["damping_factor"], "alpha_measurement": o["alpha_measurement"],
+            "wing_pitch_damping": aircraft.aerodynamic_model.wing_pitch_damping,
+            "compressibility": aircraft.aerodynamic_model.compressibility,
+            "sweep_deg": aircraft.hinge.sweep_deg, "mac": aircraft.wing.mac,
+            "body_cm0": aircraft.body.cm0}  # fmt: skip
+
+
+def _options(options: dict | None) -> dict:
+    unknown = set(options or {}) - set(OPTIONS)
+    if unknown:
+        raise ValueError(f"stages: unknown option(s) {sorted(unknown)}; known: {list(OPTIONS)}")
+    return {**OPTIONS, "damping_factor": _c("damping_factor"), **(options or {})}
+
+
+def _trim(aircraft, airspeed, altitude, figures=True) -> StageResult:
     from ..analysis.study import free_and_fixed
 
     (_, t_free), (_, t_fixed) = free_and_fixed(aircraft, airspeed, altitude)
     return StageResult({"free": t_free.as_dict(), "fixed": t_fixed.as_dict()})
 
 
-def _modes(aircraft, airspeed, altitude) -> StageResult:
+def _modes(aircraft, airspeed, altitude, figures=True) -> StageResult:
     from ..analysis.study import free_and_fixed_modes
-    from .figures import modes_figure
 
     m = free_and_fixed_modes(aircraft, airspeed, altitude)
-    return StageResult({k: [mode.as_dict() for mode in v] for k, v in m.items()},
-                       _rendered({"modes": modes_figure(m)}))  # fmt: skip
+    data = {k: [mode.as_dict() for mode in v] for k, v in m.items()}
+    if not figures:
+        return StageResult(data)
+    from .figures import modes_figure
+
+    return StageResult(data, _rendered({"modes": modes_figure(m)}))
 
 
 def _step_csv(responses: dict) -> bytes:
@@ -101,56 +144,72 @@ def _step_csv(responses: dict) -> bytes:
     return pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
 
 
-def _step(aircraft, input, amplitude, t_final, airspeed, altitude) -> StageResult:
+def _step(aircraft, input, amplitude, t_final, airspeed, altitude, figures=True) -> StageResult:
     from ..analysis.study import free_and_fixed, step_responses
     from .figures import step_figure
-    from .modal import peak_part
+    from .modal import modal_parts
 
     resp = step_responses(aircraft, input, amplitude, t_final, airspeed)
     models = dict(zip(("free", "fixed"), free_and_fixed(aircraft, airspeed, altitude),
                       strict=True))  # fmt: skip
-    phugoid = {k: peak_part(*models[k], input, amplitude, "airspeed", r.time, "phugoid")
-               for k, r in resp.items()}  # fmt: skip
+
+    def phugoid_peak(kind, time):
+        parts = modal_parts(*models[kind], input, amplitude, "airspeed", time)
+        slow = [v for k, v in parts.items() if k in PHUGOID_MODES]
+        return float(np.max(np.abs(sum(slow)))) if slow else 0.0
+
+    phugoid = {k: phugoid_peak(k, r.time) for k, r in resp.items()}
     unit = "rad" if input == "elevator" else "N m"
-    fig = step_figure(resp, f"{input.replace('_', '-')} step {amplitude:+g} {unit}")
     data = {"amplitude": amplitude, "t_final": t_final, "phugoid_speed_peak": phugoid,
             "agreement": {k: r.agreement() for k, r in resp.items()},
             "peak": {k: {o: float(np.max(np.abs(v))) for o, v in r.nonlinear.items()}
                      for k, r in resp.items()}}  # fmt: skip
+    if not figures:
+        return StageResult(data)
+    fig = step_figure(resp, f"{input.replace('_', '-')} step {amplitude:+g} {unit}")
     return StageResult(data, _rendered({f"step_{input}": fig}),
                        {f"step_{input}.csv": _step_csv(resp)})
 
 
-def _trajectory(aircraft, scenario, g_level, t_final, damping_factor) -> StageResult:
+def _trajectory(aircraft, scenario, g_level, t_final, damping_factor, alpha_measurement,
+                figures=True) -> StageResult:
     from ..scenarios import run_cases
     from ..scenarios.metrics import QUASI_STEADY_WINDOW
-    from .figures import reduced_g_figure
 
     runs = run_cases(scenario, aircraft=aircraft, g=g_level, t_final=t_final,
-                     damping_factor=damping_factor)  # fmt: skip
+                     damping_factor=damping_factor,
+                     alpha_measurement=alpha_measurement)  # fmt: skip
+    metrics = {case: {k: r.metrics[k] for k in METRICS} for case, r in runs.items()}
+    data = {"g_level": g_level, "t_final": t_final, "cases": metrics,
+            "quasi_steady_window": QUASI_STEADY_WINDOW}
+    if not figures:
+        return StageResult(data)
+    from .figures import reduced_g_figure
+
     files = {}
     with tempfile.TemporaryDirectory() as tmp:
         for case, r in runs.items():
             name = f"{scenario}-{case}.parquet"
             files[name] = r.to_parquet(Path(tmp) / name).read_bytes()
-    metrics = {case: {k: r.metrics[k] for k in METRICS} for case, r in runs.items()}
     fig = reduced_g_figure(runs, g_level, f"{scenario} trajectory, set-point {g_level:g} g")
-    return StageResult({"g_level": g_level, "t_final": t_final, "cases": metrics,
-                        "quasi_steady_window": QUASI_STEADY_WINDOW},
-                       _rendered({scenario: fig}), files)  # fmt: skip
+    return StageResult(data, _rendered({scenario: fig}), files)
 
 
-def _encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor) -> StageResult:
+def _encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor,
+               alpha_measurement, figures=True) -> StageResult:
     from ..scenarios.turbulence import gust_encounter, plot_gust_encounter
 
-    runs = gust_encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor)
+    runs = gust_encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor,
+                          alpha_measurement=alpha_measurement)  # fmt: skip
+    data = {"t_final": t_final, "seed": seed, "cases": {c: r.metrics for c, r in runs.items()}}
+    if not figures:
+        return StageResult(data)
     files = {}
     with tempfile.TemporaryDirectory() as tmp:
         png = plot_gust_encounter(runs, Path(tmp) / "gust_encounter")[0].read_bytes()
         for case, r in runs.items():
             name = f"gust-encounter-{case}.parquet"
             files[name] = r.to_parquet(Path(tmp) / name).read_bytes()
-    data = {"t_final": t_final, "seed": seed, "cases": {c: r.metrics for c, r in runs.items()}}
     return StageResult(data, {"gust_encounter": {"png": png}}, files)
 
 
@@ -158,6 +217,16 @@ def _short_periods(models_by_kind: dict) -> dict:
     from ..analysis.modes import find
 
     return {k: find(v, "short_period").as_dict() for k, v in models_by_kind.items()}
+
+
+def _wing_mode_frequency(mode_list) -> float:
+    """Natural frequency of the wing mode (rad/s); the fastest oscillatory mode if none is named
+    so (a heavily damped wing)."""
+    named = [m for m in mode_list if m.name == "wing"]
+    if not named:
+        named = sorted((m for m in mode_list if m.period is not None),
+                       key=lambda m: -m.natural_frequency)  # fmt: skip
+    return float(named[0].natural_frequency)
 
 
 def _band(models, conf, gust, lo, hi) -> float:
@@ -168,29 +237,44 @@ def _band(models, conf, gust, lo, hi) -> float:
     return float(np.trapezoid(models.psd(conf, gust, "n_z", w), w))
 
 
-def _spectra(aircraft, airspeed, altitude, damping_factor, length, sigma) -> StageResult:
-    import pandas as pd
-
+def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, length, sigma,
+             figures=True) -> StageResult:
     from ..analysis import spectra
     from ..analysis.linearize import linearize
     from ..analysis.modes import modes
     from ..analysis.study import free_and_fixed
-    from ..control import with_wing_damping
+    from ..control import AlphaController, with_wing_damping
     from ..environment.turbulence import Dryden
-    from .figures import psd_figure, transfer_figure
 
     turb = Dryden(length_scale=length, sigma=sigma, airspeed=airspeed)
-    models = spectra.gust_models(aircraft, airspeed, altitude, damping_factor, turbulence=turb)
+    models = spectra.gust_models(aircraft, airspeed, altitude, damping_factor,
+                                 alpha=AlphaController(measurement=alpha_measurement),
+                                 turbulence=turb)  # fmt: skip
     (free, t_free), (fixed, t_fixed) = free_and_fixed(aircraft, airspeed, altitude)
     damped = with_wing_damping(free, damping_factor, t_free.state, t_free.inputs)
-    sp = _short_periods({"free": modes(linearize(damped, t_free), airspeed),
-                         "fixed": modes(linearize(fixed, t_fixed), airspeed)})  # fmt: skip
-    w_lo, w_hi = sorted(m["natural_frequency"] for m in sp.values())
-    # "low": from the PSD integral's lowest frequency to a decade under the short periods
-    bands = {"low": (float(spectra.INTEGRATION_GRID[0]), w_lo / 10.0),
-             "short_period": (w_lo / 2, 2 * w_hi)}
+    free_modes = modes(linearize(damped, t_free), airspeed)
+    sp = _short_periods({"free": free_modes, "fixed": modes(linearize(fixed, t_fixed), airspeed)})
+    w_lo = min(m["natural_frequency"] for m in sp.values())
+    w_sp, w_wing = sp["free"]["natural_frequency"], _wing_mode_frequency(free_modes)
+    bands = {"low": (float(spectra.INTEGRATION_GRID[0]), LOW_BAND * w_lo),
+             "short_period": tuple(k * w_sp for k in SHORT_PERIOD_BAND),
+             "above_wing_mode": tuple(k * w_wing for k in ABOVE_WING_MODE_BAND)}
     band_var = {b: {conf: {g: _band(models, conf, g, *edges) for g in spectra.GUSTS}
                     for conf in spectra.CONFIGURATIONS} for b, edges in bands.items()}  # fmt: skip
+    data = {"short_period": sp, "wing_mode_frequency": w_wing, "bands": bands,
+            "band_variance_nz": band_var, "delay": models.delay,
+            "damping_factor": damping_factor, "length": length, "sigma": sigma}
+    if not figures:
+        data["variances"] = [{"configuration": c, "gust": g,
+                              "var_nx_psd": models.variance_psd(c, g, "n_x"),
+                              "var_nz_psd": models.variance_psd(c, g, "n_z")}
+                             for c in spectra.CONFIGURATIONS for g in spectra.GUSTS]
+        return StageResult(data)
+    import pandas as pd
+
+    from .figures import psd_figure, transfer_figure
+
+    data["variances"] = spectra.variance_table(models)
     omega = np.logspace(*PSD_GRID)
     cols = {"omega": omega}
     for conf in spectra.CONFIGURATIONS:
@@ -198,19 +282,18 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, length, sigma) -> Sta
             for resp in spectra.RESPONSES:
                 cols[f"S_{resp}_{gust}gust_{conf}"] = models.psd(conf, gust, resp, omega)
     figs = _rendered({"psd": psd_figure(models, omega), "transfer": transfer_figure(models)})
-    data = {"variances": spectra.variance_table(models), "short_period": sp, "bands": bands,
-            "band_variance_nz": band_var, "delay": models.delay,
-            "damping_factor": damping_factor, "length": length, "sigma": sigma}
     csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
     return StageResult(data, figs, {"psd.csv": csv})
 
 
-def stages() -> list[Stage]:
-    """The stages in the order they run."""
+def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
+    """The stages in the order they run, with the model ``options`` (:data:`OPTIONS`; None:
+    the paper's) and ``figures`` (False: numbers only)."""
+    o = _options(options)
     flight = {"airspeed": _c("airspeed"), "altitude": _c("altitude")}
     step = {"t_final": _c("step_duration"), **flight}
-    k = _c("damping_factor")
-    return [
+    k = {"damping_factor": o["damping_factor"], "alpha_measurement": o["alpha_measurement"]}
+    out = [
         Stage("trim", "trim, free and fixed wing", flight, _trim),
         Stage("modes", "modes, free vs fixed wing", flight, _modes),
         Stage("step-elevator", "elevator step (Fig. 4)",
@@ -218,16 +301,17 @@ def stages() -> list[Stage]:
         Stage("step-hinge", "hinge-moment step (Fig. 5)",
               {"input": "hinge_moment", "amplitude": _c("hinge_step"), **step}, _step),
         Stage("zero-g", "zero-g trajectory, 3 control cases (Fig. 7)",
-              {"scenario": "zero-g", "g_level": 0.0, "t_final": TRAJECTORY_DURATION,
-               "damping_factor": k}, _trajectory),
+              {"scenario": "zero-g", "g_level": 0.0, "t_final": TRAJECTORY_DURATION, **k},
+              _trajectory),
         Stage("partial-g", f"{_c('partial_g_level'):g} g trajectory, 3 control cases (Fig. 8)",
               {"scenario": "partial-g", "g_level": _c("partial_g_level"),
-               "t_final": TRAJECTORY_DURATION, "damping_factor": k}, _trajectory),
+               "t_final": TRAJECTORY_DURATION, **k}, _trajectory),
         Stage("gust-encounter", "flight through one turbulence field (Fig. 9)",
               {"t_final": ENCOUNTER_DURATION, "seed": ENCOUNTER_SEED, "sigma": _c("gust_sigma"),
-               "length": _c("gust_length"), "airspeed": _c("airspeed"), "damping_factor": k},
-              _encounter),
+               "length": _c("gust_length"), "airspeed": _c("airspeed"), **k}, _encounter),
         Stage("spectra", "gust PSDs and variances (Fig. 10)",
-              {"damping_factor": k, "length": _c("gust_length"), "sigma": _c("gust_sigma"),
-               **flight}, _spectra),
+              {"length": _c("gust_length"), "sigma": _c("gust_sigma"), **k, **flight},
+              _spectra),
     ]  # fmt: skip
+    return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
+            for s in out]

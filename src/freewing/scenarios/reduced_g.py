@@ -69,20 +69,25 @@ class ReducedG:
     x0: np.ndarray
     inputs: Inputs
     altitude: float
+    alpha_measurement: str = "inertial"
 
     def controllers(self, case: str) -> tuple:
         """The controllers of a case of :data:`CASES`."""
         if case not in CASES:
             raise ConfigError(f"control {case!r} is unknown: expected one of {', '.join(CASES)}")
-        alpha = (AlphaController(alpha_ref=0.0),) if case != "none" else ()
+        alpha = ((AlphaController(alpha_ref=0.0, measurement=self.alpha_measurement),)
+                 if case != "none" else ())  # fmt: skip
         return alpha + ((NzController(nz_ref=self.g_level),) if case == "alpha+nz" else ())
 
 
 def setup(name: str = "zero-g", aircraft: Aircraft | None = None, g: float | None = None,
           damping_factor: float = 20.0, payload=(0.0, 0.0, 0.0), initial_s: float = 0.0,
-          airspeed: float = 150.0, altitude: float = 0.0) -> ReducedG:
+          airspeed: float = 150.0, altitude: float = 0.0,
+          alpha_measurement: str = "inertial") -> ReducedG:
     """The set-up of the module docstring; ``initial_s`` (rad/s) excites the wing mode,
-    ``payload`` (m, fuselage axes from the fuselage cg) is where n_z is measured."""
+    ``payload`` (m, fuselage axes from the fuselage cg) is where n_z is measured;
+    ``alpha_measurement``: what the alpha controller measures (``"inertial"`` or ``"air"``,
+    :class:`freewing.control.AlphaController`; the same without wind)."""
     g_level = scenario_g(name, g)
     ac = Aircraft.reference() if aircraft is None else aircraft
     tr = trim(FreeWing(ac, payload=payload), airspeed=airspeed, altitude=altitude, alpha=0.0)
@@ -93,7 +98,7 @@ def setup(name: str = "zero-g", aircraft: Aircraft | None = None, g: float | Non
     x0[4] = theta0
     x0[13] = initial_s
     inputs = Inputs(elevator=tr.elevator, thrust=tr.thrust, hinge_moment=g_level * tr.hinge_moment)
-    return ReducedG(g_level, theta0, tr, model, x0, inputs, float(altitude))
+    return ReducedG(g_level, theta0, tr, model, x0, inputs, float(altitude), alpha_measurement)
 
 
 def run_scenario(name: str = "zero-g", aircraft: Aircraft | None = None, control: str = "none",
@@ -102,7 +107,8 @@ def run_scenario(name: str = "zero-g", aircraft: Aircraft | None = None, control
                  **setup_options):
     """Fly one case of a scenario and return its SimulationResult with ``.metrics``
     (:func:`freewing.scenarios.metrics.reduced_g_metrics` plus case, scenario and the trim).
-    ``setup_options``: damping_factor, payload, initial_s, airspeed, altitude of :func:`setup`;
+    ``setup_options``: damping_factor, payload, initial_s, airspeed, altitude,
+    alpha_measurement of :func:`setup`;
     gust / seed as in :func:`freewing.simulation.simulate`."""
     sc = setup(name, aircraft, g, **setup_options)
     res = simulate(sc.model, sc.x0, t_final, dt=dt, controllers=sc.controllers(control),

@@ -44,8 +44,10 @@ def gust_field(t_final: float, dt: float, seed: int, sigma: float = 1.0,
 def gust_encounter(aircraft: Aircraft | None = None, t_final: float = 60.0, seed: int = 1,
                    sigma: float = 1.0, length_scale: float = 300.0, airspeed: float = 150.0,
                    damping_factor: float = 20.0, dt: float = DEFAULT_DT,
-                   cases=GUST_CASES) -> dict:
-    """{case: SimulationResult} of the three aircraft in the same turbulence field."""
+                   cases=GUST_CASES, alpha_measurement: str = "inertial") -> dict:
+    """{case: SimulationResult} of the three aircraft in the same turbulence field;
+    ``alpha_measurement``: what the alpha controller of "free+alpha" measures ("inertial" or
+    "air", :class:`freewing.control.AlphaController`)."""
     ac = aircraft or Aircraft.reference()
     (free, t_free), (fixed, t_fixed) = free_and_fixed(ac, airspeed)
     damped = with_wing_damping(free, damping_factor, t_free.state, t_free.inputs)
@@ -53,7 +55,7 @@ def gust_encounter(aircraft: Aircraft | None = None, t_final: float = 60.0, seed
     runs = {
         "free": (damped, t_free, ()),
         "fixed": (fixed, t_fixed, ()),
-        "free+alpha": (damped, t_free, (AlphaController(),)),
+        "free+alpha": (damped, t_free, (AlphaController(measurement=alpha_measurement),)),
     }
     out = {}
     for case in cases:
