@@ -38,6 +38,8 @@ METRICS = ("scenario", "case", "theta0", "hinge_damping", "g_level", "tolerance_
            "rms_deviation_late_g", "peak_deviation_late_g", "min_airspeed", "altitude_gained_m",
            "altitude_lost_m", "end_reason", "wing_interaction_peak_g",
            "wing_interaction_rms_late_g")  # fmt: skip
+#: Points of the step responses' time grid (that of :func:`freewing.analysis.step.step_response`).
+STEP_POINTS = 1501
 #: Modes that make up the phugoid in the step figures' modal decomposition: the oscillatory
 #: phugoid, or its two real roots ("speed_subsidence") when it splits, as for the free wing of
 #: the reference aircraft, whose lift is held by the hinge balance rather than by the speed.
@@ -145,27 +147,37 @@ def _step_csv(responses: dict) -> bytes:
 
 
 def _step(aircraft, input, amplitude, t_final, airspeed, altitude, figures=True) -> StageResult:
+    """Step responses of the free and the fixed wing (the fixed wing only for the elevator),
+    with the phugoid's part of the airspeed response (modal decomposition of the linear step
+    response on the figures' time grid). Numbers only (``figures`` False): the phugoid parts
+    alone, from the linear model; no nonlinear simulation, so no agreement and peaks."""
     from ..analysis.study import free_and_fixed, step_responses
-    from .figures import step_figure
     from .modal import modal_parts
 
-    resp = step_responses(aircraft, input, amplitude, t_final, airspeed)
     models = dict(zip(("free", "fixed"), free_and_fixed(aircraft, airspeed, altitude),
                       strict=True))  # fmt: skip
+    kinds = ("free",) if input == "hinge_moment" else ("free", "fixed")
+    time = np.linspace(0.0, t_final, STEP_POINTS)
 
-    def phugoid_peak(kind, time):
+    def phugoid_peak(kind):
         parts = modal_parts(*models[kind], input, amplitude, "airspeed", time)
         slow = [v for k, v in parts.items() if k in PHUGOID_MODES]
         return float(np.max(np.abs(sum(slow)))) if slow else 0.0
 
-    phugoid = {k: phugoid_peak(k, r.time) for k, r in resp.items()}
-    unit = "rad" if input == "elevator" else "N m"
-    data = {"amplitude": amplitude, "t_final": t_final, "phugoid_speed_peak": phugoid,
-            "agreement": {k: r.agreement() for k, r in resp.items()},
-            "peak": {k: {o: float(np.max(np.abs(v))) for o, v in r.nonlinear.items()}
-                     for k, r in resp.items()}}  # fmt: skip
+    data = {"amplitude": amplitude, "t_final": t_final,
+            "phugoid_speed_peak": {k: phugoid_peak(k) for k in kinds},
+            "agreement": {}, "peak": {}}  # fmt: skip
     if not figures:
         return StageResult(data)
+    from .figures import step_figure
+
+    resp = step_responses(aircraft, input, amplitude, t_final, airspeed)
+    if tuple(resp) != kinds or not np.array_equal(resp["free"].time, time):
+        raise RuntimeError("step stage: the step responses' grid is not the phugoid parts' grid")
+    data["agreement"] = {k: r.agreement() for k, r in resp.items()}
+    data["peak"] = {k: {o: float(np.max(np.abs(v))) for o, v in r.nonlinear.items()}
+                    for k, r in resp.items()}  # fmt: skip
+    unit = "rad" if input == "elevator" else "N m"
     fig = step_figure(resp, f"{input.replace('_', '-')} step {amplitude:+g} {unit}")
     return StageResult(data, _rendered({f"step_{input}": fig}),
                        {f"step_{input}.csv": _step_csv(resp)})
