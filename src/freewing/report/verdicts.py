@@ -41,7 +41,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from .paper import CLAIMS, CONDITIONS, TRIM, TRIM_TOLERANCE
+from .paper import CONDITIONS, TRIM, TRIM_TOLERANCE
 
 PHUGOID_VISIBLE = 0.25
 POOR_DAMPING = 0.1
@@ -397,8 +397,10 @@ def trim_rows(results: dict) -> list[dict]:
 
 def claim_rows(results: dict) -> list[dict]:
     """One row per claim: text, reference, criterion, measured numbers, verdict."""
+    from . import paper  # read at call time: the registry may grow after import
+
     rows = []
-    for c in CLAIMS:
+    for c in paper.CLAIMS:
         j = CRITERIA[c.key].judge(results)
         rows.append({"key": c.key, "claim": c.text, "ref": c.ref, "criterion": j.criterion,
                      "measured": j.measured, "verdict": _verdict(j.ok),
