@@ -147,7 +147,7 @@ def test_monte_carlo_nz_variance_matches_lyapunov(tmp_path):
         mc = v["metrics"]["nz_var_g2"]
         assert mc["n"] == 40
         lo, hi = mc["ci"]
-        assert lo <= lyap <= hi, (conf, mc["mean"], lo, hi, lyap)
+        assert lo <= lyap <= hi, ("fixed", mc["mean"], lo, hi, lyap)
         assert (hi - lo) / lyap < 0.08
         assert v["lyapunov"]["nz_var_g2"] == pytest.approx(lyap, rel=1e-12)
         assert v["lyapunov"]["nz_within_ci"]

@@ -14,7 +14,6 @@ from freewing.config import Aircraft, Fuselage, Hinge, WingHalf
 from freewing.errors import ConfigError, FreewingError
 
 
-
 @pytest.fixture
 def ref() -> Aircraft:
     return Aircraft.reference()
