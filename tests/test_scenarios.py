@@ -100,7 +100,7 @@ def test_wing_interaction_term_closes_the_momentum_balance(cases):
     a = sc.model.arrays
     wi = wing_interaction_nz(sc.model, r)
     assert np.abs(wi).max() > 0.01  # the injection transient swings the wing
-    for k in (1, 40, 400, 4000):
+    for k in (1, 5, 50, 500):  # 0.01 .. 5 s at the default spacing
         x, xd = r.states[k], r.state_derivatives[k]
         th, s = x[6], x[13]
         b = np.array([1, math.cos(th), math.sin(th), math.cos(2 * th), math.sin(2 * th)])

@@ -76,7 +76,7 @@ def test_compiled_loop_equals_python_rk4(level, measurement):
     nz = NzController(nz_ref=0.1)
     n, dt = 40, DEFAULT_DT
     res = simulate(model, x0, n * dt, dt=dt, controllers=[a, nz], inputs=inputs, gust=gust,
-                   gust_dt=gdt)
+                   gust_dt=gdt, method="rk4")
     assert res.end_reason == "completed" and len(res.time) == n + 1
     delay = model.arrays.ap[19] / 150.0
     ref = python_rk4(model, np.concatenate([x0, res.controller_states[0]]), dt, n,
@@ -101,8 +101,8 @@ def _max_relative_error(res, ref):
 @pytest.mark.parametrize("scenario", ["zero-g", "partial-g"])
 @pytest.mark.parametrize("case", CASES)
 def test_rk4_agrees_with_adaptive_at_default_step(scenario, case):
-    rk4 = run_scenario(scenario, control=case)
-    ref = run_scenario(scenario, control=case, method="adaptive")
+    rk4 = run_scenario(scenario, control=case, method="rk4", dt=DEFAULT_DT)
+    ref = run_scenario(scenario, control=case, method="adaptive", dt=DEFAULT_DT)
     assert rk4.end_reason == ref.end_reason == "completed"
     worst = _max_relative_error(rk4, ref)
     name = max(worst, key=worst.get)
@@ -114,7 +114,7 @@ def test_ground_impact_ends_with_finite_data(level):
     tr = trim(fw.FreeWing(AC), airspeed=150.0, altitude=300.0, alpha=0.0)
     x0 = tr.state.copy()
     x0[4] = -0.3  # dive
-    for method in ("rk4", "adaptive"):
+    for method in ("rk4", "dopri5", "adaptive"):
         res = simulate(model, x0, 60.0, inputs=tr.inputs, method=method)
         assert res.end_reason == "ground", res.end_message
         assert res.end_time < 10.0
@@ -131,20 +131,22 @@ def test_divergence_ends_at_a_limit_with_finite_data(level):
     x0 = tr.state.copy()
     x0[11] = 0.01
     runs = [simulate(model, x0, 20.0, controllers=[AlphaController(servo_tau=0.05)],
-                     inputs=tr.inputs, method=m) for m in ("rk4", "adaptive")]  # fmt: skip
+                     inputs=tr.inputs, method=m, dt=DEFAULT_DT)
+            for m in ("rk4", "dopri5", "adaptive")]  # fmt: skip
     for res in runs:
         assert res.end_reason == "fuselage-alpha", res.end_message
         assert np.all(np.isfinite(res.states)) and np.all(np.isfinite(res["alpha"]))
         assert abs(res["alpha"][-1]) >= math.radians(20.0) - 1e-9
         assert abs(res["alpha"][-2]) < math.radians(20.0)
-    assert runs[0].end_time == pytest.approx(runs[1].end_time, abs=2 * DEFAULT_DT)
+    assert runs[0].end_time == pytest.approx(runs[2].end_time, abs=2 * DEFAULT_DT)
+    assert runs[1].end_time == pytest.approx(runs[2].end_time, abs=2 * DEFAULT_DT)
 
 
 def test_non_finite_right_hand_side_ends_the_run(level):
     model, tr = level
     gust = np.zeros((400, 3))
     gust[200:, 2] = 1e200  # finite samples that overflow the aerodynamic forces
-    for method in ("rk4", "adaptive"):
+    for method in ("rk4", "dopri5", "adaptive"):
         res = simulate(model, tr.state, 1.0, dt=1 / 400, inputs=tr.inputs, gust=gust,
                        method=method)
         assert res.end_reason == "non-finite"
@@ -178,10 +180,11 @@ def test_gust_interpolation_and_tail_delay(level):
     model, tr = level
     step = np.zeros((2001, 3))
     step[400:, 2] = 2.0  # 2 m/s down-gust from t = 0.5 s
-    res = simulate(model, tr.state, 0.6, inputs=tr.inputs, gust=step)
+    res = simulate(model, tr.state, 0.6, dt=DEFAULT_DT, inputs=tr.inputs, gust=step)
     wing = model.arrays.ap[19] / 150.0
     assert 0.01 < wing < 0.02  # ~2 m / 150 m/s
-    delayed = simulate(model, tr.state, 0.6, inputs=tr.inputs, gust=step, tail_delay=0.0)
+    delayed = simulate(model, tr.state, 0.6, dt=DEFAULT_DT, inputs=tr.inputs, gust=step,
+                       tail_delay=0.0)
     k = np.searchsorted(res.time, 0.5 + wing / 2)
     assert res["alpha"][k] == pytest.approx(delayed["alpha"][k], abs=1e-4)  # same wing gust
     assert not np.allclose(res["q"][k:k + 20], delayed["q"][k:k + 20])  # tail sees it later

@@ -45,6 +45,25 @@ def apply_controls(z, u_open, p, ctrl):
 
 
 @_jit
+def servo_command(z, alpha, u_open, p):
+    """The elevator servo's input (rad): the PI command of the alpha loop clipped to the
+    deflection limits, for the measured fuselage alpha (rad)."""
+    e = p[A_REF] - alpha
+    return _clip(u_open[0] - (p[A_KP] * e + p[A_KI] * z[0]), p[E_MIN], p[E_MAX])
+
+
+@_jit
+def servo_command_rate(z, zdot, alpha, alpha_dot, u_open, p):
+    """d/dt of :func:`servo_command` (rad/s) for alpha_dot (rad/s) and the controller rates
+    zdot; 0 where the command is clipped."""
+    e = p[A_REF] - alpha
+    d_cmd = u_open[0] - (p[A_KP] * e + p[A_KI] * z[0])
+    if d_cmd <= p[E_MIN] or d_cmd >= p[E_MAX]:
+        return 0.0
+    return p[A_KP] * alpha_dot - p[A_KI] * zdot[0]
+
+
+@_jit
 def controller_rates(z, alpha, n_z, u_open, m_cmd, p, zdot):
     """zdot (4,) from the measured fuselage alpha (rad), the true payload n_z (g) and the
     unsaturated moment command ``m_cmd`` of :func:`apply_controls`; zero for loops that are off.

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -29,7 +30,7 @@ from ..config import Aircraft
 from ..control import AlphaController, NzController, with_wing_damping
 from ..errors import ConfigError
 from ..model import FreeWing, Inputs
-from ..simulation import DEFAULT_DT, simulate
+from ..simulation import simulate
 from .metrics import reduced_g_metrics
 
 CASES: tuple[str, ...] = ("none", "alpha", "alpha+nz")
@@ -97,20 +98,45 @@ def setup(name: str = "zero-g", aircraft: Aircraft | None = None, g: float | Non
 
 
 def run_scenario(name: str = "zero-g", aircraft: Aircraft | None = None, control: str = "none",
-                 g: float | None = None, t_final: float = 30.0, dt: float = DEFAULT_DT,
-                 method: str = "rk4", tolerance: float = 0.01, gust=None, seed=None,
-                 **setup_options):
+                 g: float | None = None, t_final: float = 30.0, dt: float | None = None,
+                 method: str = "dopri5", tolerance: float = 0.01, gust=None, seed=None,
+                 rtol: float | None = None, max_steps: int | None = None, **setup_options):
     """Fly one case of a scenario and return its SimulationResult with ``.metrics``
     (:func:`freewing.scenarios.metrics.reduced_g_metrics` plus case, scenario and the trim).
     ``setup_options``: damping_factor, payload, initial_s, airspeed, altitude of :func:`setup`;
-    gust / seed as in :func:`freewing.simulation.simulate`."""
-    sc = setup(name, aircraft, g, **setup_options)
+    gust / seed, dt (sample spacing), method, rtol (accuracy) and max_steps as in
+    :func:`freewing.simulation.simulate` (defaults: error-controlled "dopri5" at its default
+    accuracy, samples every 0.01 s)."""
+    sc = _cached_setup(name, aircraft, g, setup_options)
     res = simulate(sc.model, sc.x0, t_final, dt=dt, controllers=sc.controllers(control),
-                   inputs=sc.inputs, gust=gust, seed=seed, method=method)  # fmt: skip
+                   inputs=sc.inputs, gust=gust, seed=seed, method=method, rtol=rtol,
+                   max_steps=max_steps)  # fmt: skip
     res.metrics = {"scenario": name, "case": control, "theta0": sc.theta0,
                    "hinge_damping": sc.model.damping, "trim": sc.trim.as_dict(),
                    **reduced_g_metrics(res, sc.g_level, sc.altitude, sc.model, tolerance)}
     return res
+
+
+_SETUPS: dict = {}
+
+
+@cache
+def _reference() -> Aircraft:
+    """The shipped reference aircraft, parsed once per process (~2 ms a parse)."""
+    return Aircraft.reference()
+
+
+def _cached_setup(name, aircraft, g, options) -> ReducedG:
+    """:func:`setup`, kept for the last few argument sets of this process (a set-up is a trim
+    and the hinge-damping estimate, ~3 ms: as much as the flight itself). Keyed by the
+    aircraft's content hash, so an edited aircraft is set up again."""
+    ac = _reference() if aircraft is None else aircraft
+    key = (name, ac.content_hash(), g, tuple(sorted((k, repr(v)) for k, v in options.items())))
+    if key not in _SETUPS:
+        if len(_SETUPS) >= 8:
+            _SETUPS.clear()
+        _SETUPS[key] = setup(name, ac, g, **options)
+    return _SETUPS[key]
 
 
 def run_cases(name: str = "zero-g", cases=CASES, **options) -> dict:

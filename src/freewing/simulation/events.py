@@ -3,8 +3,9 @@
 Reasons (:data:`REASONS`, the code is the index): ``completed`` (t_final reached),
 ``non-finite`` (a state, derivative or output not finite), ``ground`` (altitude <= floor),
 ``atmosphere`` (altitude outside -2000..20000 m, the range of the compiled ISA kernel),
-``airspeed`` (below the minimum airspeed), ``fuselage-alpha``, ``wing-alpha`` (either half) and
-``theta_w`` (beyond ``aircraft.limits``).
+``airspeed`` (below the minimum airspeed, or zero), ``fuselage-alpha``, ``wing-alpha`` (either
+half), ``theta_w`` (beyond ``aircraft.limits``), ``step-budget`` (the integrator's ``max_steps``
+used up) and ``step-size`` (the error-controlled step fell below 1e-12 (1 + t) s).
 
 Defaults: the floor is the ground, 0 m, if the run starts above it, else off (a run started
 at or below 0 m -- the paper's sea-level trim -- is a reference-height trajectory ended only by
@@ -27,7 +28,7 @@ from ..core.rhs import G0
 from ..environment.atmosphere import isa_density_core
 
 REASONS: tuple[str, ...] = ("completed", "non-finite", "ground", "atmosphere", "airspeed",
-                            "fuselage-alpha", "wing-alpha", "theta_w")  # fmt: skip
+                            "fuselage-alpha", "wing-alpha", "theta_w", "step-budget", "step-size")  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -85,11 +86,15 @@ def describe(reason: int, t: float, y, ev) -> str:
         "ground": f"altitude {-y[2]:.6g} m reached the floor {ev[0]:.6g} m",
         "atmosphere": f"altitude left the ISA model range -2000..20000 m (last sample "
                       f"{-y[2]:.6g} m)",
-        "airspeed": f"airspeed fell to the minimum {ev[1]:.6g} m/s",
+        "airspeed": (f"airspeed fell to the minimum {ev[1]:.6g} m/s" if ev[1] > 0.0 else
+                     "airspeed fell to zero (the aerodynamic model needs V > 0)"),
         "fuselage-alpha": "fuselage angle of attack reached its limit "
                           f"[{math.degrees(ev[2]):.4g}, {math.degrees(ev[3]):.4g}] deg",
         "wing-alpha": "wing angle of attack reached its limit "
                       f"[{math.degrees(ev[4]):.4g}, {math.degrees(ev[5]):.4g}] deg",
+        "step-budget": "the integrator used its step budget (max_steps) before t_final",
+        "step-size": "the integrator's step fell below 1e-12 (1 + t) s (the model is too stiff "
+                     "or not smooth there)",
         "theta_w": f"theta_w = {math.degrees(y[6]):.4g} deg reached its limit "
                    f"[{math.degrees(ev[6]):.4g}, {math.degrees(ev[7]):.4g}] deg",
     }  # fmt: skip

@@ -21,7 +21,8 @@ import numpy as np
 from numba import njit
 
 from ..control.controllers import P as _CP
-from ..control.kernels import apply_controls, controller_rates
+from ..control.kernels import A_ON, E_RATE, S_TAU, apply_controls, controller_rates
+from ..control.kernels import servo_command, servo_command_rate
 from ..core.aero import N_DIAG
 from ..core.rhs import N_OUT, free_wing_outputs
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
@@ -31,7 +32,9 @@ ALPHA_INERTIAL = _CP["alpha_inertial"]
 _jit = njit(cache=True)
 N_AUG = 18
 N_MARGINS = 6
-NONFINITE, ATMOSPHERE = 1, 3  # reason codes (:data:`freewing.simulation.events.REASONS`)
+NONFINITE, ATMOSPHERE, AIRSPEED = 1, 3, 4  # reason codes (:data:`freewing.simulation.events.
+#: REASONS`)
+MIN_AIRSPEED = 1e-6  # m/s: below it the aerodynamic model (which divides by V) is not evaluated
 
 
 @_jit
@@ -62,7 +65,8 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
     spacing, tail delay, ``model.arrays.rhs_args()``, damping, aero_on, locked, thrust_law,
     payload, g). Returns 0, or the reason code ATMOSPHERE / NONFINITE without evaluating the
     plant (dy, diag, out set to NaN) if the altitude is outside the ISA kernel's range or
-    not finite."""
+    not finite, or AIRSPEED if the fuselage's airspeed is below MIN_AIRSPEED (the
+    aerodynamic kernels divide by it)."""
     u_open, cp, gust, gdt, delay, plant, damping, aero_on, locked, thrust_law, payload, g = cfg
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
@@ -77,11 +81,36 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         ctrl[i] = u_open[i]
     gust_at(gust, gdt, t, ctrl, 3)
     gust_at(gust, gdt, t - delay, ctrl, 6)
+    if _airspeed_below(y, ctrl, aero_on, MIN_AIRSPEED):
+        dy[:] = np.nan
+        diag[:] = np.nan
+        out[:] = np.nan
+        return AIRSPEED
     free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
                       thrust_law, payload, g, dy[:14], diag, out)
     alpha_meas = math.atan2(y[9], y[7]) if cp[ALPHA_INERTIAL] != 0.0 else out[0]
     controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:N_AUG])
     return 0
+
+
+@_jit
+def _airspeed_below(y, ctrl, aero_on, v_min):
+    """Whether the fuselage airspeed |(u, v, w) - R_g^f wind_wing| (or, without aerodynamics,
+    |(u, v, w)|) is below v_min (m/s). The wind is rotated only when it could matter, i.e.
+    when |(u, v, w)| <= |wind| + v_min."""
+    vb = math.sqrt(y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
+    if not aero_on:
+        return vb < v_min
+    g0, g1, g2 = ctrl[3], ctrl[4], ctrl[5]
+    if vb > math.sqrt(g0 * g0 + g1 * g1 + g2 * g2) + v_min:
+        return False
+    cf, sf, ct, st = math.cos(y[3]), math.sin(y[3]), math.cos(y[4]), math.sin(y[4])
+    cp, sp = math.cos(y[5]), math.sin(y[5])  # R_g^f (paper Eq. 14)
+    w0 = ct * cp * g0 + ct * sp * g1 - st * g2
+    w1 = (sf * st * cp - cf * sp) * g0 + (sf * st * sp + cf * cp) * g1 + sf * ct * g2
+    w2 = (cf * st * cp + sf * sp) * g0 + (cf * st * sp - sf * cp) * g1 + cf * ct * g2
+    a0, a1, a2 = y[7] - w0, y[8] - w1, y[9] - w2
+    return math.sqrt(a0 * a0 + a1 * a1 + a2 * a2) < v_min
 
 
 @_jit
@@ -193,3 +222,278 @@ def margins_at(t, y, cfg, ev, m):
     out = np.empty(N_OUT)
     augmented_rhs(t, y, cfg, dy, ctrl, diag, out)
     end_margins(y, out, diag, ev, m)
+
+
+# Dormand & Prince RK5(4)7M (Dormand & Prince, J. Comput. Appl. Math. 6 (1980) 19-26; tableau
+# as in Hairer, Norsett & Wanner, Solving Ordinary Differential Equations I, 2nd ed., Table
+# II.5.2), first same as last; dense output of order 4 (ibid., sec. II.6, eq. 6.12 and the
+# coefficients d_i of its DOPRI5 code).
+_C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
+_A21 = 1.0 / 5.0
+_A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
+_A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+_A51, _A52, _A53, _A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+_A61, _A62, _A63, _A64, _A65 = (9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0,
+                                -5103.0 / 18656.0)  # fmt: skip
+_A71, _A73, _A74, _A75, _A76 = (35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0,
+                                11.0 / 84.0)  # fmt: skip
+_E1, _E3, _E4, _E5, _E6, _E7 = (71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0,
+                                -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0)  # fmt: skip
+_D1, _D3, _D4, _D5, _D6, _D7 = (-12715105075.0 / 11282082432.0, 87487479700.0 / 32700410799.0,
+                                -10690763975.0 / 1880347072.0,
+                                701980252875.0 / 199316789632.0,
+                                -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0)  # fmt: skip
+BUDGET, STEP_SIZE = 8, 9  # reason codes of an integration that cannot go on
+
+
+@_jit
+def _sample(k, t, y, cfg, ev, T, Y, D, C, Out, dy, ctrl, diag, out, m):
+    """Evaluate the closed loop at output sample k (t, y) and store it; returns the reason code
+    (0 = go on; NONFINITE / ATMOSPHERE: not stored) as :func:`rk4_run`."""
+    r = augmented_rhs(t, y, cfg, dy, ctrl, diag, out)
+    if r != 0:
+        return r, False
+    r = _reason(y, dy, out, diag, ev, m)
+    if r == NONFINITE:
+        return r, False
+    T[k] = t
+    Y[k] = y
+    D[k] = dy[:14]
+    C[k, 0] = ctrl[0]
+    C[k, 1] = diag[11]
+    C[k, 2] = ctrl[2]
+    Out[k] = out
+    return r, True
+
+
+SERVO = 15  # index of the elevator servo in the augmented state
+
+
+@_jit
+def _alpha_rate(y, dy):
+    """(alpha, d alpha/dt) of the inertial fuselage alpha = atan2(w, u), rad and rad/s."""
+    u, w = y[7], y[9]
+    return math.atan2(w, u), (u * dy[9] - w * dy[7]) / (u * u + w * w)
+
+
+@_jit
+def _lag(z0, H, tau, c0, c1, c2, rate):
+    """Exact solution at H (s) of the lag tau z' = c(s) - z from z(0) = z0 for the quadratic
+    input c(s) = c0 + c1 s + c2 s^2: z = z_p(H) + (z0 - z_p(0)) exp(-H/tau) with the particular
+    solution z_p = c - tau c' + tau^2 c'' (variation of constants); the change is then
+    limited to +-rate H (the servo's rate limit)."""
+    zp_h = c0 + H * (c1 + H * c2) - tau * (c1 + 2.0 * c2 * H) + 2.0 * tau * tau * c2
+    zp_0 = c0 - tau * c1 + 2.0 * tau * tau * c2
+    z = zp_h + (z0 - zp_0) * math.exp(-H / tau)
+    return min(max(z, z0 - rate * H), z0 + rate * H)
+
+
+@_jit
+def _cubic_lag(H, tau, c3):
+    """:func:`_lag` from z(0) = 0 for the input c3 s^3, without rate limit."""
+    return c3 * (H * (H * (H - 3.0 * tau) + 6.0 * tau * tau)
+                 - 6.0 * tau**3 * -math.expm1(-H / tau))
+
+
+@_jit
+def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Out, stats):
+    """Error-controlled Dormand-Prince 5(4) from y0 at t = 0 to t = n_out dt, samples on the
+    fixed grid t_k = k dt (k = 0..n_out) from the dense output, each evaluated and stored as in
+    :func:`rk4_run`.
+
+    Step control: the embedded pair's error estimate in the RMS norm weighted by
+    atol[i] + rtol max(|y_i|, |y_i,new|) (Hairer et al., sec. II.4, eq. 4.11) and the PI
+    step-size controller of their DOPRI5 code (beta = 0.04; ibid. sec. IV.2, eq. 2.43c). h0:
+    first step (s), 0 = a guess from the initial derivative (ibid. sec. II.4). A stage that
+    leaves the atmosphere range, has no airspeed or is not finite rejects the step (a quarter is
+    tried next); the run ends with that reason when the step is below 1e-10 (1 + t) s.
+
+    Elevator servo (alpha loop on, inertial alpha, step > servo_tau): integrated exactly
+    instead of by the RK stages (exponential integration, e.g. Hochbruck & Ostermann, Acta
+    Numerica 19 (2010) 209-286), so that its time constant (5 ms) does not bound the step:
+    over each stage its input, the PI command c(t) (:func:`freewing.control.kernels.
+    servo_command`), is the quadratic through c and dc/dt at the step's start and c at the
+    stage (from the stage's explicit plant state), and the lag is solved in closed form
+    (:func:`_lag`). Its error estimate is the difference to the cubic through c, dc/dt at
+    both ends. The rate limit clips the change to +-rate h (exact when it holds over the whole
+    step or not at all).
+
+    Ends like :func:`rk4_run`, or with BUDGET after ``max_steps`` steps (accepted or
+    rejected), or STEP_SIZE if the step falls below 1e-12 (1 + t) s. Returns (samples kept,
+    reason); stats (3,) = steps accepted, steps rejected, model evaluations.
+    """
+    n = N_AUG
+    u_open, cp = cfg[0], cfg[1]
+    servo_exact = cp[A_ON] != 0.0 and cp[ALPHA_INERTIAL] != 0.0
+    tau, rate = cp[S_TAU], cp[E_RATE]
+    K = np.empty((7, n))
+    y = y0.copy()
+    yn = np.empty(n)
+    tmp = np.empty(n)
+    ys = np.empty(n)
+    r5 = np.empty((5, n))
+    ctrl = np.empty(9)
+    diag = np.zeros(N_DIAG)
+    out = np.empty(N_OUT)
+    scratch = np.empty(9)
+    sd = np.zeros(N_DIAG)
+    so = np.empty(N_OUT)
+    dy = np.empty(n)
+    m = np.empty(N_MARGINS)
+    stats[0] = stats[1] = stats[2] = 0
+    t_end = n_out * dt
+    r, ok = _sample(0, 0.0, y, cfg, ev, T, Y, D, C, Out, dy, ctrl, diag, out, m)
+    stats[2] += 1
+    if not ok:
+        return 0, r
+    if r != 0 or n_out == 0:
+        return 1, r
+    for i in range(n):
+        K[0, i] = dy[i]
+    h = h0
+    if h <= 0.0:  # a hundredth of |y| / |y'| in the error norm (Hairer et al., sec. II.4)
+        d0 = d1 = 0.0
+        for i in range(n):
+            sc = atol[i] + rtol * abs(y[i])
+            d0 += (y[i] / sc) ** 2
+            d1 += (K[0, i] / sc) ** 2
+        d0, d1 = math.sqrt(d0 / n), math.sqrt(d1 / n)
+        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h = min(h, t_end)
+    t = 0.0
+    k_next = 1  # next output sample
+    err_old = 1e-4
+    rejected = False
+    steps = 0
+    beta, safety = 0.04, 0.9
+    expo = 0.2 - 0.75 * beta
+    c_a = c_a1 = q2 = 0.0
+    while True:
+        if steps >= max_steps:
+            return k_next, BUDGET
+        if h < 1e-12 * (1.0 + t):
+            return k_next, STEP_SIZE
+        steps += 1
+        last = t + h >= t_end * (1.0 - 1e-14)
+        if last:
+            h = t_end - t
+        exact = servo_exact and h > tau
+        if exact:  # the servo command and its rate at the step's start
+            al, al_dot = _alpha_rate(y, K[0])
+            c_a = servo_command(y[14:], al, u_open, cp)
+            c_a1 = servo_command_rate(y[14:], K[0, 14:], al, al_dot, u_open, cp)
+        bad = 0
+        for s in range(1, 7):
+            for i in range(n):
+                if s == 1:
+                    acc = _A21 * K[0, i]
+                elif s == 2:
+                    acc = _A31 * K[0, i] + _A32 * K[1, i]
+                elif s == 3:
+                    acc = _A41 * K[0, i] + _A42 * K[1, i] + _A43 * K[2, i]
+                elif s == 4:
+                    acc = (_A51 * K[0, i] + _A52 * K[1, i] + _A53 * K[2, i]
+                           + _A54 * K[3, i])  # fmt: skip
+                elif s == 5:
+                    acc = (_A61 * K[0, i] + _A62 * K[1, i] + _A63 * K[2, i] + _A64 * K[3, i]
+                           + _A65 * K[4, i])  # fmt: skip
+                else:
+                    acc = (_A71 * K[0, i] + _A73 * K[2, i] + _A74 * K[3, i] + _A75 * K[4, i]
+                           + _A76 * K[5, i])  # fmt: skip
+                tmp[i] = y[i] + h * acc
+            c = (_C2, _C3, _C4, _C5, 1.0, 1.0)[s - 1]
+            if exact:
+                H = c * h
+                c_s = servo_command(tmp[14:], math.atan2(tmp[9], tmp[7]), u_open, cp)
+                q2 = (c_s - c_a - c_a1 * H) / (H * H)
+                tmp[SERVO] = _lag(y[SERVO], H, tau, c_a, c_a1, q2, rate)
+            bad = augmented_rhs(t + c * h, tmp, cfg, K[s], scratch, sd, so)
+            stats[2] += 1
+            if bad != 0 or not _finite(K[s]):
+                bad = NONFINITE if bad == 0 else bad
+                break
+        if bad != 0:  # a stage outside the model: try a shorter step, down to 1e-10 (1 + t) s
+            h *= 0.25
+            rejected = True
+            stats[1] += 1
+            if h < 1e-10 * (1.0 + t):
+                return k_next, bad
+            continue
+        for i in range(n):
+            yn[i] = tmp[i]
+        err = 0.0
+        for i in range(n):
+            e = h * (_E1 * K[0, i] + _E3 * K[2, i] + _E4 * K[3, i] + _E5 * K[4, i]
+                     + _E6 * K[5, i] + _E7 * K[6, i])  # fmt: skip
+            if exact and i == SERVO:  # quadratic against cubic input
+                al, al_dot = _alpha_rate(yn, K[6])
+                c_b = servo_command(yn[14:], al, u_open, cp)
+                c_b1 = servo_command_rate(yn[14:], K[6, 14:], al, al_dot, u_open, cp)
+                d3 = (c_a1 + c_b1 - 2.0 * (c_b - c_a) / h) / (h * h)  # cubic coefficient
+                # the cubic's z differs from the quadratic's by the lag of d3 (s^3 - h s^2)
+                e = (_lag(0.0, h, tau, 0.0, 0.0, -d3 * h, 1e300)
+                     + _cubic_lag(h, tau, d3))  # fmt: skip
+            sc = atol[i] + rtol * max(abs(y[i]), abs(yn[i]))
+            err += (e / sc) ** 2
+        err = math.sqrt(err / n)
+        if not math.isfinite(err):
+            h *= 0.25
+            rejected = True
+            stats[1] += 1
+            continue
+        fac11 = err**expo
+        fac = max(0.2, min(10.0, fac11 / err_old**beta / safety))  # h_new = h / fac
+        if err > 1.0:  # rejected
+            h /= min(5.0, fac11 / safety)
+            rejected = True
+            stats[1] += 1
+            continue
+        # accepted: samples in (t, t + h] from the dense output
+        t_new = t + h
+        if k_next * dt <= t_new * (1.0 + 1e-13) or last:
+            for i in range(n):
+                ydiff = yn[i] - y[i]
+                bspl = h * K[0, i] - ydiff
+                r5[0, i] = y[i]
+                r5[1, i] = ydiff
+                r5[2, i] = bspl
+                r5[3, i] = ydiff - h * K[6, i] - bspl
+                r5[4, i] = h * (_D1 * K[0, i] + _D3 * K[2, i] + _D4 * K[3, i]
+                                + _D5 * K[4, i] + _D6 * K[5, i] + _D7 * K[6, i])  # fmt: skip
+            while k_next <= n_out and (k_next * dt <= t_new * (1.0 + 1e-13) or
+                                       (last and k_next == n_out)):
+                tk = k_next * dt
+                if k_next == n_out and last:
+                    for i in range(n):
+                        ys[i] = yn[i]
+                else:
+                    th = (tk - t) / h
+                    th1 = 1.0 - th
+                    for i in range(n):
+                        ys[i] = r5[0, i] + th * (r5[1, i] + th1 * (r5[2, i] + th * (
+                            r5[3, i] + th1 * r5[4, i])))  # fmt: skip
+                    if exact:  # the servo's own solution over the step
+                        H = tk - t
+                        if H > 0.0:
+                            ys[SERVO] = _lag(y[SERVO], H, tau, c_a, c_a1, q2, rate)
+                r, ok = _sample(k_next, tk, ys, cfg, ev, T, Y, D, C, Out, dy, ctrl, diag,
+                                out, m)  # fmt: skip
+                stats[2] += 1
+                if not ok:
+                    return k_next, r
+                k_next += 1
+                if r != 0:
+                    return k_next, r
+        stats[0] += 1
+        if last:
+            return k_next, 0
+        for i in range(n):
+            y[i] = yn[i]
+            K[0, i] = K[6, i]
+        t = t_new
+        err_old = max(err, 1e-4)
+        h_new = h / fac
+        if rejected:
+            h_new = min(h_new, h)
+        rejected = False
+        h = h_new

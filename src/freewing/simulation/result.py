@@ -28,8 +28,10 @@ class SimulationResult:
     :data:`freewing.control.CONTROLLER_STATES`; state_derivatives (n, 14): d/dt of the states;
     controls: dict of (n,) arrays, :data:`CONTROL_NAMES`; outputs: dict of (n,) arrays,
     :data:`freewing.core.rhs.OUTPUTS` (rad, m/s, m, n_* in g). end_reason: a code of
-    :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "rk4" or
-    "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`.
+    :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "dopri5", "rk4"
+    or "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`;
+    steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
+    those of the samples included).
     ``result["n_z"]`` returns any state, controller state, control or output by name.
     """
 
@@ -44,6 +46,7 @@ class SimulationResult:
     method: str
     dt: float
     metrics: dict | None = field(default=None)
+    steps: dict | None = field(default=None)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name in self.outputs:
@@ -76,7 +79,8 @@ class SimulationResult:
 
     def _metadata(self) -> str:
         return json.dumps({"end_reason": self.end_reason, "end_message": self.end_message,
-                           "method": self.method, "dt": self.dt, "metrics": self.metrics})
+                           "method": self.method, "dt": self.dt, "metrics": self.metrics,
+                           "steps": self.steps})
 
     def to_csv(self, path) -> Path:
         """Write a CSV file atomically: one JSON metadata comment line, then the frame."""

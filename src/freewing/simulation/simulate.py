@@ -1,20 +1,32 @@
 """Nonlinear closed-loop simulation of the free-wing aircraft (paper sec. IV.B and C).
 
 One ODE: the 14 plant states and the 4 controller states (:mod:`freewing.control`),
-integrated either by
+integrated by one of :data:`METHODS`:
 
-- ``method="rk4"`` (default): classical fixed-step RK4, the whole loop compiled
-  (:func:`freewing.simulation.loop.rk4_run`, no Python per step), or
-- ``method="adaptive"``: the reference, scipy's DOP853 (rtol 1e-10, atol 1e-12) over the same
-  compiled right-hand side, events located exactly, output on the same time grid.
+- ``method="dopri5"`` (default): error-controlled Dormand-Prince 5(4) with the elevator servo
+  integrated exactly, the whole loop compiled (:func:`freewing.simulation.loop.dopri5_run`, no
+  Python per step); the step follows from the accuracy ``rtol`` (default
+  :data:`DEFAULT_RTOL`), the samples come from its dense output on the fixed grid k ``dt``
+  (default :data:`DEFAULT_OUTPUT_DT`);
+- ``method="rk4"``: classical fixed-step RK4 at step ``dt`` (default :data:`DEFAULT_DT`),
+  compiled (:func:`freewing.simulation.loop.rk4_run`): the same operations for every run, for
+  bit-reproducible comparisons;
+- ``method="adaptive"``: the reference, scipy's DOP853 (default rtol 1e-10, atol 1e-12) over
+  the same compiled right-hand side, events located exactly, output on the same time grid.
 
-Default step :data:`DEFAULT_DT` = 1/800 s, measured: the fastest dynamics of the paper's
-closed loops on the reference aircraft are the elevator servo (1/0.005 s = 200 1/s), the n_z
-sensor lag (~59 1/s) and the wing mode (~38 rad/s with the x20 hinge damping). At 1/800 s the
-RK4 run agrees with the adaptive one to < 5e-7 of each signal's peak (every state, controller
-state, control and output) on the six paper scenarios, the worst being the elevator; 1/400 s
-gives 5e-6, which misses the 1e-6 target (tests/test_simulation.py). Uncontrolled runs would
-meet it at 1/400 s (8e-7).
+Default accuracy, measured (docs/performance.md, tests/test_simulation.py): with
+``rtol = 1e-6`` the six paper scenarios (zero-g and 0.38 g, each uncontrolled, alpha loop,
+alpha + n_z loops) stay within 3e-4 of the adaptive reference on w, q, theta_w and the
+payload n_z (max error over the run / the signal's range), for the issue's 1e-3. The
+fastest dynamics of the closed loops are the elevator servo (1/0.005 s = 200 1/s: integrated
+exactly, it no longer bounds the step), the n_z sensor lag (~59 1/s, which then bounds the
+step of runs with the n_z loop to ~0.05 s) and the wing mode (~38 rad/s with the x20 hinge
+damping). RK4's default step 1/800 s agrees with the reference to < 5e-7 of each signal's peak.
+
+Every run has a step budget (``max_steps``, default :func:`default_max_steps`) and ends with
+a stated reason (:data:`freewing.simulation.events.REASONS`): t_final, an end condition
+(:class:`EndConditions`: ground, the atmosphere model's altitude range, airspeed, attitude
+limits), a non-finite state, the budget or a step too small to go on.
 """
 
 from __future__ import annotations
@@ -35,24 +47,39 @@ from . import loop
 from .events import REASONS, EndConditions, describe
 from .result import CONTROL_NAMES, SimulationResult
 
+#: RK4 step (s), and the sample spacing of "rk4" and "adaptive" runs and of Dryden records.
 DEFAULT_DT = 1.0 / 800.0
+#: Sample spacing of "dopri5" runs (s).
+DEFAULT_OUTPUT_DT = 1.0 / 100.0
+#: Relative accuracy of "dopri5" runs (module docstring); atol defaults to the same value.
+DEFAULT_RTOL = 1e-6
+METHODS: tuple[str, ...] = ("dopri5", "rk4", "adaptive")
+
+
+def default_max_steps(t_final: float) -> int:
+    """Default step budget: 10^5 + 10^4 per simulated second (a stability-bound RK4 run at
+    1/800 s needs 800 per second, an accurate "dopri5" run a few tens). An integration that
+    needs more is stuck (a stiff or singular motion) and ends with reason "step-budget"
+    within seconds of compute time."""
+    return int(100_000 + 10_000 * math.ceil(t_final))
 
 
 def simulate(
     model: FreeWing,
     x0,
     t_final: float,
-    dt: float = DEFAULT_DT,
+    dt: float | None = None,
     controllers=(),
     inputs: Inputs | None = None,
     gust=None,
     seed=None,
     gust_dt: float | None = None,
     tail_delay: float | None = None,
-    method: str = "rk4",
+    method: str = "dopri5",
     end: EndConditions | None = None,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    rtol: float | None = None,
+    atol: float | None = None,
+    max_steps: int | None = None,
 ) -> SimulationResult:
     """Fly ``model`` from state ``x0`` (14,) for ``t_final`` s.
 
@@ -70,14 +97,27 @@ def simulate(
     the wing-to-tail arm (aerodynamic parameter ``downwash_arm``) over the initial airspeed
     |(u, v, w)(x0)|, the trim airspeed when x0 is a trim (frozen field, Taylor's hypothesis).
 
-    dt: output spacing and RK4 step (s); the step is shortened to t_final / ceil(t_final/dt)
-    so that the run ends at t_final. end: :class:`EndConditions` (None = defaults). Returns a
-    :class:`SimulationResult`.
+    dt: sample spacing (s; for "rk4" also the step), None = :data:`DEFAULT_OUTPUT_DT` for
+    "dopri5", :data:`DEFAULT_DT` otherwise; it is shortened to t_final / ceil(t_final/dt) so
+    that the run ends at t_final. gust_dt defaults to dt if dt is given, else
+    :data:`DEFAULT_DT`. rtol, atol: accuracy of "dopri5" (None = :data:`DEFAULT_RTOL`, atol =
+    rtol; scalar or (18,) per augmented state, SI units) or of "adaptive" (None = 1e-10,
+    1e-12); ignored by "rk4". max_steps: step budget (None = :func:`default_max_steps`); a
+    run that reaches it ends with reason "step-budget". end: :class:`EndConditions` (None =
+    defaults). Returns a :class:`SimulationResult`.
     """
-    if method not in ("rk4", "adaptive"):
-        raise ValueError(f"method must be 'rk4' or 'adaptive', got {method!r}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if gust_dt is None:
+        gust_dt = DEFAULT_DT if dt is None else dt
+    if dt is None:
+        dt = DEFAULT_OUTPUT_DT if method == "dopri5" else DEFAULT_DT
     if not (math.isfinite(t_final) and t_final > 0.0 and math.isfinite(dt) and dt > 0.0):
         raise ValueError(f"t_final and dt must be finite and > 0, got {t_final!r}, {dt!r}")
+    max_steps = default_max_steps(t_final) if max_steps is None else max_steps
+    if isinstance(max_steps, bool) or int(max_steps) != max_steps or max_steps < 1:
+        raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+    max_steps = int(max_steps)
     n_steps = max(1, math.ceil(t_final / dt - 1e-9))
     dt = t_final / n_steps
     x0 = model.state(x0)
@@ -86,7 +126,7 @@ def simulate(
                          f"{ISA_CORE_MAX_ALTITUDE:g} m, got {x0.tolist()}")  # fmt: skip
     alpha, nz = _split(controllers)
     u_open = (inputs or Inputs()).as_array()
-    records, gdt = _gust_record(gust, seed, dt if gust_dt is None else gust_dt, t_final, x0)
+    records, gdt = _gust_record(gust, seed, gust_dt, t_final, x0)
     if tail_delay is None:
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]] if model.aerodynamics else 0.0
         v0 = float(np.linalg.norm(x0[7:10]))
@@ -96,12 +136,24 @@ def simulate(
            int(model.thrust_cancels_drag), model.payload, model.g)  # fmt: skip
     y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, u_open, records)])
     ev = (end or EndConditions()).pack(model, x0)
+    stats = np.zeros(3, np.int64)
     if method == "rk4":
         T, Y, D, C, Out = _buffers(n_steps + 1)
-        kept, reason = loop.rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out)
+        kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out)
+        if reason == 0 and n_steps > max_steps:
+            reason = loop.BUDGET
+        stats[:] = kept - 1, 0, 4 * (kept - 1) + 1
+        T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
+    elif method == "dopri5":
+        rt, at = _tolerances(rtol, atol)
+        T, Y, D, C, Out = _buffers(n_steps + 1)
+        kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
+                                       D, C, Out, stats)  # fmt: skip
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
     else:
-        T, Y, reason = _adaptive(cfg, ev, y0, t_final, dt, rtol, atol)
+        rtol = 1e-10 if rtol is None else rtol
+        atol = 1e-12 if atol is None else atol
+        T, Y, reason = _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats)
         _, _, D, C, Out = _buffers(len(T))
         loop.evaluate_samples(T, Y, cfg, D, C, Out)
     if len(T) == 0:
@@ -111,7 +163,22 @@ def simulate(
         controls=dict(zip(CONTROL_NAMES, C.T, strict=True)),
         outputs=dict(zip(OUTPUTS, Out.T, strict=True)), end_reason=REASONS[reason],
         end_message=describe(reason, float(T[-1]), Y[-1], ev), method=method, dt=dt,
+        steps={"accepted": int(stats[0]), "rejected": int(stats[1]),
+               "evaluations": int(stats[2])},
     )  # fmt: skip
+
+
+def _tolerances(rtol, atol):
+    """(rtol, atol (18,)) of a "dopri5" run, checked."""
+    rt = DEFAULT_RTOL if rtol is None else float(rtol)
+    if not (math.isfinite(rt) and 1e-14 <= rt <= 0.1):
+        raise ValueError(f"rtol must be finite within 1e-14..0.1, got {rtol!r}")
+    at = np.array(np.broadcast_to(np.asarray(rt if atol is None else atol, dtype=float),
+                                  (loop.N_AUG,)))  # fmt: skip
+    if not (np.all(np.isfinite(at)) and np.all(at > 0.0)):
+        raise ValueError(f"atol must be finite and > 0 (scalar or ({loop.N_AUG},)), got "
+                         f"{atol!r}")  # fmt: skip
+    return rt, at
 
 
 def _buffers(n):
@@ -171,15 +238,19 @@ def _controller_state0(model, x0, alpha, nz, u_open, records):
     return z0
 
 
-def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol):
-    """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly)."""
+def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
+    """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly) or
+    after max_steps steps (12 evaluations each; a terminal event on the count)."""
     m = np.empty(loop.N_MARGINS)
     loop.margins_at(0.0, y0, cfg, ev, m)
     bad = np.flatnonzero(m <= 0.0)
     if len(bad):
         return np.zeros(1), y0[None, :], int(bad[0]) + 2
 
+    count = [0]
+
     def rhs(t, y):
+        count[0] += 1
         dy = np.empty(loop.N_AUG)
         loop.augmented_rhs(t, y, cfg, dy, np.empty(9), np.zeros(N_DIAG),
                            np.empty(len(OUTPUTS)))
@@ -198,8 +269,14 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol):
         f.terminal, f.direction = True, -1
         return f
 
+    def budget(t, y):
+        return 12.0 * max_steps + 0.5 - count[0]
+
+    budget.terminal, budget.direction = True, -1
     sol = solve_ivp(rhs, (0.0, t_final), y0, method="DOP853", rtol=rtol, atol=atol,
-                    dense_output=True, events=[event(i) for i in range(loop.N_MARGINS)])
+                    dense_output=True,
+                    events=[event(i) for i in range(loop.N_MARGINS)] + [budget])
+    stats[:] = len(sol.t) - 1, 0, sol.nfev
     t_end = float(sol.t[-1])
     grid = dt * np.arange(math.floor(t_end / dt * (1 + 1e-12)) + 1)
     grid = grid[grid <= t_end]
@@ -207,7 +284,8 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol):
         grid = np.append(grid, t_end)
     Y = np.ascontiguousarray(sol.sol(grid).T)
     if sol.status == 1:
-        reason = next(i + 2 for i, te in enumerate(sol.t_events) if len(te))
+        hit = next(i for i, te in enumerate(sol.t_events) if len(te))
+        reason = hit + 2 if hit < loop.N_MARGINS else loop.BUDGET
     elif sol.status == 0:
         reason = 0
     else:
