@@ -22,7 +22,7 @@ flights. Within it:
 from __future__ import annotations
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
+from numba import njit
 
 from ..core.rhs import G0
 
@@ -52,16 +52,48 @@ def settling_index(dev, tolerance: float):
     return None if bad[-1] == len(dev) - 1 else int(bad[-1]) + 1
 
 
+@njit(cache=True)
+def sliding_ptp(x, width):
+    """Peak-to-peak max - min of every window x[i:i + width], i = 0..len(x) - width, in O(n):
+    the sliding maximum and minimum with monotone deques of indices (each index enters and
+    leaves each deque once; e.g. Lemire, "Streaming maximum-minimum filter using no more than
+    three comparisons per element", Nordic J. Computing 13 (2006) 328-339). The values are
+    those of ``np.ptp(sliding_window_view(x, width), axis=1)`` exactly (the same max and min
+    of the same samples, subtracted once)."""
+    n = x.shape[0]
+    out = np.empty(max(n - width + 1, 0))
+    hi = np.empty(n, np.int64)  # indices of decreasing values
+    lo = np.empty(n, np.int64)  # indices of increasing values
+    h0 = h1 = l0 = l1 = 0  # deques hi[h0:h1], lo[l0:l1]
+    for i in range(n):
+        while h1 > h0 and x[hi[h1 - 1]] <= x[i]:
+            h1 -= 1
+        hi[h1] = i
+        h1 += 1
+        while l1 > l0 and x[lo[l1 - 1]] >= x[i]:
+            l1 -= 1
+        lo[l1] = i
+        l1 += 1
+        start = i - width + 1
+        if start >= 0:
+            if hi[h0] < start:
+                h0 += 1
+            if lo[l0] < start:
+                l0 += 1
+            out[start] = x[hi[h0]] - x[lo[l0]]
+    return out
+
+
 def quasi_steady_index(nz, dt: float, tolerance: float):
     """First index from which every window of QUASI_STEADY_WINDOW has peak-to-peak <= 2 tol."""
     n = max(1, int(round(QUASI_STEADY_WINDOW / dt)))
     if len(nz) <= n:
         return None
-    w = sliding_window_view(nz, n + 1)
-    bad = np.flatnonzero(np.ptp(w, axis=1) > 2.0 * tolerance)
+    ptp = sliding_ptp(np.ascontiguousarray(nz, dtype=np.float64), n + 1)
+    bad = np.flatnonzero(ptp > 2.0 * tolerance)
     if len(bad) == 0:
         return 0
-    return None if bad[-1] == len(w) - 1 else int(bad[-1]) + 1
+    return None if bad[-1] == len(ptp) - 1 else int(bad[-1]) + 1
 
 
 def wing_interaction_nz(model, result) -> np.ndarray:
