@@ -35,7 +35,7 @@ from freewing.control import with_wing_damping
 from freewing.environment import Dryden
 from freewing.errors import FreewingError
 from freewing.scenarios import run_scenario
-from freewing.simulation import simulate
+from freewing.simulation import DEFAULT_DT, simulate
 
 KEY = ["run", "case", "wing"]
 
@@ -81,12 +81,13 @@ def test_batched_runs_equal_simulate_one_by_one(tmp_path):
         row = rows.loc[it.key]
         if it.wing == "free":
             ref = run_scenario("zero-g", control=it.case, t_final=4.0, seed=it.seed,
-                               gust=Dryden(300.0, 1.0, 150.0, sigma_v=0.0)).metrics
+                               gust=Dryden(300.0, 1.0, 150.0, sigma_v=0.0), method="rk4",
+                               dt=DEFAULT_DT).metrics  # fmt: skip
         else:
             f = setup.flights[it.case, it.wing]
             r = simulate(f.model, f.x0, 4.0, controllers=f.controllers,
                          inputs=f.inputs, gust=Dryden(300.0, 1.0, 150.0, sigma_v=0.0),
-                         seed=it.seed)  # fmt: skip
+                         seed=it.seed, method="rk4", dt=DEFAULT_DT)  # fmt: skip
             ref = setup.metrics(it, r)
         for m in REDUCED_G_METRICS:
             assert (row[m] if not math.isnan(row[m]) else None) == ref[m], (it, m)
@@ -120,7 +121,8 @@ def test_level_runs_are_the_spectra_configuration(tmp_path):
     model = with_wing_damping(free, 20.0, tr.state, tr.inputs)
     for it, (_, row) in zip(spec.items(), rows.iterrows(), strict=True):
         r = simulate(model, tr.state, 12.0, dt=1 / 400, inputs=tr.inputs,
-                     gust=Dryden(300.0, 1.0, 150.0, sigma_v=0.0), seed=it.seed, gust_dt=1 / 800)
+                     gust=Dryden(300.0, 1.0, 150.0, sigma_v=0.0), seed=it.seed, gust_dt=1 / 800,
+                     method="rk4")
         keep = r.time >= 4.0
         nz0 = model.evaluate(tr.state, tr.inputs)[1]["n_z"]
         assert row["nz_var_g2"] == pytest.approx(np.mean((r["n_z"][keep] - nz0) ** 2),

@@ -1,10 +1,15 @@
 """Flying a campaign's runs: the set-up of each variant, one :func:`freewing.simulation.simulate`
 call per run, its reduction to one row of metrics. This is what a worker executes.
 
-Every run goes through the public ``simulate`` (the compiled RK4 loop, no Python per step)
-with ``gust=Dryden(...)``, the run's seed and ``gust_dt``, so a campaign row is bit for bit
-what the same call made by hand gives; the full time series lives only while its row is
-computed.
+A worker flies the runs of its task in one compiled call per variant
+(:func:`freewing.simulation.loop.rk4_batch`: the fixed-step RK4 loop of ``simulate(...,
+method="rk4")`` over the runs, no Python per step or per run inside it), after setting each run
+up exactly as :func:`freewing.simulation.simulate` with ``gust=Dryden(...)``, the run's seed
+and ``gust_dt`` does (:func:`freewing.simulation.simulate.prepare`; the Dryden filter's
+discretisation is computed once per task instead of once per run). So a campaign row is bit
+for bit what that ``simulate`` call made by hand gives (tests/test_campaigns.py); the time
+series of a task live only while its rows are computed, and a row keeps the metrics and,
+with ``series_dt``, a few decimated signals (:data:`SERIES`).
 
 Variants (free wing):
 
@@ -39,13 +44,16 @@ from scipy.optimize import root
 
 from ..analysis.study import free_and_fixed
 from ..analysis.trim import TrimError, trim_state
+from ..core.rhs import OUTPUTS
 from ..control import with_wing_damping
 from ..environment.turbulence import Dryden
 from ..errors import FreewingError
 from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
 from ..scenarios.reduced_g import ReducedG, setup
-from ..simulation import simulate
+from ..environment.turbulence import dryden_sample_core
+from ..simulation import loop, simulate
+from ..simulation.simulate import dryden_ned, make_result, prepare, rk4_reason
 from .spec import CampaignSpec, Item, code_version
 
 #: Reduced-g metrics kept per run (:func:`freewing.scenarios.reduced_g_metrics`; s, g, m, m/s).
@@ -137,7 +145,7 @@ class CampaignSetup:
         x0, _ = self.initial_state(item)
         return simulate(f.model, x0, self.spec.t_final, dt=self.spec.dt,
                         controllers=f.controllers, inputs=f.inputs, gust=self.turbulence,
-                        seed=item.seed, gust_dt=self.spec.gust_dt)  # fmt: skip
+                        seed=item.seed, gust_dt=self.spec.gust_dt, method="rk4")  # fmt: skip
 
     def metrics(self, item: Item, res) -> dict:
         """The row's metrics of a result (:data:`REDUCED_G_METRICS` or :data:`LEVEL_METRICS`)."""
@@ -155,23 +163,101 @@ class CampaignSetup:
                 "alpha_rms_rad": root["alpha"], "theta_w_rms_rad": root["theta_w"]}
 
     def row(self, item: Item) -> dict:
-        """One row: the item, end reason and time, metrics, dispersion offsets, optional
-        series, compute time (s) and worker; on an exception the error instead of metrics."""
+        """One row (one-by-one: its own ``simulate`` call): the item, end reason and time,
+        metrics, dispersion offsets, optional series, compute time (s) and worker; on an
+        exception the error instead of metrics."""
         t0 = time.perf_counter()
-        row = {"run": item.run, "seed": item.seed, "case": item.case, "wing": item.wing,
-               "error": None}  # fmt: skip
+        row = self._new_row(item)
         try:
             _, offsets = self.initial_state(item)
             row.update(offsets)
-            res = self.fly(item)
-            row.update(end_reason=res.end_reason, end_time_s=res.end_time,
-                       **self.metrics(item, res))  # fmt: skip
-            if self.spec.series_dt is not None:
-                k = max(1, round(self.spec.series_dt / res.dt))
-                row.update({f"series_{s}": (res.time if s == "time" else res[s])[::k]
-                            for s in SERIES})  # fmt: skip
+            self._fill(row, item, self.fly(item))
         except Exception as exc:  # recorded with the seed; the other runs go on
             row["error"] = f"{type(exc).__name__}: {exc}"
+        return self._close(row, t0)
+
+    def rows(self, items) -> list[dict]:
+        """The rows of ``items`` (as :meth:`row`, bit for bit), the runs of each variant flown
+        in one compiled call (:func:`freewing.simulation.loop.rk4_batch`); ``wall_s`` is the
+        task's time shared equally by its runs."""
+        t0 = time.perf_counter()
+        items = [Item(*it) for it in items]
+        out = {}
+        for variant in dict.fromkeys((it.case, it.wing) for it in items):
+            group = [it for it in items if (it.case, it.wing) == variant]
+            out.update(self._batch(group))
+        wall = (time.perf_counter() - t0) / max(len(items), 1)
+        rows = [out[it.key] for it in items]
+        for r in rows:
+            self._close(r, time.perf_counter() - wall)
+        return rows
+
+    def _batch(self, group) -> dict:
+        """{item key: row} of the items of one variant."""
+        f = self.flights[group[0].case, group[0].wing]
+        rows, preps, ok = {}, [], []
+        for it in group:
+            row = rows[it.key] = self._new_row(it)
+            try:
+                x0, offsets = self.initial_state(it)
+                row.update(offsets)
+                gust = dryden_ned(self._dryden(it.seed), x0[5])
+                preps.append(prepare(f.model, x0, self.spec.t_final, self.spec.dt,
+                                     f.controllers, f.inputs, gust, None, self.spec.gust_dt,
+                                     method="rk4"))  # fmt: skip
+                ok.append(it)
+            except Exception as exc:
+                row["error"] = f"{type(exc).__name__}: {exc}"
+        if not ok:
+            return rows
+        p0, n_runs = preps[0], len(ok)
+        n = p0.n_steps + 1
+        T, Y = np.empty((n_runs, n)), np.empty((n_runs, n, loop.N_AUG))
+        D, C, Out = np.empty((n_runs, n, 14)), np.empty((n_runs, n, 3)), np.empty((n_runs, n, len(
+            OUTPUTS)))  # fmt: skip
+        kept, reasons = np.zeros(n_runs, np.int64), np.zeros(n_runs, np.int64)
+        loop.rk4_batch(np.stack([p.y0 for p in preps]), p0.dt, min(p0.n_steps, p0.max_steps),
+                       p0.cfg, np.stack([p.cfg[2] for p in preps]),
+                       np.array([p.cfg[4] for p in preps]), np.stack([p.ev for p in preps]),
+                       T, Y, D, C, Out, kept, reasons)  # fmt: skip
+        for r, (it, p) in enumerate(zip(ok, preps, strict=True)):
+            k = int(kept[r])
+            try:
+                reason = rk4_reason(k, int(reasons[r]), p.n_steps, p.max_steps)
+                stats = (max(k - 1, 0), 0, 4 * max(k - 1, 0) + 1)
+                res = make_result(T[r, :k], Y[r, :k], D[r, :k], C[r, :k], Out[r, :k], reason,
+                                  p.ev, "rk4", p.dt, stats)  # fmt: skip
+                self._fill(rows[it.key], it, res)
+            except Exception as exc:
+                rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"
+        return rows
+
+    def _dryden(self, seed) -> np.ndarray:
+        """``self.turbulence.sample(t_final, gust_dt, seed)`` with the filter's discretisation
+        (a matrix exponential) computed once: the same draws and the same compiled filter."""
+        if getattr(self, "_kernel", None) is None:
+            self._kernel = self.turbulence.kernel_arrays(self.spec.gust_dt)
+        k = self._kernel
+        n = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
+        noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
+        return dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)
+
+    @staticmethod
+    def _new_row(item: Item) -> dict:
+        return {"run": item.run, "seed": item.seed, "case": item.case, "wing": item.wing,
+                "error": None}  # fmt: skip
+
+    def _fill(self, row: dict, item: Item, res) -> None:
+        """End reason and time, metrics and the optional series of a result into ``row``."""
+        row.update(end_reason=res.end_reason, end_time_s=res.end_time,
+                   **self.metrics(item, res))  # fmt: skip
+        if self.spec.series_dt is not None:
+            k = max(1, round(self.spec.series_dt / res.dt))
+            row.update({f"series_{s}": (res.time if s == "time" else res[s])[::k]
+                        for s in SERIES})  # fmt: skip
+
+    @staticmethod
+    def _close(row: dict, t0: float) -> dict:
         row["wall_s"] = time.perf_counter() - t0
         row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
         return row
@@ -220,8 +306,7 @@ def fly_items(spec: CampaignSpec, items, code: dict | None = None) -> list[dict]
     if code is not None and code != code_version():
         raise FreewingError(f"worker {socket.gethostname()}:{os.getpid()} runs freewing code "
                             f"{code_version()}, the campaign {code}: install the same code")
-    s = campaign_setup(spec)
-    return [s.row(Item(*it)) for it in items]
+    return campaign_setup(spec).rows(items)
 
 
 def warm_up(spec: CampaignSpec) -> float:
@@ -233,5 +318,6 @@ def warm_up(spec: CampaignSpec) -> float:
     for case, wing in spec.variants:
         f = s.flights[case, wing]
         simulate(f.model, f.x0, 2 * spec.dt, dt=spec.dt, controllers=f.controllers,
-                 inputs=f.inputs, gust=s.turbulence, seed=0, gust_dt=spec.gust_dt)  # fmt: skip
+                 inputs=f.inputs, gust=s.turbulence, seed=0, gust_dt=spec.gust_dt,
+                 method="rk4")  # fmt: skip
     return time.perf_counter() - t0

@@ -198,6 +198,21 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
 
 
 @_jit
+def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, T, Y, D, C, Out, kept, reasons):
+    """:func:`rk4_run` for R runs in one call: run r starts from Y0[r] with the gust record
+    gusts[r] and tail delay delays[r] in place of cfg's, end conditions EV[r], and fills
+    T[r], Y[r], D[r], C[r], Out[r] (R leading rows of the buffers of :func:`rk4_run`), kept[r]
+    and reasons[r]. Each run is the same compiled :func:`rk4_run` call a single run makes, so
+    the results are bit for bit those of one-by-one runs."""
+    u_open, cp, _, gdt, _, plant, damping, aero_on, locked, thrust_law, payload, g = cfg
+    for r in range(Y0.shape[0]):
+        cfg_r = (u_open, cp, gusts[r], gdt, delays[r], plant, damping, aero_on, locked,
+                 thrust_law, payload, g)  # fmt: skip
+        kept[r], reasons[r] = rk4_run(Y0[r], dt, n_steps, cfg_r, EV[r], T[r], Y[r], D[r],
+                                      C[r], Out[r])  # fmt: skip
+
+
+@_jit
 def evaluate_samples(T, Y, cfg, D, C, Out):
     """D, C, Out (as in :func:`rk4_run`) at given samples (T, Y), e.g. of the adaptive path."""
     dy = np.empty(N_AUG)

@@ -32,6 +32,7 @@ limits), a non-finite state, the budget or a step too small to go on.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -106,6 +107,49 @@ def simulate(
     run that reaches it ends with reason "step-budget". end: :class:`EndConditions` (None =
     defaults). Returns a :class:`SimulationResult`.
     """
+    run = prepare(model, x0, t_final, dt, controllers, inputs, gust, seed, gust_dt, tail_delay,
+                  method, end, max_steps)
+    dt, n_steps, y0, cfg, ev, max_steps = (run.dt, run.n_steps, run.y0, run.cfg, run.ev,
+                                           run.max_steps)  # fmt: skip
+    stats = np.zeros(3, np.int64)
+    if method == "rk4":
+        T, Y, D, C, Out = _buffers(n_steps + 1)
+        kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out)
+        reason = rk4_reason(kept, reason, n_steps, max_steps)
+        stats[:] = max(kept - 1, 0), 0, 4 * max(kept - 1, 0) + 1
+        T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
+    elif method == "dopri5":
+        rt, at = _tolerances(rtol, atol)
+        T, Y, D, C, Out = _buffers(n_steps + 1)
+        kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
+                                       D, C, Out, stats)  # fmt: skip
+        T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
+    else:
+        rtol = 1e-10 if rtol is None else rtol
+        atol = 1e-12 if atol is None else atol
+        T, Y, reason = _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats)
+        _, _, D, C, Out = _buffers(len(T))
+        loop.evaluate_samples(T, Y, cfg, D, C, Out)
+    return make_result(T, Y, D, C, Out, reason, ev, method, dt, stats)
+
+
+class Prepared(NamedTuple):
+    """A checked run, ready for the compiled loops: sample spacing dt (s), n_steps samples
+    after t = 0, augmented initial state y0 (18,), closed-loop configuration cfg
+    (:func:`freewing.simulation.loop.augmented_rhs`), end-condition vector ev, step budget."""
+
+    dt: float
+    n_steps: int
+    y0: np.ndarray
+    cfg: tuple
+    ev: np.ndarray
+    max_steps: int
+
+
+def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None, seed=None,
+            gust_dt=None, tail_delay=None, method="dopri5", end=None,
+            max_steps=None) -> Prepared:  # fmt: skip
+    """The checks and set-up of :func:`simulate` (same arguments), without integrating."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if gust_dt is None:
@@ -136,26 +180,16 @@ def simulate(
            int(model.thrust_cancels_drag), model.payload, model.g)  # fmt: skip
     y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, u_open, records)])
     ev = (end or EndConditions()).pack(model, x0)
-    stats = np.zeros(3, np.int64)
-    if method == "rk4":
-        T, Y, D, C, Out = _buffers(n_steps + 1)
-        kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out)
-        if reason == 0 and n_steps > max_steps:
-            reason = loop.BUDGET
-        stats[:] = kept - 1, 0, 4 * (kept - 1) + 1
-        T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
-    elif method == "dopri5":
-        rt, at = _tolerances(rtol, atol)
-        T, Y, D, C, Out = _buffers(n_steps + 1)
-        kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
-                                       D, C, Out, stats)  # fmt: skip
-        T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
-    else:
-        rtol = 1e-10 if rtol is None else rtol
-        atol = 1e-12 if atol is None else atol
-        T, Y, reason = _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats)
-        _, _, D, C, Out = _buffers(len(T))
-        loop.evaluate_samples(T, Y, cfg, D, C, Out)
+    return Prepared(dt, n_steps, y0, cfg, ev, max_steps)
+
+
+def rk4_reason(kept, reason, n_steps, max_steps):
+    """The end reason of an RK4 run cut to its step budget."""
+    return loop.BUDGET if reason == 0 and n_steps > max_steps else reason
+
+
+def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationResult:
+    """A :class:`SimulationResult` of the kept samples (arrays are used, not copied)."""
     if len(T) == 0:
         raise ValueError("the initial state gives non-finite derivatives or outputs")
     return SimulationResult(
@@ -209,15 +243,20 @@ def _gust_record(gust, seed, gdt, t_final, x0):
     if isinstance(gust, Dryden):
         if seed is None:
             raise ValueError("a Dryden gust needs a seed (int or numpy.random.Generator)")
-        uvw = gust.sample(t_final, gdt, seed)
-        c, s = math.cos(x0[5]), math.sin(x0[5])
-        ned = np.column_stack([c * uvw[:, 0] - s * uvw[:, 1], s * uvw[:, 0] + c * uvw[:, 1],
-                               uvw[:, 2]])  # fmt: skip
-        return np.ascontiguousarray(ned), gdt
+        return dryden_ned(gust.sample(t_final, gdt, seed), x0[5]), gdt
     rec = np.ascontiguousarray(gust, dtype=np.float64)
     if rec.ndim != 2 or rec.shape[1] != 3 or len(rec) == 0 or not np.all(np.isfinite(rec)):
         raise ValueError(f"gust must be a finite (n, 3) array of NED m/s, got shape {rec.shape}")
     return rec, gdt
+
+
+def dryden_ned(uvw, psi: float) -> np.ndarray:
+    """A Dryden record (n, 3) (u along the heading psi (rad), v to its right, w down) in NED
+    axes, C-contiguous: the record :func:`simulate` flies for ``gust=Dryden(...)``."""
+    c, s = math.cos(psi), math.sin(psi)
+    ned = np.column_stack([c * uvw[:, 0] - s * uvw[:, 1], s * uvw[:, 0] + c * uvw[:, 1],
+                           uvw[:, 2]])  # fmt: skip
+    return np.ascontiguousarray(ned)
 
 
 def _controller_state0(model, x0, alpha, nz, u_open, records):

@@ -1,0 +1,45 @@
+"""Batched campaign runs (one compiled call per variant) equal one-by-one ``simulate`` calls
+bit for bit."""
+
+import math
+
+import numpy as np
+
+from freewing.campaigns import CampaignSetup, CampaignSpec
+from freewing.environment import Dryden
+
+
+def _same(a, b):
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.array_equal(a, b)
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def test_batched_rows_equal_one_by_one_rows():
+    spec = CampaignSpec("zero-g", runs=3, seed=5, cases=("none", "alpha+nz"), t_final=3.0,
+                        dt=1 / 200, gust_dt=1 / 400, series_dt=0.1, compare_fixed=True,
+                        dispersions=(("w", 0.3), ("q", 0.01)))  # fmt: skip
+    s = CampaignSetup(spec)
+    items = spec.items()
+    batched = s.rows(items)
+    single = [s.row(it) for it in items]
+    assert len(batched) == len(single) == 3 * 4  # free none, alpha+nz; fixed none, alpha
+    for b, o in zip(batched, single, strict=True):
+        assert b["error"] is None and o["error"] is None, (b["error"], o["error"])
+        keys = set(o) - {"wall_s", "worker"}
+        assert keys == set(b) - {"wall_s", "worker"}
+        for k in keys:
+            assert _same(b[k], o[k]), (k, b[k], o[k])
+    assert len({r["min_airspeed"] for r in batched}) == len(batched)  # runs do differ
+
+
+def test_cached_dryden_sampler_equals_dryden_sample():
+    spec = CampaignSpec("level", runs=2, seed=1, cases=("none",), t_final=2.0,
+                        gust_dt=1 / 300, lateral=True, transient=1.0)  # fmt: skip
+    s = CampaignSetup(spec)
+    for seed in (0, 12345678901234):
+        ref = s.turbulence.sample(2.0, 1 / 300, seed)
+        np.testing.assert_array_equal(s._dryden(seed), ref)
+    assert isinstance(s.turbulence, Dryden)
