@@ -21,20 +21,68 @@ never stored; small vectors are scalars or tuples; the workspace is on the stack
 (:func:`borrow`), so that no atomic reference counting runs per evaluation; and their building
 blocks are inlined into them (``inline="always"``). The public functions keep their array
 interfaces.
+
+The two intrinsics use Numba internals (its array model and llvmlite IR), fenced: the tested
+Numba range is :data:`SUPPORTED_NUMBA` (pyproject.toml declares the same); if the internals
+cannot be imported or the intrinsics cannot be built (a probe kernel compiled at import), one
+:class:`NumbaCompatibilityError` names the installed Numba and that range. With the
+environment variable ``FREEWING_SAFE_KERNELS=1`` the same kernels are built without them (a
+heap workspace and reference-counted arrays), at the cost measured in docs/performance.md.
 """
 
 from __future__ import annotations
 
 import math
+import os
 
+import numba
 import numpy as np
-from llvmlite import ir
 from numba import njit, types
-from numba.core import cgutils
-from numba.extending import intrinsic
-from numba.np.arrayobj import make_array, populate_array
 
 from ..equations import generated as _gen
+from ..errors import FreewingError
+
+#: Numba versions these kernels are tested with (also declared in pyproject.toml): the
+#: intrinsics below use Numba's internal array model (``numba.np.arrayobj.make_array`` and
+#: ``populate_array``, ``numba.core.cgutils``) and llvmlite IR, which Numba may change in
+#: any release.
+SUPPORTED_NUMBA = ">=0.59,<0.69"
+#: Environment variable: "1" builds the same kernels without the intrinsics (heap workspace,
+#: reference-counted arrays; slower, see docs/performance.md), e.g. on an untested Numba.
+SAFE_KERNELS_ENV = "FREEWING_SAFE_KERNELS"
+
+
+class NumbaCompatibilityError(FreewingError, ImportError):
+    """The installed Numba cannot build freewing's kernel intrinsics."""
+
+
+def _incompatible(exc: BaseException) -> NumbaCompatibilityError:
+    return NumbaCompatibilityError(
+        f"freewing's compiled kernels could not be built with Numba {numba.__version__} "
+        f"(llvmlite {_llvmlite_version()}): {type(exc).__name__}: {exc}. They use Numba "
+        f"internals tested with numba{SUPPORTED_NUMBA}: install a Numba in that range "
+        f"(pip install 'numba{SUPPORTED_NUMBA}'), or set {SAFE_KERNELS_ENV}=1 to run the same "
+        f"kernels without the intrinsics (slower)")
+
+
+def _llvmlite_version() -> str:
+    try:
+        import llvmlite
+
+        return llvmlite.__version__
+    except Exception:  # pragma: no cover - llvmlite is a dependency of numba
+        return "unknown"
+
+
+SAFE_KERNELS = os.environ.get(SAFE_KERNELS_ENV, "") == "1"
+if not SAFE_KERNELS:
+    try:
+        from llvmlite import ir
+        from numba.core import cgutils
+        from numba.extending import intrinsic
+        from numba.np.arrayobj import make_array, populate_array
+    except (ImportError, AttributeError) as _exc:
+        raise _incompatible(_exc) from _exc
 
 _jit = njit(cache=True, fastmath=False)
 #: Building blocks of the public kernels, inlined into them by Numba (its inlining, unlike
@@ -50,51 +98,81 @@ right_wing_rotation_coefficients = _jit(_gen.right_wing_rotation_coefficients)
 left_wing_rotation_coefficients = _jit(_gen.left_wing_rotation_coefficients)
 
 
-@intrinsic
-def stack_empty(typingctx, rows, cols):
-    """An uninitialised float64 C-ordered array of shape (rows, cols), both integer literals, on
-    the stack of the calling kernel: no heap allocation and no reference counting, which in a
-    kernel of a few hundred nanoseconds cost as much as the arithmetic (each ``np.empty`` is a
-    malloc, a free and atomic reference-count updates, and it stops Numba from pruning the
-    reference counts of the other arrays). The array lives as long as the function that calls
-    this: never return it or store it in something that outlives the call."""
-    if not (isinstance(rows, types.IntegerLiteral) and isinstance(cols, types.IntegerLiteral)):
-        return None
-    n_rows, n_cols = rows.literal_value, cols.literal_value
-    array_type = types.Array(types.float64, 2, "C")
+if not SAFE_KERNELS:
 
-    def codegen(context, builder, signature, args):
-        intp = context.get_value_type(types.intp)
-        data = cgutils.alloca_once(builder, context.get_value_type(types.float64),
-                                   size=n_rows * n_cols)  # fmt: skip
-        array = make_array(array_type)(context, builder)
-        populate_array(
-            array, data=data, shape=[ir.Constant(intp, n_rows), ir.Constant(intp, n_cols)],
-            strides=[ir.Constant(intp, 8 * n_cols), ir.Constant(intp, 8)],
-            itemsize=ir.Constant(intp, 8), meminfo=None,
-        )  # fmt: skip
-        return array._getvalue()
+    @intrinsic
+    def stack_empty(typingctx, rows, cols):
+        """An uninitialised float64 C-ordered array of shape (rows, cols), both integer
+        literals, on the stack of the calling kernel: no heap allocation and no reference
+        counting, which in a kernel of a few hundred nanoseconds cost as much as the arithmetic
+        (each ``np.empty`` is a malloc, a free and atomic reference-count updates, and it stops
+        Numba from pruning the reference counts of the other arrays). The array lives as long
+        as the function that calls this: never return it or store it in something that
+        outlives the call."""
+        if not (isinstance(rows, types.IntegerLiteral)
+                and isinstance(cols, types.IntegerLiteral)):  # fmt: skip
+            return None
+        n_rows, n_cols = rows.literal_value, cols.literal_value
+        array_type = types.Array(types.float64, 2, "C")
 
-    return array_type(rows, cols), codegen
+        def codegen(context, builder, signature, args):
+            intp = context.get_value_type(types.intp)
+            data = cgutils.alloca_once(builder, context.get_value_type(types.float64),
+                                       size=n_rows * n_cols)  # fmt: skip
+            array = make_array(array_type)(context, builder)
+            populate_array(
+                array, data=data, shape=[ir.Constant(intp, n_rows), ir.Constant(intp, n_cols)],
+                strides=[ir.Constant(intp, 8 * n_cols), ir.Constant(intp, 8)],
+                itemsize=ir.Constant(intp, 8), meminfo=None,
+            )  # fmt: skip
+            return array._getvalue()
+
+        return array_type(rows, cols), codegen
+
+    @intrinsic
+    def borrow(typingctx, array):
+        """The same array (same data, shape and strides) without its owner: Numba does not
+        count references to it. A kernel that takes many arrays and inlines others spends more
+        time in atomic reference-count updates of them than in arithmetic when Numba cannot
+        prune those (large control-flow graphs); the borrowed view has none. Valid while the
+        original is alive, i.e. within the call that received it: never return or store it."""
+        if not isinstance(array, types.Array):
+            return None
+
+        def codegen(context, builder, signature, args):
+            view = make_array(array)(context, builder, value=args[0])
+            view.meminfo = cgutils.get_null_value(view.meminfo.type)
+            view.parent = cgutils.get_null_value(view.parent.type)
+            return view._getvalue()
+
+        return array(array), codegen
+
+else:
+
+    @_inline
+    def stack_empty(rows, cols):
+        """Fallback of the intrinsic: a heap array (np.empty)."""
+        return np.empty((rows, cols))
+
+    @_inline
+    def borrow(array):
+        """Fallback of the intrinsic: the array itself (reference-counted)."""
+        return array
 
 
-@intrinsic
-def borrow(typingctx, array):
-    """The same array (same data, shape and strides) without its owner: Numba does not count
-    references to it. A kernel that takes many arrays and inlines others spends more time in
-    atomic reference-count updates of them than in arithmetic when Numba cannot prune those
-    (large control-flow graphs); the borrowed view has none. Valid while the original is alive,
-    i.e. within the call that received it: never return or store it."""
-    if not isinstance(array, types.Array):
-        return None
+@_jit
+def _probe_intrinsics(x):
+    """A kernel that builds both intrinsics (compiled once at import, then cached)."""
+    y = borrow(x)
+    w = stack_empty(2, 3)
+    w[1, 2] = y[0]
+    return w[1, 2]
 
-    def codegen(context, builder, signature, args):
-        view = make_array(array)(context, builder, value=args[0])
-        view.meminfo = cgutils.get_null_value(view.meminfo.type)
-        view.parent = cgutils.get_null_value(view.parent.type)
-        return view._getvalue()
 
-    return array(array), codegen
+try:
+    _probe_intrinsics(np.zeros(1))
+except Exception as _exc:  # a Numba whose internals moved: one clear error
+    raise _incompatible(_exc) from _exc
 
 
 @_jit

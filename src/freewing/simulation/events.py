@@ -28,7 +28,8 @@ from ..core.rhs import G0
 from ..environment.atmosphere import isa_density_core
 
 REASONS: tuple[str, ...] = ("completed", "non-finite", "ground", "atmosphere", "airspeed",
-                            "fuselage-alpha", "wing-alpha", "theta_w", "step-budget", "step-size")  # fmt: skip
+                            "fuselage-alpha", "wing-alpha", "theta_w", "step-budget",
+                            "step-size")  # fmt: skip
 
 
 @dataclass(frozen=True)
