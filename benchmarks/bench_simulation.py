@@ -1,154 +1,196 @@
-"""Benchmark of the nonlinear simulation (docs/performance.md, "Nonlinear simulation").
+"""Benchmark of the nonlinear simulation against JSBSim, in one process (docs/performance.md,
+"Nonlinear simulation").
 
-Run from the repository root::
+Run from the repository root (``pip install jsbsim`` first)::
 
-    python benchmarks/bench_simulation.py              # ~1 min
-    python benchmarks/bench_simulation.py --reps 3     # quicker, noisier
+    python benchmarks/bench_simulation.py --reps 9
 
-One scenario: the paper's 30 s zero-g trajectory (sec. IV.B) with the alpha and n_z controllers,
-reference aircraft, extra hinge damping x20 (``freewing.scenarios.setup("zero-g")``). Timed,
-warm (Numba compiled and cached before timing), median of ``--reps``:
+Ours: ``run_scenario("zero-g", control=..., t_final=30)`` with its defaults (the
+error-controlled Dormand-Prince 5(4), rtol 1e-6, samples every 0.01 s, metrics included), for
+the alpha+nz and the alpha controllers, warm (Numba kernels compiled and the set-up cached
+before timing); median and best of ``--reps``. Error: max over w, q, theta_w and the payload
+n_z of max_t |x - x_ref| / range(x_ref) against the adaptive reference (scipy DOP853, rtol
+1e-10, over the same compiled right-hand side) sampled at 1/800 s.
 
-- ``simulate(method="rk4")`` at the default step (1/800 s: agrees with the adaptive reference
-  to 1e-6) and at JSBSim's 1/120 s;
-- ``simulate(method="adaptive")`` (DOP853, rtol 1e-10, over the compiled right-hand side);
-- naive baseline: ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-10, atol 1e-12) over a plain
-  Python right-hand side, the public ``FreeWing.evaluate`` plus the controller laws in Python
-  (what a user writes without the compiled loop); one run;
-- peer: JSBSim (pip package ``jsbsim``) flying its rigid 250 kg UAV for the same 30 s at
-  1/120 s, ``/work/shared/bench/jsbsim_speed.py --mode bare`` in a subprocess, as its README
-  says (stepping loop only, setup excluded).
+Alternatives, same flight and error measure, ``simulate`` only (set-up and metrics out):
+the same integrator with the elevator servo through the RK stages, and fixed-step RK4 at the
+old default 1/800 s, at JSBSim's 1/120 s and at 1/80 s.
 
-Accuracy: max over all states, controls and outputs of max_t |x - x_ref| / max_t |x_ref|
-against the adaptive run, on the common time grid (the naive run is sampled on it).
+Peer: JSBSim (the ``jsbsim`` package) flying the rigid 250 kg UAV of
+/work/shared/bench/jsbsim-uav250 from a longitudinal trim at 150 m/s, sea level, with an
+elevator step at 1 s: 30 s at 1/120 s, ``FGFDMExec.run()`` in a bare loop (set-up excluded),
+median and best of ``--reps``; its error: max over w and q of max_t |x - x_ref| / max_t
+|x_ref| against the same flight at 4800 Hz, sampled every 0.1 s (the README's measure).
 """
 
 from __future__ import annotations
 
 import argparse
 import datetime
+import math
 import os
 import platform
-import re
 import statistics
-import subprocess
 import sys
 import time
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-import freewing as fw
-from freewing.core.rhs import G0, OUTPUTS
-from freewing.scenarios import setup
-from freewing.simulation import DEFAULT_DT, simulate
+os.environ.setdefault("JSBSIM_DEBUG", "0")  # JSBSim reads it at import: no console chatter
 
-JSBSIM_SCRIPT = "/work/shared/bench/jsbsim_speed.py"
+from machine import cpu_model  # noqa: E402
+
+from freewing.scenarios import run_scenario, setup  # noqa: E402
+from freewing.simulation import DEFAULT_DT, simulate  # noqa: E402
+from freewing.simulation import loop  # noqa: E402
+from freewing.simulation.simulate import _buffers, _tolerances, prepare  # noqa: E402
+
 T_FINAL = 30.0
+SIGNALS = ("w", "q", "theta_w", "n_z")
+UAV_ROOT = "/work/shared/bench/jsbsim-uav250"
+FT = 0.3048
 
 
-def signals(res):
-    """(n, k) array of every state, controller state, control and output of a result."""
-    cols = [res.states, res.controller_states, *[v[:, None] for v in res.controls.values()],
-            *[res.outputs[k][:, None] for k in OUTPUTS]]  # fmt: skip
-    return np.hstack(cols)
+def range_error(res, ref) -> float:
+    k = round(res.dt / ref.dt)
+    n = len(res.time)
+    return max(float(np.abs(res[s] - ref[s][::k][:n]).max() / np.ptp(ref[s])) for s in SIGNALS)
 
 
-def max_relative_error(res, ref):
-    a, b = signals(res), signals(ref)
-    n = min(len(a), len(b))
-    scale = np.maximum(np.abs(b[:n]).max(axis=0), 1e-12)
-    return float((np.abs(a[:n] - b[:n]).max(axis=0) / scale).max())
+def range_error_arrays(T, Y, Out, ref) -> float:
+    """range_error for raw loop buffers (states w = Y[:, 9], q = Y[:, 11], theta_w = Y[:, 6],
+    n_z = Out[:, 8])."""
+    k = round((T[1] - T[0]) / ref.dt)
+    n = len(T)
+    cols = {"w": Y[:, 9], "q": Y[:, 11], "theta_w": Y[:, 6], "n_z": Out[:, 8]}
+    return max(float(np.abs(cols[s] - ref[s][::k][:n]).max() / np.ptp(ref[s])) for s in SIGNALS)
 
 
 def timed(fn, reps):
-    """((median, min) wall time in s, last result) of ``reps`` calls."""
     walls = []
+    out = None
     for _ in range(reps):
         t0 = time.perf_counter()
         out = fn()
         walls.append(time.perf_counter() - t0)
-    return (statistics.median(walls), min(walls)), out
+    return statistics.median(walls), min(walls), out
 
 
-def naive_rhs(sc, controllers):
-    """The closed loop as a plain Python right-hand side: FreeWing.evaluate + the controller
-    laws of :mod:`freewing.control.controllers` written out (no gust)."""
-    a, nz = controllers
-    model, ac = sc.model, sc.model.aircraft
-    lo, hi, rate = a.limits(ac)
-    m_lim = nz.limit(ac)
-    u = sc.inputs
+# ----------------------------------------------------------------------------- JSBSim
+def jsbsim_fdm(dt):
+    """A trimmed uav250 FDM at step dt, 150 m/s, sea level (output off)."""
+    import jsbsim
 
-    def rhs(t, y):
-        z = y[14:]
-        m_cmd = u.hinge_moment + nz.kp * (nz.nz_ref - z[2]) * G0 + nz.ki * z[3]
-        inp = fw.Inputs(elevator=z[1], thrust=u.thrust,
-                        hinge_moment=min(max(m_cmd, -m_lim), m_lim))  # fmt: skip
-        xdot, out = model.evaluate(y[:14], inp)
-        e = a.alpha_ref - out["alpha"]
-        d_cmd = u.elevator - (a.kp * e + a.ki * z[0])
-        servo = min(max((min(max(d_cmd, lo), hi) - z[1]) / a.servo_tau, -rate), rate)
-        return np.concatenate([xdot, [e, servo, (out["n_z"] - z[2]) / nz.sensor_tau,
-                                      (nz.nz_ref - z[2]) * G0]])  # fmt: skip
-
-    return rhs
+    fdm = jsbsim.FGFDMExec(UAV_ROOT)
+    fdm.disable_output()
+    fdm.load_model("uav250")
+    fdm.set_dt(dt)
+    for prop, value in (("ic/h-sl-ft", 0.0), ("ic/terrain-elevation-ft", -1000.0),
+                        ("ic/vt-fps", 150.0 / FT), ("ic/gamma-deg", 0.0), ("ic/phi-deg", 0.0),
+                        ("ic/psi-true-deg", 0.0), ("propulsion/set-running", -1)):  # fmt: skip
+        fdm[prop] = value
+    fdm.run_ic()
+    jsbsim.FGTrim(fdm, jsbsim.TrimMode.LONGITUDINAL).do_trim()
+    return fdm
 
 
-def jsbsim_peer(reps):
-    cmd = [sys.executable, JSBSIM_SCRIPT, "--model", "uav250", "--dt", "0.008333333", "--mode",
-           "bare", "--tend", f"{T_FINAL:g}", "--reps", str(reps)]  # fmt: skip
-    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
-    m = re.search(r"RESULT wall_s median=([\d.]+) min=([\d.]+).*steps=(\d+)", out)
-    return (float(m.group(1)), float(m.group(2))), int(m.group(3)), out.splitlines()[0]
+ELEVATOR_STEP = math.radians(-0.25) / 0.35  # elevator-cmd-norm of a -0.25 deg step
+
+
+def jsbsim_bare(dt, tend):
+    """Wall time (s) of tend s of bare fdm.run() steps, the elevator stepped at 1 s."""
+    fdm = jsbsim_fdm(dt)
+    n, k1 = round(tend / dt), round(1.0 / dt)
+    run = fdm.run
+    t0 = time.perf_counter()
+    for i in range(n):
+        if i == k1:
+            fdm["fcs/elevator-cmd-norm"] = ELEVATOR_STEP
+        run()
+    return time.perf_counter() - t0
+
+
+def jsbsim_samples(hz, tend, every=0.1):
+    """(w fps, q rad/s) every 0.1 s of the same flight at hz."""
+    dt = 1.0 / hz
+    fdm = jsbsim_fdm(dt)
+    n, k1, k = round(tend / dt), round(1.0 / dt), round(every / dt)
+    rows = []
+    for i in range(n):
+        if i == k1:
+            fdm["fcs/elevator-cmd-norm"] = ELEVATOR_STEP
+        fdm.run()
+        if (i + 1) % k == 0:
+            rows.append((fdm["velocities/w-fps"], fdm["velocities/q-rad_sec"]))
+    return np.array(rows)
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--reps", type=int, default=7)
+    import jsbsim
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=9)
     args = ap.parse_args()
+    print(f"# bench_simulation {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC, "
+          f"Python {platform.python_version()}, jsbsim {jsbsim.__version__}, {cpu_model()}, "
+          f"{os.cpu_count()} cpus, load {os.getloadavg()[0]:.1f}, reps {args.reps}")
+    rows = []
+    refs = {}
+    for case in ("alpha+nz", "alpha"):
+        run_scenario("zero-g", control=case, t_final=T_FINAL)  # compile, cache the set-up
+        refs[case] = run_scenario("zero-g", control=case, t_final=T_FINAL, method="adaptive",
+                                  dt=DEFAULT_DT)  # fmt: skip
+        med, best, res = timed(lambda c=case: run_scenario("zero-g", control=c,
+                                                           t_final=T_FINAL), args.reps)
+        rows.append((f"freewing run_scenario defaults, {case}", med, best,
+                     res.steps["evaluations"], range_error(res, refs[case])))
     sc = setup("zero-g")
     ctr = sc.controllers("alpha+nz")
+    ref = refs["alpha+nz"]
+    run = prepare(sc.model, sc.x0, T_FINAL, 0.01, ctr, sc.inputs)
+    rt, at = _tolerances(None, None)
+    for exact in (True, False):
+        def dopri(exact=exact):
+            T, Y, D, C, Out = _buffers(run.n_steps + 1)
+            stats = np.zeros(3, np.int64)
+            loop.dopri5_run(run.y0, run.dt, run.n_steps, rt, at, 0.0, run.max_steps, run.cfg,
+                            run.ev, T, Y, D, C, Out, stats, exact)  # fmt: skip
+            return T, Y, Out, stats
 
-    def run(**kw):
-        return simulate(sc.model, sc.x0, T_FINAL, controllers=ctr, inputs=sc.inputs, **kw)
+        dopri()
+        med, best, (T, Y, Out, stats) = timed(dopri, args.reps)
+        label = "exact servo" if exact else "servo through the RK stages"
+        rows.append((f"  simulate dopri5 rtol 1e-6, {label}", med, best, int(stats[2]),
+                     range_error_arrays(T, Y, Out, ref)))
+    for hz in (800, 120, 80):
+        def rk4(hz=hz):
+            return simulate(sc.model, sc.x0, T_FINAL, dt=1 / hz, controllers=ctr,
+                            inputs=sc.inputs, method="rk4")  # fmt: skip
 
-    run(dt=1 / 120)  # compile / load the Numba cache
-    run(method="adaptive", dt=1 / 120)
-    rows = []
-    t_ref, ref = timed(lambda: run(method="adaptive"), max(1, args.reps // 2))
-    for label, dt in (("freewing RK4, default step 1/800 s", DEFAULT_DT),
-                      ("freewing RK4, JSBSim's step 1/120 s", 1 / 120)):  # fmt: skip
-        wall, res = timed(lambda dt=dt: run(dt=dt), args.reps)
-        ref_dt = ref if dt == DEFAULT_DT else run(method="adaptive", dt=dt)
-        rows.append((label, wall, round(T_FINAL / dt), max_relative_error(res, ref_dt)))
-    rows.append(("freewing adaptive (DOP853 rtol 1e-10)", t_ref, None, 0.0))
-    rhs = naive_rhs(sc, ctr)
-    t0 = time.perf_counter()
-    sol = solve_ivp(rhs, (0.0, T_FINAL), np.concatenate([sc.x0, ref.controller_states[0]]),
-                    method="DOP853", rtol=1e-10, atol=1e-12, t_eval=ref.time)
-    t_naive = (time.perf_counter() - t0,) * 2
-    exact = np.hstack([ref.states, ref.controller_states])
-    err = float((np.abs(sol.y.T - exact).max(axis=0)
-                 / np.maximum(np.abs(exact).max(axis=0), 1e-12)).max())  # fmt: skip
-    rows.append(("naive: solve_ivp over FreeWing.evaluate (Python)", t_naive, sol.nfev, err))
-    t_jsb, n_jsb, jsb_head = jsbsim_peer(args.reps)
-    rows.append(("peer: JSBSim bare loop, rigid UAV, 1/120 s", t_jsb, n_jsb, None))
-
-    print(f"# bench_simulation  {datetime.date.today()}  python {platform.python_version()}  "
-          f"{platform.machine()}  cpus={os.cpu_count()}  reps={args.reps}")
-    print(f"# command: python benchmarks/bench_simulation.py --reps {args.reps}")
-    print(f"# {jsb_head}")
-    print("# scenario: zero-g, 30 s, alpha + n_z control, reference aircraft")
-    print(f"{'run':50s} {'median ms':>9s} {'min ms':>7s} {'x real':>7s} {'steps':>6s} "
-          f"{'us/step':>7s} {'/JSBSim':>7s} {'rel err':>8s}")
-    for label, (wall, best), steps, err in rows:
-        per = f"{wall / steps * 1e6:7.2f}" if steps else f"{'':7s}"
-        print(f"{label:50s} {wall * 1e3:9.1f} {best * 1e3:7.1f} {T_FINAL / wall:7.0f} "
-              f"{steps if steps else '':>6} {per} {wall / t_jsb[0]:6.1f}x "
-              f"{'' if err is None else f'{err:8.1e}'}")
-    print("# steps: RK4 steps (4 model evaluations each); naive: right-hand-side evaluations; "
-          "JSBSim: FDM steps")
+        rk4()
+        med, best, res = timed(rk4, args.reps)
+        err = (range_error(res, ref) if 800 % hz == 0 else
+               range_error(res, simulate(sc.model, sc.x0, T_FINAL, dt=1 / hz, controllers=ctr,
+                                         inputs=sc.inputs, method="adaptive")))
+        rows.append((f"  simulate rk4 1/{hz} s", med, best, res.steps["evaluations"], err))
+    jsbsim_bare(1 / 120, 2.0)  # warm
+    walls = [jsbsim_bare(1 / 120, T_FINAL) for _ in range(args.reps)]
+    ref_j = jsbsim_samples(4800, T_FINAL)
+    x = jsbsim_samples(120, T_FINAL)
+    m = min(len(x), len(ref_j))
+    err_j = float((np.abs(x[:m] - ref_j[:m]).max(axis=0) / np.abs(ref_j[:m]).max(axis=0)).max())
+    rows.append(("peer: JSBSim uav250, 1/120 s, bare run() loop", statistics.median(walls),
+                 min(walls), 3600, err_j))
+    jsb = statistics.median(walls)
+    print("| run | median ms | best ms | model evaluations (JSBSim: steps) | vs JSBSim "
+          "(median) | error |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for label, med, best, n, err in rows:
+        print(f"| {label} | {med * 1e3:.2f} | {best * 1e3:.2f} | {n} | {med / jsb:.2f}x | "
+              f"{err:.1e} |")
+    print("# error: ours max over w, q, theta_w, n_z of max|x - x_ref| / range(x_ref) against "
+          "the adaptive run; JSBSim max over w, q of max|x - x_4800Hz| / max|x_4800Hz|")
+    sys.stdout.flush()
 
 
 if __name__ == "__main__":

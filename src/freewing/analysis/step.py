@@ -1,8 +1,12 @@
 """Step responses of the nonlinear model with the linear response overlaid (paper Figs. 4, 5).
 
 The nonlinear response integrates the full model from trim with the input stepped at t = 0
-(scipy DOP853, rtol 1e-9); the linear one is ``control.forced_response`` of the linearization
-about the same trim. Both are reported as deviations from trim.
+(:func:`freewing.simulation.simulate`, the compiled error-controlled Dormand-Prince 5(4) at
+rtol 1e-9, atol 1e-10, with its step budget and end conditions: a response that leaves the
+atmosphere model's altitude range, loses its airspeed, reaches an attitude limit or uses up the
+budget ends there with that reason instead of raising or running on); the linear one is
+``control.forced_response`` of the linearization about the same trim. Both are reported as
+deviations from trim, on the samples the nonlinear run reached.
 """
 
 from __future__ import annotations
@@ -11,7 +15,6 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..core.rhs import OUTPUTS
 from ..model import FreeWing, Inputs
@@ -35,6 +38,8 @@ class StepResponse:
     nonlinear: dict
     linear: dict
     locked: bool
+    end_reason: str = "completed"
+    end_message: str = ""
 
     def agreement(self, floor: float = 1e-10) -> dict:
         """Per output: max |nonlinear - linear| / max |linear| (0 = identical); outputs that
@@ -62,26 +67,27 @@ def step_response(
 ) -> StepResponse:
     """Response to a step of ``input`` ("elevator" rad, "thrust" N, "hinge_moment" N m) of
     ``amplitude`` (default: the paper's step) at t = 0 from ``trim``, 0..t_final s."""
+    from ..simulation import EndConditions, simulate
+
     amplitude = PAPER_STEPS.get(input, 0.0) if amplitude is None else float(amplitude)
-    t = np.linspace(0.0, t_final, n_points)
+    if not (np.isfinite(t_final) and t_final > 0.0):
+        raise ValueError(f"t_final = {t_final!r} s must be finite and > 0")
+    if not np.isfinite(amplitude):
+        raise ValueError(f"amplitude = {amplitude!r} must be finite")
+    if isinstance(n_points, bool) or int(n_points) != n_points or n_points < 2:
+        raise ValueError(f"n_points = {n_points!r} must be an integer >= 2")
     u = _stepped(trim.inputs, input, amplitude)
     x0 = model.state(trim.state)
     _, y0 = model.evaluate(x0, trim.inputs)
-
-    def f(_t, x):
-        return model.derivatives(x, u)
-
-    sol = solve_ivp(f, (0.0, t_final), x0, method="DOP853", t_eval=t, rtol=1e-9, atol=1e-10)
-    if not sol.success:
-        raise RuntimeError(f"nonlinear step response failed: {sol.message}")
-    nl = {k: np.empty(t.size) for k in STEP_OUTPUTS}
-    for j in range(t.size):
-        _, y = model.evaluate(sol.y[:, j], u)
-        for k in STEP_OUTPUTS:
-            nl[k][j] = y[k] - y0[k]
+    res = simulate(model, x0, t_final, dt=t_final / (int(n_points) - 1), inputs=u,
+                   method="dopri5", rtol=1e-9, atol=1e-10,
+                   end=EndConditions(min_airspeed=0.0))  # fmt: skip
+    t = res.time
+    nl = {k: res[k] - y0[k] for k in STEP_OUTPUTS}
     lin = linearize(model, trim)
     U = np.zeros((len(INPUT_NAMES), t.size))
     U[INPUT_NAMES.index(input)] = amplitude
     resp = control.forced_response(lin, T=t, U=U)
     lin_out = {k: resp.outputs[OUTPUTS.index(k)] for k in STEP_OUTPUTS}
-    return StepResponse(input, amplitude, t, nl, lin_out, model.locked)
+    return StepResponse(input, amplitude, t, nl, lin_out, model.locked, res.end_reason,
+                        res.end_message)  # fmt: skip

@@ -33,10 +33,11 @@ def free_and_fixed_modes(aircraft, airspeed: float = 150.0, altitude: float = 0.
 
 
 def step_responses(aircraft, input: str, amplitude: float | None = None, t_final: float = 30.0,
-                   airspeed: float = 150.0) -> dict[str, StepResponse]:
-    """{"free": ..., "fixed": ...} step responses; a hinge-moment step acts on the free wing
-    only (a locked wing does not respond to it)."""
-    (free, tf), (fixed, tx) = free_and_fixed(aircraft, airspeed)
+                   airspeed: float = 150.0, altitude: float = 0.0) -> dict[str, StepResponse]:
+    """{"free": ..., "fixed": ...} step responses from the trims at ``airspeed`` (m/s) and
+    ``altitude`` (m); a hinge-moment step acts on the free wing only (a locked wing does not
+    respond to it)."""
+    (free, tf), (fixed, tx) = free_and_fixed(aircraft, airspeed, altitude)
     out = {"free": step_response(free, tf, input, amplitude, t_final)}
     if input != "hinge_moment":
         out["fixed"] = step_response(fixed, tx, input, amplitude, t_final)

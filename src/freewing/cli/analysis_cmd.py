@@ -95,7 +95,8 @@ def step(
     amplitude: float | None = typer.Option(
         None, help="Step size [rad or N m] (default: the paper's, -0.005 rad or +10 N m)."
     ),
-    t_final: float = typer.Option(30.0, "--t-final", help="Duration [s]."),
+    t_final: float = typer.Option(30.0, "--t-final", help="Duration [s], > 0."),
+    altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
     config: Path | None = CONFIG_OPTION,
     out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figure."),
 ) -> None:
@@ -103,8 +104,12 @@ def step(
     from ..analysis.study import step_responses
     from ..report.figures import save, step_figure
 
+    if not (math.isfinite(t_final) and t_final > 0.0):
+        raise typer.BadParameter(f"{t_final:g} s: the duration must be finite and > 0",
+                                 param_hint="--t-final")  # fmt: skip
     name = "hinge_moment" if input is StepInput.hinge_moment else "elevator"
-    resp = step_responses(load_aircraft(config), name, amplitude=amplitude, t_final=t_final)
+    resp = step_responses(load_aircraft(config), name, amplitude=amplitude, t_final=t_final,
+                          altitude=altitude)  # fmt: skip
     a = next(iter(resp.values())).amplitude
     unit = "rad" if name == "elevator" else "N m"
     paths = save(step_figure(resp, f"{name} step {a:+g} {unit}"), out / f"step_{name}")
@@ -117,4 +122,7 @@ def step(
         t.add_row(key, *[f"{agreements[k][key]:.2%}" for k in resp])
     c = console()
     c.print(t)
+    for k, r in resp.items():
+        if r.end_reason != "completed":
+            c.print(f"{k} wing: the nonlinear run ended early ({r.end_reason}): {r.end_message}")
     c.print(f"wrote {', '.join(str(p) for p in paths)}")

@@ -311,7 +311,8 @@ def _cubic_lag(H, tau, c3):
 
 
 @_jit
-def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Out, stats):
+def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Out, stats,
+               exact_servo=True):
     """Error-controlled Dormand-Prince 5(4) from y0 at t = 0 to t = n_out dt, samples on the
     fixed grid t_k = k dt (k = 0..n_out) from the dense output, each evaluated and stored as in
     :func:`rk4_run`.
@@ -331,7 +332,8 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     stage (from the stage's explicit plant state), and the lag is solved in closed form
     (:func:`_lag`). Its error estimate is the difference to the cubic through c, dc/dt at
     both ends. The rate limit clips the change to +-rate h (exact when it holds over the whole
-    step or not at all).
+    step or not at all). ``exact_servo=False`` integrates it by the RK stages like the other
+    states (for comparison).
 
     Ends like :func:`rk4_run`, or with BUDGET after ``max_steps`` steps (accepted or
     rejected), or STEP_SIZE if the step falls below 1e-12 (1 + t) s. Returns (samples kept,
@@ -339,7 +341,7 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     """
     n = N_AUG
     u_open, cp = cfg[0], cfg[1]
-    servo_exact = cp[A_ON] != 0.0 and cp[ALPHA_INERTIAL] != 0.0
+    servo_exact = exact_servo and cp[A_ON] != 0.0 and cp[ALPHA_INERTIAL] != 0.0
     tau, rate = cp[S_TAU], cp[E_RATE]
     K = np.empty((7, n))
     y = y0.copy()

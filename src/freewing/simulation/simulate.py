@@ -191,7 +191,9 @@ def rk4_reason(kept, reason, n_steps, max_steps):
 def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationResult:
     """A :class:`SimulationResult` of the kept samples (arrays are used, not copied)."""
     if len(T) == 0:
-        raise ValueError("the initial state gives non-finite derivatives or outputs")
+        why = ("its airspeed is zero (the aerodynamic model needs V > 0)"
+               if reason == loop.AIRSPEED else "it gives non-finite derivatives or outputs")
+        raise ValueError(f"the initial state cannot be flown: {why}")
     return SimulationResult(
         time=T, states=Y[:, :14], controller_states=Y[:, 14:], state_derivatives=D,
         controls=dict(zip(CONTROL_NAMES, C.T, strict=True)),
@@ -281,6 +283,10 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
     """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly) or
     after max_steps steps (12 evaluations each; a terminal event on the count)."""
     m = np.empty(loop.N_MARGINS)
+    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(loop.N_AUG), np.empty(9),
+                              np.zeros(N_DIAG), np.empty(len(OUTPUTS)))  # fmt: skip
+    if code != 0:  # not evaluable at all (the caller reports it)
+        return np.zeros(0), np.zeros((0, loop.N_AUG)), code
     loop.margins_at(0.0, y0, cfg, ev, m)
     bad = np.flatnonzero(m <= 0.0)
     if len(bad):
@@ -308,8 +314,17 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
         f.terminal, f.direction = True, -1
         return f
 
+    spent = {"t_ok": 0.0, "t_end": None}
+
     def budget(t, y):
-        return 12.0 * max_steps + 0.5 - count[0]
+        """+ while evaluations remain; once spent, t_end - t with t_end halfway between the
+        last time seen within the budget and the first beyond (a sign change to locate)."""
+        if spent["t_end"] is None:
+            if count[0] <= 12 * max_steps:
+                spent["t_ok"] = t
+                return 1.0
+            spent["t_end"] = 0.5 * (spent["t_ok"] + t)
+        return spent["t_end"] - t
 
     budget.terminal, budget.direction = True, -1
     sol = solve_ivp(rhs, (0.0, t_final), y0, method="DOP853", rtol=rtol, atol=atol,
