@@ -2,17 +2,19 @@
 
 Run from the repository root::
 
-    python benchmarks/bench_campaigns.py                  # ~5 min on 2 cores
+    python benchmarks/bench_campaigns.py                  # ~3 min on 2 idle cores
     python benchmarks/bench_campaigns.py --runs 200       # quicker
 
 Scenario: trimmed level flight at 150 m/s in Dryden turbulence (u, w; sigma 1 m/s, L 300 m),
-free wing uncontrolled, 60 s per run (``CampaignSpec("level", cases=("none",))``).
+free wing uncontrolled, 60 s per run (``CampaignSpec("level", cases=("none",))``), RK4 step
+``--dt`` (default 1/100 s), gust record 1/800 s.
 
-1. Baseline: one run through ``freewing.simulation.simulate`` (warm; median of 5), at the
-   default step 1/800 s and at the campaign step.
+1. Baseline: one run through ``freewing.simulation.simulate(method="rk4")`` (warm; median of
+   5), at the old default step 1/800 s and at the campaign step.
 2. Step accuracy: the same ``--accuracy-runs`` turbulence records (gust_dt 1/800 s) flown at
    1/800 (reference), 1/400, 1/200 and 1/100 s, level flight (none) and the zero-g parabola
-   (alpha+nz): the largest relative change of a run's metrics and of the campaign means.
+   (alpha+nz): the largest relative change of a run's metrics and of the campaign means; and
+   the campaign means with their 95 % intervals at 1/800 s and at ``--dt``.
 3. Throughput: ``--runs`` runs through :func:`freewing.campaigns.run_campaign` with the serial
    engine, a Dask LocalCluster of 1 and of 2 workers (127.0.0.1, one thread each), and the
    process pool of 2; simulated seconds per wall second, wall time including the cluster
@@ -35,6 +37,7 @@ import time
 import numpy as np
 
 from freewing.campaigns import CampaignSetup, CampaignSpec, run_campaign
+from freewing.campaigns.stats import mean_interval
 from freewing.simulation import DEFAULT_DT, simulate
 
 T_FINAL = 60.0
@@ -48,33 +51,40 @@ def baseline(dt: float, reps: int = 5) -> float:
     times = []
     for k in range(reps + 1):
         t0 = time.perf_counter()
-        simulate(f.model, f.x0, T_FINAL, dt=dt, inputs=f.inputs, gust=s.turbulence, seed=k)
+        simulate(f.model, f.x0, T_FINAL, dt=dt, inputs=f.inputs, gust=s.turbulence, seed=k,
+                 gust_dt=DEFAULT_DT, method="rk4")
         times.append(time.perf_counter() - t0)
     return statistics.median(times[1:])
 
 
-def accuracy(n: int) -> list[dict]:
-    """Per step: max relative change of the per-run metrics and of their means vs 1/800 s."""
-    out = []
+def accuracy(n: int, dt_campaign: float) -> tuple[list[dict], list[str]]:
+    """Per step: max relative change of the per-run metrics and of their means vs 1/800 s;
+    and lines comparing the campaign means (95 % intervals) at 1/800 s and dt_campaign."""
+    out, means = [], []
     for scenario, case, metrics in (
         ("level", "none", ("nz_var_g2", "nz_peak_g", "nx_var_g2")),
         ("zero-g", "alpha+nz", ("rms_deviation_late_g", "peak_deviation_late_g",
                                 "window_end_s")),
     ):  # fmt: skip
         ref = None
-        for dt in (1 / 800, 1 / 400, 1 / 200, 1 / 100):
+        for dt in sorted({1 / 800, 1 / 400, 1 / 200, 1 / 100, dt_campaign}, reverse=False):
             spec = CampaignSpec(scenario, runs=n, seed=99, cases=(case,), dt=dt,
                                 gust_dt=1 / 800)  # fmt: skip
             s = CampaignSetup(spec)
-            rows = [s.row(it) for it in spec.items()]
+            rows = s.rows(spec.items())
             vals = {m: np.array([r[m] for r in rows], float) for m in metrics}
+            if dt == dt_campaign or ref is None:
+                for m in metrics:
+                    iv = mean_interval(vals[m])
+                    means.append(f"  {scenario} {case} {m}, 1/{1 / dt:.0f} s: mean "
+                                 f"{iv['mean']:.5g} [{iv['ci'][0]:.5g}, {iv['ci'][1]:.5g}]")
             if ref is None:
                 ref = vals
                 continue
             out.append({"scenario": f"{scenario} {case}", "dt": dt, **{
                 m: (float(np.max(np.abs(vals[m] / ref[m] - 1))),
                     float(abs(vals[m].mean() / ref[m].mean() - 1))) for m in metrics}})
-    return out
+    return out, means
 
 
 def throughput(n: int, dt: float, engine, workers: int | None) -> dict:
@@ -131,8 +141,10 @@ def main(argv=None):
     ap.add_argument("--runs", type=int, default=1000)
     ap.add_argument("--serial-runs", type=int, default=None,
                     help="runs of the serial engine (default --runs)")
-    ap.add_argument("--dt", type=float, default=1 / 200, help="campaign step, s")
+    ap.add_argument("--dt", type=float, default=1 / 100, help="campaign step, s")
     ap.add_argument("--accuracy-runs", type=int, default=20)
+    ap.add_argument("--engines", default="serial,dask1,dask2,processes2",
+                    help="throughput runs: comma-separated of serial, dask1, dask2, processes2")
     args = ap.parse_args(argv)
     print(f"# {datetime.date.today()}, Python {platform.python_version()}, "
           f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
@@ -141,28 +153,40 @@ def main(argv=None):
           f"({T_FINAL / b800:.0f} x real time); 1/{1 / args.dt:.0f} s {bdt * 1e3:.1f} ms "
           f"({T_FINAL / bdt:.0f} x real time)")
     print("step accuracy (max |relative change| per run, of the mean) vs 1/800 s:")
-    for r in accuracy(args.accuracy_runs):
+    acc, means = accuracy(args.accuracy_runs, args.dt)
+    for r in acc:
         cells = ", ".join(f"{m} {v[0]:.2e} / {v[1]:.2e}" for m, v in r.items()
                           if m not in ("scenario", "dt"))  # fmt: skip
         print(f"  {r['scenario']}, 1/{1 / r['dt']:.0f} s: {cells}")
+    print(f"campaign means, {args.accuracy_runs} runs, 95 % t-intervals:")
+    print("\n".join(means))
     ft = first_task_overhead(args.dt)
     print(f"fresh LocalCluster of 2: start {ft['cluster_start_s']:.2f} s")
     for k, ((t1, c1), (t2, c2)) in enumerate(ft["workers"]):
         print(f"  worker {k}: first task {t1:.2f} s (run {c1:.3f} s), second task {t2:.3f} s "
               f"(run {c2:.3f} s): first-task overhead {t1 - t2:.2f} s")
-    rows = [throughput(args.serial_runs or args.runs, args.dt, "serial", None)]
-    for engine, w in (("dask", 1), ("dask", 2), ("processes", 2)):
-        rows.append(throughput(args.runs, args.dt, engine, w))
+    chosen = args.engines.split(",")
+    rows = []
+    if "serial" in chosen:
+        rows.append(throughput(args.serial_runs or args.runs, args.dt, "serial", None))
+    for name, engine, w in (("dask1", "dask", 1), ("dask2", "dask", 2),
+                            ("processes2", "processes", 2)):  # fmt: skip
+        if name in chosen:
+            rows.append(throughput(args.runs, args.dt, engine, w))
     print(f"throughput, level flight {T_FINAL:g} s per run, dt 1/{1 / args.dt:.0f} s:")
     print("| engine | workers | runs | wall s | simulated s per wall s | ms per run (in worker) |")
     print("|---|---:|---:|---:|---:|---:|")
     for r in rows:
         print(f"| {r['engine']} | {r['workers']} | {r['runs']} | {r['wall_s']:.1f} | "
               f"{r['sim_per_wall']:.0f} | {r['run_ms']:.1f} |")
-    d1, d2 = rows[1], rows[2]
-    print(f"Dask scaling 1 -> 2 workers: {d2['sim_per_wall'] / d1['sim_per_wall']:.2f}x; "
-          f"1000-run campaign on 2 workers: {1000 * d2['wall_s'] / d2['runs']:.1f} s "
-          f"(extrapolated if --runs < 1000)")
+    by = {(r["engine"], r["workers"]): r for r in rows}
+    if ("dask", 1) in by and ("dask", 2) in by:
+        d1, d2 = by["dask", 1], by["dask", 2]
+        print(f"Dask scaling 1 -> 2 workers: {d2['sim_per_wall'] / d1['sim_per_wall']:.2f}x")
+    for r in rows:
+        if r["workers"] == 2:
+            print(f"1000-run campaign on 2 workers ({r['engine']}): "
+                  f"{1000 * r['wall_s'] / r['runs']:.1f} s (extrapolated if --runs < 1000)")
 
 
 if __name__ == "__main__":

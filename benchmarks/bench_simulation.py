@@ -125,11 +125,55 @@ def jsbsim_samples(hz, tend, every=0.1):
     return np.array(rows)
 
 
+_SAFE_CODE = """
+import statistics, sys, time
+from freewing.scenarios import run_scenario, setup
+from freewing.simulation import simulate
+import freewing.core.eom as eom
+reps = int(sys.argv[1])
+sc = setup("zero-g")
+ctr = sc.controllers("alpha+nz")
+def best(fn):
+    fn()
+    w = []
+    for _ in range(reps):
+        t0 = time.perf_counter(); fn(); w.append(time.perf_counter() - t0)
+    return min(w)
+a = best(lambda: run_scenario("zero-g", control="alpha+nz", t_final=30.0))
+b = best(lambda: simulate(sc.model, sc.x0, 30.0, dt=1 / 800, controllers=ctr, inputs=sc.inputs,
+                          method="rk4"))
+print(eom.SAFE_KERNELS, a, b)
+"""
+
+
+def safe_kernel_cost(reps):
+    """Best times (s) of run_scenario defaults (alpha+nz) and of RK4 at 1/800 s (96000 model
+    evaluations) in fresh interpreters, with the intrinsics and with FREEWING_SAFE_KERNELS=1
+    (its own empty Numba cache, so that the fallback kernels are compiled)."""
+    import subprocess
+    import tempfile
+
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        for safe in (False, True):
+            env = dict(os.environ)
+            if safe:
+                env.update(FREEWING_SAFE_KERNELS="1", NUMBA_CACHE_DIR=cache)
+            res = subprocess.run([sys.executable, "-c", _SAFE_CODE, str(reps)], env=env,
+                                 capture_output=True, text=True, check=True)  # fmt: skip
+            flag, a, b = res.stdout.split()
+            assert flag == str(safe)
+            out[safe] = (float(a), float(b))
+    return out
+
+
 def main():
     import jsbsim
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=9)
+    ap.add_argument("--safe-kernels", action="store_true",
+                    help="also measure the fallback kernels without the Numba intrinsics")
     args = ap.parse_args()
     print(f"# bench_simulation {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC, "
           f"Python {platform.python_version()}, jsbsim {jsbsim.__version__}, {cpu_model()}, "
@@ -190,6 +234,12 @@ def main():
               f"{err:.1e} |")
     print("# error: ours max over w, q, theta_w, n_z of max|x - x_ref| / range(x_ref) against "
           "the adaptive run; JSBSim max over w, q of max|x - x_4800Hz| / max|x_4800Hz|")
+    if args.safe_kernels:
+        cost = safe_kernel_cost(args.reps)
+        for i, what in enumerate(("run_scenario defaults, alpha+nz", "simulate rk4 1/800 s")):
+            a, b = cost[False][i], cost[True][i]
+            print(f"safe kernels (FREEWING_SAFE_KERNELS=1), {what}: best {b * 1e3:.1f} ms vs "
+                  f"{a * 1e3:.1f} ms with the intrinsics ({b / a:.2f}x)")
     sys.stdout.flush()
 
 
