@@ -28,7 +28,7 @@ from freewing.campaigns import (
 )
 from freewing.campaigns.flights import REDUCED_G_METRICS, SERIES
 from freewing.campaigns.stats import mean_interval, proportion_interval, quantile_interval
-from freewing.campaigns.storage import CampaignStore
+from freewing.campaigns.storage import CampaignStore, seal
 from freewing.cli import main
 from freewing.config import Aircraft
 from freewing.control import with_wing_damping
@@ -242,7 +242,7 @@ def test_folder_refuses_other_arguments_and_extends_runs(tmp_path):
     manifest = json.loads((tmp_path / "manifest.json").read_text())
     manifest["code_version"]["source"] = "0" * 16
     manifest["arguments_hash"] = "x"
-    (tmp_path / "manifest.json").write_text(json.dumps(manifest))
+    (tmp_path / "manifest.json").write_text(json.dumps(seal(manifest)))
     with pytest.raises(FreewingError, match="code version"):
         run_campaign(spec.replace(runs=3), tmp_path, engine="serial")
 

@@ -101,7 +101,7 @@ def test_second_run_hits_the_cache_and_fresh_recomputes(cold):
     assert rc == 0, stderr
     assert f"0 of {N_STAGES} stages from the cache" in stdout
     assert (out / "report.html").read_bytes() == before
-    assert len(list((out / ".cache").glob("*.pkl"))) == N_STAGES
+    assert len(list((out / ".cache").glob("*.npz"))) == N_STAGES
 
 
 def one_line_error(capsys) -> str:
@@ -193,10 +193,10 @@ def test_stage_cache_keys_misses_and_replacement(tmp_path):
     assert cache.get("trim", {"V": 150.0}, lambda: compute(1)) == ({"x": 1}, False)
     assert cache.get("trim", {"V": 150.0}, lambda: compute(2)) == ({"x": 1}, True)
     assert cache.get("trim", {"V": 140.0}, lambda: compute(3)) == ({"x": 3}, False)
-    assert len(list(tmp_path.glob("trim-*.pkl"))) == 1  # the older entry was replaced
+    assert len(list(tmp_path.glob("trim-*.npz"))) == 1  # the older entry was replaced
     other = StageCache(tmp_path, {"aircraft": "b", "version": "v", "source": "s"})
     assert other.get("trim", {"V": 140.0}, lambda: compute(4)) == ({"x": 4}, False)
-    next(tmp_path.glob("trim-*.pkl")).write_bytes(b"truncated")
+    next(tmp_path.glob("trim-*.npz")).write_bytes(b"truncated")
     assert other.get("trim", {"V": 140.0}, lambda: compute(5)) == ({"x": 5}, False)
     fresh = StageCache(tmp_path, other.base, fresh=True)
     assert fresh.get("trim", {"V": 140.0}, lambda: compute(6)) == ({"x": 6}, False)

@@ -18,13 +18,15 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import FreewingError
+from .. import validation
 from ..io import atomic_write_text
 from ..progress import progress_bar
 from .engines import make_engine
 from .flights import fly_items, warm_up
 from .spec import CampaignSpec, code_version
 from .storage import CampaignStore, load_rows
+
+MAX_RUNS = validation.MAX_RUNS
 
 
 @dataclass
@@ -75,8 +77,8 @@ class _StopOnSignal:
 
 def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = None,
                  scheduler: str | None = None, batch: int = 4, flush_seconds: float = 10.0,
-                 progress: bool = False, on_progress=None, figures: bool = True
-                 ) -> CampaignResult:  # fmt: skip
+                 progress: bool = False, on_progress=None, figures: bool = True,
+                 max_runs: int = MAX_RUNS) -> CampaignResult:  # fmt: skip
     """Run (or continue) ``spec`` in folder ``out``.
 
     engine: "auto" (Dask LocalCluster if installed, else a process pool), "serial",
@@ -84,14 +86,17 @@ def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = N
     ``workers``), or an engine object of :mod:`freewing.campaigns.engines`. batch: runs per
     task; flush_seconds: longest time finished rows wait in memory (a hard kill loses at most
     that much work). progress: rich bar on stderr; on_progress(done, total) after every task.
-    Writes summary.json and the figures when complete.
+    Writes summary.json and the figures when complete. max_runs: size limit of ``spec.runs``
+    (raise it if you mean a larger campaign). workers: None (the available cores) or >= 1.
     """
     from .figures import plot_distributions
     from .summary import clean, summarize
 
-    if isinstance(batch, bool) or int(batch) != batch or batch < 1:
-        raise FreewingError(f"batch = {batch!r} must be an integer >= 1 (runs per task)")
-    batch = int(batch)
+    batch = validation.integer("batch (runs per task)", batch, 1)
+    workers = validation.workers(workers)
+    validation.number("flush_seconds", flush_seconds, 0.0, unit="s")
+    validation.size_limit("runs", spec.runs, validation.integer("max_runs", max_runs, 1),
+                          "--max-runs")  # fmt: skip
     out = Path(out)
     t0 = time.perf_counter()
     timing = {"engine": None, "workers": 0, "warm_up_s": 0.0}

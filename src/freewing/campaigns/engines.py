@@ -42,10 +42,6 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
-def _ignore_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 class SerialEngine:
     """Tasks one after another in this process."""
 
@@ -124,7 +120,10 @@ class ProcessEngine(_Windowed):
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        self._pool = ProcessPoolExecutor(self.workers, initializer=_ignore_sigint,
+        from .lifetime import pool_worker_init  # workers die with this process
+
+        self._pool = ProcessPoolExecutor(self.workers, initializer=pool_worker_init,
+                                         initargs=(os.getpid(),),
                                          mp_context=multiprocessing.get_context("spawn"))
 
     def __enter__(self):
@@ -184,14 +183,21 @@ class DaskEngine(_Windowed):
             # worker processes inherit SIGINT ignored: Ctrl-C reaches only the coordinator
             main = threading.current_thread() is threading.main_thread()
             old = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-            try:
-                self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                            processes=True, host="127.0.0.1",
-                                            dashboard_address=None, silence_logs=logging.ERROR)
+            import dask
+
+            try:  # no dashboard, no HTTP routes, no fixed port (only loopback, port 0)
+                with dask.config.set({"distributed.scheduler.http.routes": []}):
+                    self.cluster = LocalCluster(
+                        n_workers=self.workers, threads_per_worker=1, processes=True,
+                        host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR,
+                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
             finally:
                 if main:
                     signal.signal(signal.SIGINT, old)
             self.client = Client(self.cluster)
+            from .dask_plugin import DieWithParent  # workers die with this process
+
+            self.client.register_plugin(DieWithParent())
         else:
             try:
                 self.client = Client(self.address, timeout="20s")

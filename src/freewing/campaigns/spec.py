@@ -26,6 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .. import validation
 from ..errors import ConfigError
 from ..model import STATE_NAMES
 from ..scenarios.reduced_g import CASES, scenario_g
@@ -120,12 +121,8 @@ class CampaignSpec:
             put(self, "g", 1.0)
         else:
             put(self, "g", scenario_g(self.scenario, self.g))
-        if isinstance(self.runs, bool) or int(self.runs) != self.runs or self.runs < 1:
-            raise ConfigError(f"runs = {self.runs!r} must be an integer >= 1")
-        if isinstance(self.seed, bool) or int(self.seed) != self.seed or self.seed < 0:
-            raise ConfigError(f"seed = {self.seed!r} must be an integer >= 0")
-        put(self, "runs", int(self.runs))
-        put(self, "seed", int(self.seed))
+        put(self, "runs", validation.integer("runs", self.runs, 1))
+        put(self, "seed", validation.seed(self.seed))
         cases = (self.cases,) if isinstance(self.cases, str) else tuple(self.cases)
         unknown = [c for c in cases if c not in CASES]
         if unknown or not cases:
@@ -141,6 +138,8 @@ class CampaignSpec:
                                   ("tolerance", 0.0, True), ("damping_factor", 0.0, False),
                                   ("airspeed", 0.0, True), ("altitude", None, False)):
             put(self, name, _number(name, getattr(self, name), low, strict=strict))
+        validation.check_envelope(self.airspeed, self.altitude, what="campaign trim")
+        validation.number("sigma", self.sigma, 0.0, validation.MAX_SIGMA, unit="m/s")
         if self.scenario == "level" and self.transient >= self.t_final:
             raise ConfigError(f"transient = {self.transient} s must be shorter than t_final "
                               f"= {self.t_final} s")  # fmt: skip

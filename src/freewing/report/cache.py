@@ -3,25 +3,39 @@
 A stage's key is the SHA-256 of a canonical JSON of: the stage name, the aircraft's content
 hash (:meth:`freewing.config.Aircraft.content_hash`), ``freewing.__version__``, a hash of every
 source file of the installed package (:func:`source_hash`; editing any module invalidates
-every stage) and the stage's parameters. One pickle per stage, ``<stage>-<key[:20]>.pkl``,
-written atomically; writing a stage's new entry removes its older ones. A file that cannot be
-read back (truncated, or written by an incompatible version) is a miss, not an error.
+every stage) and the stage's parameters. One entry per stage, ``<stage>-<key[:20]>.npz``,
+written atomically; writing a stage's new entry removes its older ones.
 
-The pickles are trusted: they are this program's own output in the user's own folder.
+Nothing in the folder can run code: an entry is a NumPy ``.npz`` archive read with
+``allow_pickle=False`` that holds a JSON document (the value's tree, :func:`encode`) and its
+binary leaves (byte strings and numeric arrays) as plain arrays. ``manifest.json`` lists the
+SHA-256 and size of every entry; an entry is read only if its bytes match, so a damaged,
+truncated, edited or foreign file (a pickle left by an older version, say) is a miss -- the
+stage is computed again -- and never a number. A manifest that cannot be read counts as
+empty.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import fcntl
 import hashlib
+import io
 import json
-import pickle
+import math
 from collections.abc import Callable
+from contextlib import contextmanager
 from pathlib import Path
 
-from ..io import atomic_write
+import numpy as np
+
+from ..io import atomic_write, atomic_write_text
 
 _PACKAGE = Path(__file__).resolve().parents[1]
 _KEY_CHARS = 20  # hex digits of the key in an entry's file name
+FORMAT = 2  # 1: the pickles of freewing <= 0.x (never read)
+MANIFEST = "manifest.json"
+_SUFFIX = ".npz"
 
 
 def source_hash(root: Path = _PACKAGE) -> str:
@@ -43,6 +57,120 @@ def stage_key(stage: str, base: dict, params: dict) -> str:
     return hashlib.sha256(doc.encode()).hexdigest()
 
 
+def sha256_of(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+# --- a pickle-free encoding of stage values ---------------------------------------------------
+
+_TAG = "$"
+
+
+def _registered() -> dict:
+    """Dataclasses an entry may hold, by name (only these are rebuilt)."""
+    from .stages import StageResult
+
+    return {"StageResult": StageResult}
+
+
+def encode(value) -> tuple[dict | list | str | int | float | bool | None, list[np.ndarray]]:
+    """(JSON tree, arrays): ``value`` made of dicts, lists, tuples, str, int, float (NaN and
+    inf too), bool, None, bytes, NumPy scalars and numeric arrays, and the dataclasses of
+    :func:`_registered`. Bytes and arrays become ``{"$": "array", "i": k}`` leaves pointing
+    into ``arrays``; :func:`decode` inverts it exactly. Raises TypeError for anything else."""
+    arrays: list[np.ndarray] = []
+    names = {cls: name for name, cls in _registered().items()}
+
+    def leaf(kind, arr):
+        arrays.append(arr)
+        return {_TAG: kind, "i": len(arrays) - 1}
+
+    def enc(v):
+        if v is None or isinstance(v, bool | int | str):
+            return v
+        if isinstance(v, float):
+            return v if math.isfinite(v) else {_TAG: "float", "v": repr(v)}
+        if isinstance(v, bytes):
+            return leaf("bytes", np.frombuffer(v, np.uint8))
+        if isinstance(v, np.ndarray | np.generic):
+            arr = np.asarray(v)
+            if arr.dtype.hasobject or arr.dtype.kind not in "biufcSU":
+                raise TypeError(f"cannot cache an array of dtype {arr.dtype}")
+            return leaf("array" if isinstance(v, np.ndarray) else "scalar", arr)
+        if isinstance(v, tuple):
+            return {_TAG: "tuple", "v": [enc(x) for x in v]}
+        if isinstance(v, list):
+            return [enc(x) for x in v]
+        if isinstance(v, dict):
+            if all(isinstance(k, str) for k in v) and _TAG not in v:
+                return {k: enc(x) for k, x in v.items()}
+            return {_TAG: "dict", "v": [[enc(k), enc(x)] for k, x in v.items()]}
+        if type(v) in names:
+            return {_TAG: names[type(v)], "v": {f.name: enc(getattr(v, f.name))
+                                                for f in dataclasses.fields(v)}}
+        raise TypeError(f"cannot cache a value of type {type(v).__name__}")
+
+    return enc(value), arrays
+
+
+def decode(tree, arrays: list[np.ndarray]):
+    """The value :func:`encode` encoded."""
+    types = _registered()
+
+    def dec(v):
+        if isinstance(v, list):
+            return [dec(x) for x in v]
+        if not isinstance(v, dict):
+            return v
+        if _TAG not in v:
+            return {k: dec(x) for k, x in v.items()}
+        tag = v[_TAG]
+        if tag == "float":
+            return float(v["v"])
+        if tag == "bytes":
+            return arrays[v["i"]].tobytes()
+        if tag == "array":
+            return arrays[v["i"]]
+        if tag == "scalar":
+            return arrays[v["i"]][()]
+        if tag == "tuple":
+            return tuple(dec(x) for x in v["v"])
+        if tag == "dict":
+            return {_hashable(dec(k)): dec(x) for k, x in v["v"]}
+        if tag in types:
+            return types[tag](**{k: dec(x) for k, x in v["v"].items()})
+        raise ValueError(f"unknown tag {tag!r}")
+
+    return dec(tree)
+
+
+def _hashable(k):
+    return tuple(_hashable(x) for x in k) if isinstance(k, list) else k
+
+
+def to_bytes(value) -> bytes:
+    """The ``.npz`` bytes of one entry (JSON document ``doc`` + arrays ``a0``, ``a1``, ...)."""
+    tree, arrays = encode(value)
+    doc = json.dumps({"format": FORMAT, "value": tree}, allow_nan=False).encode()
+    buf = io.BytesIO()
+    np.savez(buf, doc=np.frombuffer(doc, np.uint8), **{f"a{i}": a for i, a in enumerate(arrays)})
+    return buf.getvalue()
+
+
+def from_bytes(data: bytes):
+    """The value of an entry's bytes (no pickles: ``allow_pickle=False``)."""
+    with np.load(io.BytesIO(data), allow_pickle=False) as z:
+        doc = json.loads(z["doc"].tobytes().decode("utf-8"))
+        if doc.get("format") != FORMAT:
+            raise ValueError(f"entry format {doc.get('format')!r}")
+        n = sum(1 for k in z.files if k.startswith("a"))
+        arrays = [z[f"a{i}"] for i in range(n)]
+    return decode(doc["value"], arrays)
+
+
+# --- the cache -------------------------------------------------------------------------------
+
+
 class StageCache:
     """Cache of stage results in ``folder``; ``base`` holds the key parts common to every stage
     (aircraft hash, version, source hash); ``fresh`` ignores (and then replaces) entries."""
@@ -53,28 +181,64 @@ class StageCache:
         self.fresh = bool(fresh)
 
     def _path(self, stage: str, params: dict) -> Path:
-        return self.folder / f"{stage}-{stage_key(stage, self.base, params)[:_KEY_CHARS]}.pkl"
+        return self.folder / f"{stage}-{stage_key(stage, self.base, params)[:_KEY_CHARS]}{_SUFFIX}"
+
+    def manifest(self) -> dict:
+        """{entry file name: {"sha256", "bytes"}}; empty if missing or unreadable."""
+        try:
+            doc = json.loads((self.folder / MANIFEST).read_text(encoding="utf-8"))
+            entries = doc["entries"] if doc.get("format") == FORMAT else {}
+            return {str(k): {"sha256": str(v["sha256"]), "bytes": int(v["bytes"])}
+                    for k, v in entries.items()}  # fmt: skip
+        except (OSError, ValueError, TypeError, KeyError, AttributeError):
+            return {}
 
     def load(self, stage: str, params: dict):
-        """(True, value) for a readable entry, else (False, None)."""
+        """(True, value) for an entry whose bytes match the manifest, else (False, None)."""
         path = self._path(stage, params)
-        if self.fresh or not path.is_file():
+        if self.fresh:
+            return False, None
+        listed = self.manifest().get(path.name)
+        if listed is None:
             return False, None
         try:
             with open(path, "rb") as f:
-                return True, pickle.load(f)
-        except Exception:  # any unreadable entry is a miss
+                data = f.read(listed["bytes"] + 1)
+        except OSError:
+            return False, None
+        if len(data) != listed["bytes"] or sha256_of(data) != listed["sha256"]:
+            return False, None
+        try:
+            return True, from_bytes(data)
+        except Exception:  # noqa: BLE001 - an entry of another format is a miss
             return False, None
 
+    @contextmanager
+    def _locked(self):
+        with open(self.folder / ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(lock, fcntl.LOCK_UN)
+
     def store(self, stage: str, params: dict, value) -> Path:
-        """Write the entry atomically and remove the stage's older entries."""
+        """Write the entry atomically, list it in the manifest and remove the stage's older
+        entries (and files of no current format, e.g. old pickles, unread)."""
         self.folder.mkdir(parents=True, exist_ok=True)
         path = self._path(stage, params)
-        data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
-        atomic_write(path, lambda p: p.write_bytes(data))
-        for old in self.folder.glob(f"{stage}-{'?' * _KEY_CHARS}.pkl"):
-            if old != path:
-                old.unlink(missing_ok=True)
+        data = to_bytes(value)
+        with self._locked():
+            atomic_write(path, lambda p: p.write_bytes(data))
+            entries = self.manifest()
+            entries[path.name] = {"sha256": sha256_of(data), "bytes": len(data)}
+            for old in list(self.folder.glob(f"{stage}-{'?' * _KEY_CHARS}.*")):
+                if old != path:
+                    old.unlink(missing_ok=True)
+                    entries.pop(old.name, None)
+            entries = {k: v for k, v in entries.items() if (self.folder / k).is_file()}
+            atomic_write_text(self.folder / MANIFEST, json.dumps(
+                {"format": FORMAT, "entries": entries}, indent=1, sort_keys=True) + "\n")
         return path
 
     def get(self, stage: str, params: dict, compute: Callable[[], object]):
@@ -85,3 +249,7 @@ class StageCache:
         value = compute()
         self.store(stage, params, value)
         return value, False
+
+    def files(self) -> list[Path]:
+        """The entries listed in the manifest that exist."""
+        return [self.folder / k for k in sorted(self.manifest()) if (self.folder / k).is_file()]

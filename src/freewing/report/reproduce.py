@@ -12,8 +12,11 @@ comparison with the paper (:mod:`freewing.report.verdicts`), and writes into ``<
     data/<name>.csv       step responses, PSDs; data/<run>-<case>.parquet: trajectories and
                           the flight through turbulence (SimulationResult.to_parquet)
 
-Each file is written to a temporary name and moved into place (:func:`freewing.io.
-atomic_write`), report.html last: an interrupted run leaves the previous report or none.
+The output folder changes in one step (:mod:`freewing.report.publish`): the new set is
+written into a staging folder beside ``<out>`` (``.<name>.staging-<pid>-*``) together with
+``manifest.json`` (the SHA-256 of every file of the set) and swapped with ``<out>`` by one
+atomic rename, so a run killed at any moment leaves the old complete set or the new one, never
+a mix; the next run removes what a killed run left behind.
 """
 
 from __future__ import annotations
@@ -26,7 +29,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import FreewingError
-from ..io import atomic_write, atomic_write_text
 
 DEFAULT_OUT = Path("freewing-results")
 
@@ -62,20 +64,31 @@ class Listener:
 
 
 def _check_out(out: Path) -> None:
+    from .publish import clean_up
+
     if out.exists() and not out.is_dir():
         raise FreewingError(f"--out {out}: exists and is not a folder")
+    cwd = Path.cwd().resolve()
+    if out.resolve() == cwd or out.resolve() in cwd.parents:
+        raise FreewingError(f"--out {out}: is (or holds) the current folder, which a run "
+                            "replaces whole when it ends; give a subfolder, e.g. --out "
+                            f"{DEFAULT_OUT}")  # fmt: skip
     try:
         out.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=out, prefix=".freewing-probe-")
-        os.close(fd)
-        os.unlink(probe)
+        for folder in (out, out.absolute().parent):
+            fd, probe = tempfile.mkstemp(dir=folder, prefix=".freewing-probe-")
+            os.close(fd)
+            os.unlink(probe)
     except OSError as exc:
-        raise FreewingError(f"--out {out}: cannot write there ({exc.strerror})") from None
+        raise FreewingError(f"--out {out}: cannot write there or beside it ({exc.strerror}); "
+                            "the report is built beside the folder and swapped in") from None
+    clean_up(out)
 
 
 def prepare(config: Path | None, out: Path):
     """(aircraft, out) after checking both, before any work: raises ConfigError for a missing
-    or invalid aircraft file, FreewingError for an output folder that cannot be written."""
+    or invalid aircraft file, FreewingError for an output folder that cannot be written; removes
+    what killed runs left behind."""
     from ..config import Aircraft
 
     aircraft = Aircraft.reference() if config is None else Aircraft.from_toml(config)
@@ -104,25 +117,22 @@ def _paper() -> dict:
             "claims": [{"key": c.key, "text": c.text, "ref": c.ref} for c in CLAIMS]}
 
 
-def _write(out: Path, outputs: dict, results: dict) -> None:
-    """Write figures, data, results.json and then report.html."""
+def _write(out: Path, outputs: dict, results: dict, meta: dict) -> None:
+    """Figures, data, results.json and report.html, swapped into ``out`` in one step."""
     from .html import render
+    from .publish import publish
 
-    written = []
-    for sub in ("figures", "data"):
-        (out / sub).mkdir(exist_ok=True)
+    files = {}
     for res in outputs.values():
         for name, formats in res.figures.items():
             for fmt, blob in formats.items():
-                atomic_write(out / "figures" / f"{name}.{fmt}", lambda p, b=blob: p.write_bytes(b))
-                written.append(f"figures/{name}.{fmt}")
+                files[f"figures/{name}.{fmt}"] = blob
         for name, blob in res.files.items():
-            atomic_write(out / "data" / name, lambda p, b=blob: p.write_bytes(b))
-            written.append(f"data/{name}")
-    atomic_write_text(out / "results.json", json.dumps(results, indent=1, allow_nan=False))
-    written.append("results.json")
+            files[f"data/{name}"] = blob
+    files["results.json"] = json.dumps(results, indent=1, allow_nan=False).encode()
     figures = {n: f for r in outputs.values() for n, f in r.figures.items()}
-    atomic_write_text(out / "report.html", render(results, figures, written))
+    files["report.html"] = render(results, figures, list(files)).encode("utf-8")
+    publish(out, files, meta)
 
 
 def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool = False,
@@ -150,11 +160,11 @@ def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool =
         listener.finish(records[-1])
     listener.start("write", "report, figures, data")
     t0 = time.perf_counter()
-    results = results_mod.build(_meta(aircraft, config, src),
-                                {k: v.data for k, v in outputs.items()})
+    meta = _meta(aircraft, config, src)
+    results = results_mod.build(meta, {k: v.data for k, v in outputs.items()})
     results["paper"] = _paper()
     results["comparison"] = compare(results)
-    _write(out, outputs, results)
+    _write(out, outputs, results, meta)
     records.append(StageRecord("write", "report, figures, data", False,
                                time.perf_counter() - t0))
     listener.finish(records[-1])

@@ -1,0 +1,179 @@
+"""Replacing a report folder in one step: build the new set in a staging folder beside it, then
+swap the two by one atomic rename.
+
+:func:`publish` writes ``files`` ({relative path: bytes}) and ``manifest.json`` (their SHA-256
+and sizes) into ``.<name>.staging-<pid>-<random>`` in the folder's parent, hard-links into it
+what the old folder holds besides a report set (the stage cache ``.cache`` and any file of the
+user's), and exchanges it with the folder: on Linux with ``renameat2(RENAME_EXCHANGE)``, else
+by two renames (the folder briefly at ``.<name>.old-<pid>-*``, which :func:`clean_up` puts back
+if the run was killed in between). A reader therefore sees the old complete set or the new
+complete set. :func:`clean_up`, called before a run, removes staging folders and temporary
+files left by killed runs (those of processes still alive are kept).
+
+:func:`verify` checks a folder against its manifest (used by tests and by users who want to
+know that a report folder is whole).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import errno
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from ..errors import FreewingError
+
+MANIFEST = "manifest.json"
+#: Entries of a report folder that belong to the report set (replaced by every run).
+REPORT_SET = ("report.html", "results.json", MANIFEST, "figures", "data")
+CACHE = ".cache"
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap the directory entries ``a`` and ``b`` atomically; False if the system cannot."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        fn = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    rc = fn(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE)
+    if rc == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.EINVAL, errno.ENOSYS, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+def _link_tree(src: Path, dst: Path) -> None:
+    """Hard-link (or, across file systems, copy) ``src`` to ``dst``, symlinks kept."""
+
+    def link(s, d):
+        try:
+            os.link(s, d)
+        except OSError:
+            shutil.copy2(s, d)
+
+    if src.is_symlink():
+        os.symlink(os.readlink(src), dst)
+    elif src.is_dir():
+        shutil.copytree(src, dst, symlinks=True, copy_function=link)
+    else:
+        link(src, dst)
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _owner_pid(name: str) -> int | None:
+    """The pid in ``.<name>.staging-<pid>-*`` / ``.<name>.old-<pid>-*``, else None."""
+    try:
+        return int(name.rsplit(".", 1)[1].split("-")[1])
+    except (IndexError, ValueError):
+        return None
+
+
+def _leftovers(out: Path, kind: str) -> list[Path]:
+    return [p for p in out.parent.glob(f".{out.name}.{kind}-*")
+            if p.is_dir() and not _alive(_owner_pid(p.name) or -1)]  # fmt: skip
+
+
+def clean_up(out: Path) -> list[Path]:
+    """Restore a folder a killed run left moved aside, remove staging folders and temporary
+    files of killed runs; the removed paths."""
+    out = Path(out)
+    removed = []
+    if not out.exists():
+        olds = sorted(_leftovers(out, "old"), key=lambda p: p.stat().st_mtime)
+        if olds:
+            os.rename(olds[-1], out)
+    for p in _leftovers(out, "staging") + _leftovers(out, "old"):
+        shutil.rmtree(p, ignore_errors=True)
+        removed.append(p)
+    if out.is_dir():
+        for sub in (out, out / "figures", out / "data", out / CACHE):
+            for tmp in sub.glob(".*.tmp") if sub.is_dir() else ():
+                tmp.unlink(missing_ok=True)
+                removed.append(tmp)
+    return removed
+
+
+def manifest_of(files: dict[str, bytes], meta: dict) -> dict:
+    """The manifest document of a report set."""
+    return {"format": 1, **meta,
+            "files": {k: {"sha256": _sha256(v), "bytes": len(v)} for k, v in sorted(files.items())}}
+
+
+def publish(out: Path, files: dict[str, bytes], meta: dict) -> Path:
+    """Replace the report set of folder ``out`` by ``files`` in one step (module docstring)."""
+    out = Path(out).absolute()
+    parent = out.parent
+    try:
+        staging = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.staging-{os.getpid()}-"))
+    except OSError as exc:
+        raise FreewingError(f"--out {out}: cannot write in {parent} ({exc.strerror}); the "
+                            "report is built beside the folder and swapped in") from None
+    try:
+        os.chmod(staging, 0o755)
+        if out.is_dir():
+            for entry in out.iterdir():
+                if entry.name not in REPORT_SET and not entry.name.endswith(".tmp") \
+                        and entry.name != ".lock":
+                    _link_tree(entry, staging / entry.name)
+        for rel, blob in files.items():
+            path = staging / rel
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(blob)
+        doc = manifest_of(files, meta)
+        (staging / MANIFEST).write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+        out.mkdir(exist_ok=True)
+        if not _exchange(staging, out):
+            old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-{os.getpid()}-"))
+            os.rmdir(old)
+            os.rename(out, old)
+            os.rename(staging, out)
+            staging = old
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return out
+
+
+def verify(out: Path) -> dict:
+    """The manifest of ``out`` after checking that the folder holds exactly the files it lists
+    under figures/ and data/, with their SHA-256; raises FreewingError naming the first
+    difference."""
+    out = Path(out)
+    try:
+        doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
+        listed = doc["files"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise FreewingError(f"{out / MANIFEST}: unreadable ({exc})") from None
+    present = {p.relative_to(out).as_posix() for sub in ("figures", "data")
+               for p in (out / sub).rglob("*") if p.is_file()}
+    present |= {n for n in ("report.html", "results.json") if (out / n).is_file()}
+    if present != set(listed):
+        raise FreewingError(f"{out}: files {sorted(present ^ set(listed))} differ from "
+                            f"{MANIFEST}")  # fmt: skip
+    for rel, info in listed.items():
+        if _sha256((out / rel).read_bytes()) != info["sha256"]:
+            raise FreewingError(f"{out / rel}: SHA-256 differs from {MANIFEST}")
+    return doc
