@@ -8,11 +8,14 @@ State order (paper Eqs. 7 and 9): ``(x, y, z, phi, theta, psi, theta_w, u, v, w,
 
 from __future__ import annotations
 
+import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .equations.parameters import STANDARD_GRAVITY, mass_parameters_of
+from .errors import ConfigError
 
 STATE_NAMES: tuple[str, ...] = (
     "x", "y", "z", "phi", "theta", "psi", "theta_w", "u", "v", "w", "p", "q", "r", "s",
@@ -37,6 +40,34 @@ class Inputs:
     hinge_moment: float = 0.0
     gust: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
     gust_tail: tuple[float, float, float] | None = None
+
+    def __post_init__(self):
+        """Finite scalars and 3-vectors (ConfigError otherwise): the compiled kernels read
+        exactly three gust components and trust every number."""
+        put = object.__setattr__
+        try:  # the common case, fast (trim and linearisation build many Inputs)
+            scalars = [float(self.elevator), float(self.thrust), float(self.hinge_moment)]
+            gust = [float(v) for v in self.gust]
+            tail = None if self.gust_tail is None else [float(v) for v in self.gust_tail]
+            if len(gust) == 3 and (tail is None or len(tail) == 3) and math.isfinite(
+                    sum(scalars) + sum(gust) + sum(tail or ())) and not any(
+                    isinstance(v, bool) for v in (self.elevator, self.thrust,
+                                                  self.hinge_moment)):
+                for name, v in zip(("elevator", "thrust", "hinge_moment"), scalars, strict=True):
+                    put(self, name, v)
+                put(self, "gust", tuple(gust))
+                put(self, "gust_tail", None if tail is None else tuple(tail))
+                return
+        except (TypeError, ValueError):
+            pass
+        from .validation import number, vector
+
+        for name in ("elevator", "thrust", "hinge_moment"):
+            put(self, name, number(f"Inputs.{name}", getattr(self, name)))
+        put(self, "gust", tuple(vector("Inputs.gust (u, v, w) m/s", self.gust, (3,)).tolist()))
+        if self.gust_tail is not None:
+            put(self, "gust_tail", tuple(vector("Inputs.gust_tail (u, v, w) m/s",
+                                                self.gust_tail, (3,)).tolist()))
 
     def as_array(self) -> np.ndarray:
         """(elevator, thrust, hinge_moment, wing gust u, v, w, tail gust u, v, w) as float64."""
@@ -146,9 +177,16 @@ class FreeWing:
 
     def state(self, x) -> np.ndarray:
         """A float64 copy of x (14,), with the locked hinge angle and s = 0 if locked."""
-        x = np.array(x, dtype=np.float64)
+        try:
+            x = np.array(x, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ConfigError(f"state must be 14 numbers in order {STATE_NAMES}") from None
         if x.shape != (14,):
-            raise ValueError(f"state must have shape (14,) in order {STATE_NAMES}, got {x.shape}")
+            raise ConfigError(f"state must have shape (14,) in order {STATE_NAMES}, got "
+                              f"{x.shape}")  # fmt: skip
+        if not np.all(np.isfinite(x)):
+            bad = [n for n, v in zip(STATE_NAMES, x, strict=True) if not np.isfinite(v)]
+            raise ConfigError(f"state must be finite: {', '.join(bad)} not")
         if self.locked:
             x[6] = self.locked_theta_w
             x[13] = 0.0
@@ -167,10 +205,12 @@ class FreeWing:
         xdot = np.empty(14)
         out = np.empty(rhs.N_OUT)
         diag = np.zeros(len(_diagnostics()))
-        rhs.free_wing_outputs(
-            x, _controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
-            self.locked, int(self.thrust_cancels_drag), self.payload, self.g, xdot, diag, out,
-        )  # fmt: skip
+        with _airspeed_needed(x, inputs):
+            rhs.free_wing_outputs(
+                x, _controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
+                self.locked, int(self.thrust_cancels_drag), self.payload, self.g, xdot, diag,
+                out,
+            )  # fmt: skip
         return xdot, dict(zip(rhs.OUTPUTS, out.tolist(), strict=True))
 
     def diagnostics(self, x, inputs: Inputs = Inputs()) -> dict:
@@ -179,9 +219,10 @@ class FreeWing:
 
         x = self.state(x)
         diag = np.zeros(len(_diagnostics()))
-        rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
-                          self.aerodynamics, self.locked, int(self.thrust_cancels_drag),
-                          np.empty(14), diag)
+        with _airspeed_needed(x, inputs):
+            rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
+                              self.aerodynamics, self.locked, int(self.thrust_cancels_drag),
+                              np.empty(14), diag)
         return dict(zip(_diagnostics(), diag.tolist(), strict=True))
 
     def mass_matrix(self, theta_w: float) -> np.ndarray:
@@ -199,6 +240,19 @@ class FreeWing:
         x = self.state(x)
         a = self.arrays
         return float(eom.energy(x, a.MC, a.FC, a.total_mass, a.g))
+
+
+@contextmanager
+def _airspeed_needed(x: np.ndarray, inputs: Inputs):
+    """Turn the kernels' division by a zero airspeed into a ConfigError that says so."""
+    try:
+        yield
+    except ZeroDivisionError:
+        raise ConfigError(
+            f"the aerodynamic model needs an airspeed > 0 at the fuselage and every surface: "
+            f"state (u, v, w) = {tuple(x[7:10].tolist())} m/s, wind {inputs.gust} m/s gives "
+            "zero somewhere; use FreeWing(..., aerodynamics=False) for the mechanics alone"
+        ) from None
 
 
 def _controls(inputs: Inputs) -> np.ndarray:

@@ -149,6 +149,20 @@ def check_envelope(airspeed, altitude, *, what: str = "flight condition", error=
     return v, h
 
 
+def check_simulation(model, x0: np.ndarray, t_final: float, dt: float) -> None:
+    """In front of :func:`freewing.simulation.simulate`: at most :data:`MAX_STEPS` steps, and
+    with aerodynamics an initial airspeed |(u, v, w)| within :func:`check_envelope` at the
+    initial altitude -z."""
+    steps = t_final / dt
+    if steps > MAX_STEPS:
+        raise ConfigError(f"simulate: t_final / dt = {t_final:g} s / {dt:g} s = {steps:.3g} "
+                          f"steps, more than the budget of {MAX_STEPS}; shorten the run or "
+                          "raise dt")  # fmt: skip
+    if model.aerodynamics:
+        check_envelope(float(np.linalg.norm(x0[7:10])), -float(x0[2]),
+                       what="simulate: initial state")  # fmt: skip
+
+
 # --- files ---------------------------------------------------------------------------------------
 
 
@@ -164,20 +178,20 @@ def read_text_file(path, what: str = "file", max_bytes: int = MAX_CONFIG_BYTES) 
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
     if stat.S_ISDIR(st.st_mode):
-        raise ConfigError(f"{path}: is a folder, not a {what}")
+        raise ConfigError(f"{path}: is a folder; the {what} must be a regular file")
     if not stat.S_ISREG(st.st_mode):
-        raise ConfigError(f"{path}: not a regular file (a FIFO, device or socket); a {what} "
-                          "must be a regular file")  # fmt: skip
+        raise ConfigError(f"{path}: not a regular file (a FIFO, device or socket); the {what} "
+                          "must be one")  # fmt: skip
     if st.st_size > max_bytes:
-        raise ConfigError(f"{path}: {st.st_size} bytes, more than the {max_bytes} a {what} "
-                          "may have")  # fmt: skip
+        raise ConfigError(f"{path}: {st.st_size} bytes, more than the {max_bytes} bytes the "
+                          f"{what} may have")  # fmt: skip
     try:
         with open(path, "rb") as f:
             data = f.read(max_bytes + 1)
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
     if len(data) > max_bytes:
-        raise ConfigError(f"{path}: more than the {max_bytes} bytes a {what} may have")
+        raise ConfigError(f"{path}: more than the {max_bytes} bytes the {what} may have")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -251,13 +265,17 @@ def plausibility(aircraft) -> list[str]:
     return msgs
 
 
-def check_plausible(aircraft, strict: bool = False, source: str = "aircraft") -> list[str]:
-    """Warn (:class:`PlausibilityWarning`) about each finding of :func:`plausibility`, or, if
-    ``strict``, raise ConfigError with the first; the findings."""
+def check_plausible(aircraft, strict: bool = False, source: str = "aircraft",
+                    warn=None) -> list[str]:  # fmt: skip
+    """Warn (``warn(message)``, default a :class:`PlausibilityWarning`) about each finding of
+    :func:`plausibility`, or, if ``strict``, raise ConfigError with the first; the findings."""
     msgs = plausibility(aircraft)
     if msgs and strict:
         raise ConfigError(f"{source}: {msgs[0]} (--strict turns plausibility warnings into "
                           f"errors{'; ' + str(len(msgs) - 1) + ' more' if len(msgs) > 1 else ''})")
     for m in msgs:
-        warnings.warn(f"{source}: {m}", PlausibilityWarning, stacklevel=2)
+        if warn is None:
+            warnings.warn(f"{source}: {m}", PlausibilityWarning, stacklevel=2)
+        else:
+            warn(f"{source}: {m}")
     return msgs

@@ -22,6 +22,7 @@ from scipy.optimize import root
 
 from ..errors import FreewingError
 from ..model import FreeWing, Inputs
+from ..validation import check_envelope
 
 VARIABLES = ("alpha", "gamma", "theta_w", "elevator", "thrust", "hinge_moment")
 
@@ -101,6 +102,10 @@ def trim(
             raise TrimError(f"trim: alpha must be a number (rad), None or 'auto', got {alpha!r}")
         alpha = None if model.locked else 0.0
     _check_condition(airspeed, altitude, 0.0 if gamma is None else gamma, load_factor)
+    _check_fixed(alpha=alpha, thrust=thrust, elevator=elevator, hinge_moment=hinge_moment,
+                 theta_w=theta_w)  # fmt: skip
+    if model.aerodynamics:
+        check_envelope(airspeed, altitude, what="trim", error=TrimError)
     fixed = {"alpha": alpha, "gamma": gamma, "theta_w": theta_w, "elevator": elevator,
              "thrust": thrust, "hinge_moment": hinge_moment}  # fmt: skip
     if model.locked:
@@ -148,9 +153,15 @@ def trim(
     xdot = model.derivatives(x, u)
     res = float(np.max(np.abs(xdot[7:14])))
     if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not sol.success:
+        try:  # name the limit the solver ran into, if one is exceeded where it stopped
+            _check_limits(model, x, u, vals)
+            why = ""
+        except (TrimError, FreewingError) as exc:
+            why = f"; where it stopped, {str(exc).removeprefix('trim: ')}"
         raise TrimError(
-            f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {vals['gamma']} rad, n = "
-            f"{load_factor} did not converge: max |omega_dot| = {res:.3g} ({sol.message.strip()})"
+            f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {vals['gamma']:.6g} rad, n "
+            f"= {load_factor} did not converge: max |omega_dot| = {res:.3g} "
+            f"({' '.join(sol.message.split())}){why}"
         )
     _check_limits(model, x, u, vals)
     return TrimResult(
@@ -173,6 +184,12 @@ def _check_condition(airspeed, altitude, gamma, load_factor):
         raise TrimError(f"trim: altitude {altitude} m outside the ISA model range -2000..20000 m")
     if abs(gamma) >= math.pi / 2:
         raise TrimError(f"trim: |gamma| must be < pi/2 rad, got {gamma}")
+
+
+def _check_fixed(**values) -> None:
+    for name, v in values.items():
+        if v is not None and not np.isfinite(v):
+            raise TrimError(f"trim: {name} must be finite, got {v}")
 
 
 def _check_limits(model: FreeWing, x, u: Inputs, vals: dict) -> None:

@@ -174,7 +174,7 @@ class CampaignStore:
         self._lock.close()
 
     def _manifest(self):
-        spec, path = self.spec, self.folder / MANIFEST
+        spec = self.spec
         new = {"format": FORMAT, "scenario": spec.scenario, "arguments": spec.arguments(),
                "arguments_hash": spec.key(), "aircraft_hash": spec.aircraft.content_hash(),
                "aircraft_name": spec.aircraft.name, "code_version": code_version(),

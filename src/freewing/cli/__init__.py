@@ -31,6 +31,11 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in args
     if debug:
         args.remove("--debug")
+    from . import common
+
+    common.STRICT = "--strict" in args  # plausibility warnings become errors
+    if common.STRICT:
+        args.remove("--strict")
     try:
         code = app(args=args, standalone_mode=False, prog_name="freewing")
     except FreewingError as exc:

@@ -102,9 +102,17 @@ def step(
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5)."""
     from ..analysis.study import step_responses
     from ..report.figures import save, step_figure
+    from ..validation import MAX_T_FINAL, number
 
     name = "hinge_moment" if input is StepInput.hinge_moment else "elevator"
-    resp = step_responses(load_aircraft(config), name, amplitude=amplitude, t_final=t_final)
+    number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
+    aircraft = load_aircraft(config)
+    if amplitude is not None:  # within the actuator's limits
+        lim = aircraft.limits
+        top = (math.radians(max(abs(d) for d in lim.elevator_deg)) if name == "elevator"
+               else lim.hinge_moment)  # fmt: skip
+        number("--amplitude", amplitude, -top, top, unit="rad" if name == "elevator" else "N m")
+    resp = step_responses(aircraft, name, amplitude=amplitude, t_final=t_final)
     a = next(iter(resp.values())).amplitude
     unit = "rad" if name == "elevator" else "N m"
     paths = save(step_figure(resp, f"{name} step {a:+g} {unit}"), out / f"step_{name}")

@@ -19,5 +19,7 @@ app = typer.Typer(
 @app.callback()
 def _root(
     debug: bool = typer.Option(False, "--debug", help="Show Python tracebacks on errors."),
+    strict: bool = typer.Option(False, "--strict", help="Plausibility warnings about the "
+                                "aircraft file (geometry, inertia) become errors."),
 ) -> None:
     """Flight dynamics of free-wing aircraft."""

@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from ..errors import ConfigError
+from ..validation import MAX_RUNS
 from .app import app
 from .common import CONFIG_OPTION, console, load_aircraft, print_json
 
@@ -87,6 +88,8 @@ def montecarlo(
     series_dt: float | None = typer.Option(None, "--series-dt", help="Keep a decimated time "
                                            "series per run at this spacing [s]."),
     batch: int = typer.Option(4, "--batch", help="Runs per task."),
+    max_runs: int = typer.Option(MAX_RUNS, "--max-runs", help="Size limit of --runs (raise "
+                                 "it for a larger campaign)."),
     flush_seconds: float = typer.Option(10.0, "--flush-seconds", help="Longest time finished "
                                         "rows stay in memory before a chunk is written [s]."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar with "
@@ -98,7 +101,16 @@ def montecarlo(
     intervals, paired comparisons, figures. Interrupt and run again to continue."""
     from ..campaigns import CampaignSpec, run_campaign
     from ..scenarios import CASES
+    from ..validation import MAX_T_FINAL, number
+    from ..validation import seed as check_seed
+    from ..validation import workers as check_workers
 
+    check_seed(seed, "--seed")
+    check_workers(workers, "--workers")
+    if t_final is not None:
+        number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
+    if g is not None and scenario == "partial-g":
+        number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
     cases = CASES if control == "all" else tuple(c.strip() for c in control.split(","))
     spec = CampaignSpec(scenario=scenario, runs=runs, seed=seed, g=g, cases=cases,
                         compare_fixed=compare_fixed, sigma=sigma, length_scale=length_scale,
@@ -111,7 +123,8 @@ def montecarlo(
     res = run_campaign(spec, folder, engine=_engine(scheduler, local_cluster, serial,
                                                     processes),
                        workers=workers, scheduler=scheduler, batch=batch,
-                       flush_seconds=flush_seconds, progress=progress)  # fmt: skip
+                       flush_seconds=flush_seconds, progress=progress,
+                       max_runs=max_runs)  # fmt: skip
     if not res.complete:
         typer.echo(f"interrupted: {len(res.rows)} of {spec.total} runs stored in {folder}; "
                    "run the same command again to continue", err=True)  # fmt: skip

@@ -15,11 +15,25 @@ CONFIG_OPTION = typer.Option(
 JSON_OPTION = typer.Option(False, "--json", help="Print machine-readable JSON (SI units, rad).")
 
 
-def load_aircraft(config: Path | None):
-    """The aircraft of --config, or the reference aircraft."""
-    from ..config import Aircraft
+#: Set by ``freewing --strict``: plausibility warnings about the aircraft become errors.
+STRICT = False
 
-    return Aircraft.reference() if config is None else Aircraft.from_toml(config)
+
+def load_aircraft(config: Path | None):
+    """The aircraft of --config, or the reference aircraft, after the plausibility checks of
+    :func:`freewing.validation.check_plausible` (a "warning:" line each on stderr, or an error
+    under --strict)."""
+    import sys
+
+    from ..config import Aircraft
+    from ..validation import check_plausible
+
+    if config is None:
+        return Aircraft.reference()
+    aircraft = Aircraft.from_toml(config)
+    check_plausible(aircraft, STRICT, str(config),
+                    warn=lambda m: print(f"warning: {m}", file=sys.stderr))  # fmt: skip
+    return aircraft
 
 
 def print_json(obj) -> None:

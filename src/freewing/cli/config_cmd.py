@@ -18,6 +18,8 @@ def init(
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
 ) -> None:
     """Write a commented copy of the reference aircraft (SI units, degrees in *_deg keys)."""
+    if file.is_dir():
+        raise FreewingError(f"{file}: is a folder; give the name of the aircraft file to write")
     if file.exists() and not force:
         raise FreewingError(f"{file}: exists; use --force to overwrite it")
     text = resources.files("freewing.config").joinpath("reference.toml").read_text("utf-8")

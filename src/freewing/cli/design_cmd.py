@@ -12,6 +12,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from ..validation import MAX_GRID_POINTS
 from .app import app
 from .common import CONFIG_OPTION, JSON_OPTION, load_aircraft, print_json
 
@@ -109,6 +110,8 @@ def sweep(
                                      help="Central-difference sensitivities at the base."),
     progress: bool = PROGRESS_OPTION,
     json_out: bool = JSON_OPTION,
+    max_points: int = typer.Option(MAX_GRID_POINTS, "--max-points", help="Size limit of the "
+                                   "grid (raise it for a larger sweep)."),
 ) -> None:
     """Grid sweep of design parameters: trim, stability and Lyapunov sigma_nz, sigma_nx [g]
     (Dryden u + w, L 300 m, sigma 1 m/s) per point; writes sweep.csv, sensitivity.csv,
@@ -118,7 +121,11 @@ def sweep(
 
     out = _out(out)
     base = _base(config, damping_factor)
-    axes = [parse_grid(p, base.aircraft) for p in param]
+    from ..validation import integer, size_limit
+
+    integer("--max-points", max_points, 1)
+    axes = [parse_grid(p, base.aircraft, max_points) for p in param]
+    size_limit("grid points", math.prod(len(v) for _, v in axes), max_points, "--max-points")
     study = _study(configuration, airspeed, altitude, alpha_deg, min_damping, lateral,
                    weight_nx)  # fmt: skip
     res = run(axes, base, study, sensitivity=sensitivity, progress=progress and not json_out)
@@ -177,7 +184,11 @@ def optimize(
     from ..design import optimize as run
     from ..design import parse_bounds, verify_in_nonlinear
     from ..errors import FreewingError
+    from ..validation import MAX_T_FINAL, number
+    from ..validation import seed as check_seed
 
+    check_seed(seed, "--seed")
+    number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
     out = _out(out)
     base = _base(config, damping_factor)
     variables = [parse_bounds(v, base.aircraft) for v in var]

@@ -19,6 +19,10 @@ DAMPING_OPTION = typer.Option(
 
 def _models(config, damping_factor):
     from ..analysis.spectra import gust_models
+    from ..validation import number
+
+    # the PSDs and variances are those of a stable loop: some extra damping is needed
+    number("--damping-factor", damping_factor, 0.0, 1e4, low_open=True)
 
     return gust_models(load_aircraft(config), damping_factor=damping_factor)
 
@@ -75,6 +79,13 @@ def gust(
     """Free vs fixed wing (and free wing with alpha control) in one Dryden turbulence field:
     n_z [g], alpha and wing deflection [deg], elevator [deg] (paper Fig. 9)."""
     from ..scenarios.turbulence import gust_encounter, plot_gust_encounter
+    from ..validation import MAX_SIGMA, MAX_T_FINAL, number
+    from ..validation import seed as check_seed
+
+    check_seed(seed, "--seed")
+    number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
+    number("--sigma", sigma, 0.0, MAX_SIGMA, unit="m/s")
+    number("--length-scale", length_scale, 0.0, 1e6, low_open=True, unit="m")
 
     runs = gust_encounter(load_aircraft(config), t_final=t_final, seed=seed, sigma=sigma,
                           length_scale=length_scale)  # fmt: skip

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import typer
@@ -38,15 +37,17 @@ def run(scenario, g, config, t_final, json_out, out) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    from ..config import Aircraft
-    from ..errors import ConfigError, FreewingError
+    from ..errors import FreewingError
     from ..scenarios import plot_cases, run_cases
     from ..scenarios.reduced_g import scenario_g
+    from ..validation import MAX_T_FINAL, number
+    from .common import load_aircraft
 
+    if g is not None:  # at 1 g there is no reduced-gravity window to measure
+        number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
     g_level = scenario_g(scenario, g)
-    if not (math.isfinite(t_final) and t_final > 0.0):
-        raise ConfigError(f"--t-final must be finite and > 0 s, got {t_final}")
-    aircraft = Aircraft.from_toml(config) if config is not None else None
+    number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
+    aircraft = load_aircraft(config) if config is not None else None
     results = run_cases(scenario, aircraft=aircraft, g=g_level, t_final=t_final)
     if out is None and not json_out:
         out = Path(".")

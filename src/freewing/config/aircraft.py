@@ -39,6 +39,7 @@ from freewing.config.base import (
     _readonly,
 )
 from freewing.errors import ConfigError
+from freewing.validation import shown
 
 # --- sections -------------------------------------------------------------------------------
 
@@ -135,14 +136,10 @@ class Aircraft(ConfigModel):
     @classmethod
     def from_toml(cls, path: str | Path) -> Aircraft:
         """Load and validate a TOML file."""
+        from freewing.config.base import read_config_text
+
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ConfigError(f"{path}: file not found") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError(f"{path}: cannot read: {exc}") from exc
-        return cls._from_toml_text(text, str(path))
+        return cls._from_toml_text(read_config_text(path), str(path))
 
     @classmethod
     def reference(cls) -> Aircraft:
@@ -206,6 +203,6 @@ def _describe(exc: ValidationError) -> str:
             msg = str(err["ctx"]["error"])
         else:
             msg = _MESSAGES.get(err["type"], err["msg"])
-        got = "" if err["type"] == "missing" else f" (got {err['input']!r})"
+        got = "" if err["type"] == "missing" else f" (got {shown(err['input'])})"
         parts.append(f"{loc}: {msg}{got}")
     return "; ".join(parts)

@@ -68,6 +68,15 @@ Mass = Annotated[Real, Field(gt=0.0)]
 HingeAngleDeg = Annotated[Real, Field(gt=-90.0, lt=90.0)]
 
 
+def read_config_text(path) -> str:
+    """The text of an aircraft/configuration file: a regular file (no FIFO or device) of at most
+    :data:`freewing.validation.MAX_CONFIG_BYTES` bytes, UTF-8 with or without a BOM;
+    ConfigError naming the path otherwise (:func:`freewing.validation.read_text_file`)."""
+    from freewing.validation import read_text_file
+
+    return read_text_file(path, "aircraft file")
+
+
 class ConfigModel(BaseModel):
     """Base of all configuration sections: immutable, no unknown keys, finite numbers only."""
 

@@ -180,9 +180,13 @@ def _split(spec: str) -> tuple[str, str]:
     return name.strip(), values.strip()
 
 
-def parse_grid(spec: str, aircraft) -> tuple[Parameter, np.ndarray]:
+def parse_grid(spec: str, aircraft, max_points: int | None = None
+               ) -> tuple[Parameter, np.ndarray]:  # fmt: skip
     """``NAME=LO:HI:N`` (N evenly spaced values, ends included), ``NAME=V1,V2,...`` or
-    ``NAME=V`` -> (parameter, values). Raises ConfigError naming the parameter."""
+    ``NAME=V`` -> (parameter, values). Raises ConfigError naming the parameter, also for N
+    above ``max_points`` (default :data:`freewing.validation.MAX_GRID_POINTS`)."""
+    from ..validation import MAX_GRID_POINTS, size_limit
+
     name, text = _split(spec)
     p = parameter(name, aircraft)
     if ":" in text:
@@ -198,6 +202,8 @@ def parse_grid(spec: str, aircraft) -> tuple[Parameter, np.ndarray]:
             raise ConfigError(f"design parameter {name!r}: N = 1 needs LO = HI, got {text!r}")
         if int(n) > 1 and not lo < hi:
             raise ConfigError(f"design parameter {name!r}: range {text!r} needs LO < HI")
+        size_limit(f"design parameter {name!r}: N", int(n), max_points or MAX_GRID_POINTS,
+                   "--max-points")  # fmt: skip
         return p, np.linspace(lo, hi, int(n))
     items = [t for t in text.split(",") if t.strip()]
     if not items:

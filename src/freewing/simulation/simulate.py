@@ -31,6 +31,7 @@ from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
 from ..environment.turbulence import Dryden
 from ..model import FreeWing, Inputs
+from ..validation import check_simulation
 from . import loop
 from .events import REASONS, EndConditions, describe
 from .result import CONTROL_NAMES, SimulationResult
@@ -84,6 +85,7 @@ def simulate(
     if not (np.all(np.isfinite(x0)) and ISA_CORE_MIN_ALTITUDE <= -x0[2] <= ISA_CORE_MAX_ALTITUDE):
         raise ValueError(f"x0 must be finite with altitude -z in {ISA_CORE_MIN_ALTITUDE:g}.."
                          f"{ISA_CORE_MAX_ALTITUDE:g} m, got {x0.tolist()}")  # fmt: skip
+    check_simulation(model, x0, t_final, dt)  # step budget, aerodynamic envelope at x0
     alpha, nz = _split(controllers)
     u_open = (inputs or Inputs()).as_array()
     records, gdt = _gust_record(gust, seed, dt if gust_dt is None else gust_dt, t_final, x0)
