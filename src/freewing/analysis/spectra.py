@@ -41,6 +41,7 @@ from scipy.linalg import block_diag, schur, solve_continuous_lyapunov
 from ..aerodynamics.parameters import AERO_INDEX
 from ..control import AlphaController, NzController, with_wing_damping
 from ..environment.turbulence import Dryden
+from ..errors import FreewingError
 from .linearize import linearize, longitudinal
 from .study import free_and_fixed
 
@@ -162,6 +163,25 @@ def gust_variances(loop: control.StateSpace, delay: float, turbulence, gusts=GUS
     return out
 
 
+class UnstableLoopError(FreewingError, ValueError):
+    """A closed loop with an unstable mode: its gust-response spectra and variances do not
+    exist (a one-line message naming the configuration and the eigenvalue)."""
+
+
+def require_stable(models: GustModels) -> GustModels:
+    """``models`` if no configuration has an eigenvalue with real part > 1e-6 1/s, else
+    UnstableLoopError naming the first that has (e.g. too little hinge damping)."""
+    for name, sys in models.systems.items():
+        eig = np.linalg.eigvals(sys.A)
+        worst = eig[np.argmax(eig.real)]
+        if worst.real > 1e-6:
+            raise UnstableLoopError(f"configuration {name!r}: the closed loop is unstable "
+                                    f"(eigenvalue {worst:.4g} 1/s), so its gust spectra and "
+                                    "variances do not exist; more hinge damping "
+                                    "(--damping-factor) may stabilise it")  # fmt: skip
+    return models
+
+
 def _stable_part(A, B, C, tol: float = 1e-9):
     """(A11, B1, C1) of the asymptotically stable invariant subspace of (A, B, C) (ordered real
     Schur form, A = Z T Z^T). A neutral mode (eigenvalue ~ 0) is allowed only if the input does
@@ -176,8 +196,8 @@ def _stable_part(A, B, C, tol: float = 1e-9):
         rest = np.linalg.eigvals(T[k:, k:])
         worst = rest[np.argmax(rest.real)]
         if worst.real > 1e-6:
-            raise ValueError(f"the closed loop is unstable (eigenvalue {worst:.4g} 1/s): the "
-                             "gust-response variance is unbounded")
+            raise UnstableLoopError(f"the closed loop is unstable (eigenvalue {worst:.4g} 1/s): "
+                                    "the gust-response variance is unbounded")
         excited = np.linalg.norm(Bz[k:]) / max(np.linalg.norm(Bz), 1e-300)
         if excited > EXCITATION_TOL:
             raise ValueError(f"the gust excites a neutral mode (relative input {excited:.2g}): "

@@ -137,8 +137,9 @@ def _add_lyapunov(spec: CampaignSpec, out: dict) -> None:
 
 
 def clean(obj):
-    """JSON-ready (strict JSON): NaN (undefined) as None, +-inf (never reached, or a bound that
-    needs more runs) as the strings "inf" / "-inf", numpy scalars as Python numbers."""
+    """JSON-ready (strict JSON): NaN (undefined) and +-inf (never reached, or a bound that
+    needs more runs) as None -- a reader never meets a string where a number belongs -- and
+    numpy scalars as Python numbers."""
     if isinstance(obj, dict):
         return {str(k): clean(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
@@ -146,5 +147,5 @@ def clean(obj):
     if isinstance(obj, np.generic):
         obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):
-        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+        return None
     return obj

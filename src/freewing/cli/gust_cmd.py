@@ -24,7 +24,9 @@ def _models(config, damping_factor):
     # the PSDs and variances are those of a stable loop: some extra damping is needed
     number("--damping-factor", damping_factor, 0.0, 1e4, low_open=True)
 
-    return gust_models(load_aircraft(config), damping_factor=damping_factor)
+    from ..analysis.spectra import require_stable
+
+    return require_stable(gust_models(load_aircraft(config), damping_factor=damping_factor))
 
 
 @app.command()

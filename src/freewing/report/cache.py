@@ -86,17 +86,17 @@ def encode(value) -> tuple[dict | list | str | int | float | bool | None, list[n
         return {_TAG: kind, "i": len(arrays) - 1}
 
     def enc(v):
+        if isinstance(v, np.ndarray | np.generic):  # first: np.float64 is a float too
+            arr = np.asarray(v)
+            if arr.dtype.hasobject or arr.dtype.kind not in "biufcSU":
+                raise TypeError(f"cannot cache an array of dtype {arr.dtype}")
+            return leaf("array" if isinstance(v, np.ndarray) else "scalar", arr)
         if v is None or isinstance(v, bool | int | str):
             return v
         if isinstance(v, float):
             return v if math.isfinite(v) else {_TAG: "float", "v": repr(v)}
         if isinstance(v, bytes):
             return leaf("bytes", np.frombuffer(v, np.uint8))
-        if isinstance(v, np.ndarray | np.generic):
-            arr = np.asarray(v)
-            if arr.dtype.hasobject or arr.dtype.kind not in "biufcSU":
-                raise TypeError(f"cannot cache an array of dtype {arr.dtype}")
-            return leaf("array" if isinstance(v, np.ndarray) else "scalar", arr)
         if isinstance(v, tuple):
             return {_TAG: "tuple", "v": [enc(x) for x in v]}
         if isinstance(v, list):
