@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 
@@ -20,7 +21,9 @@ from hypothesis import strategies as st
 from freewing.config import Aircraft
 
 HANG = 300  # s: far above any of these calls; reaching it means a hang
-SETTINGS = settings(max_examples=3, deadline=None, database=None,
+#: Examples per command (raise FREEWING_CLI_EXAMPLES for a longer search than CI's).
+EXAMPLES = int(os.environ.get("FREEWING_CLI_EXAMPLES", "3"))
+SETTINGS = settings(max_examples=EXAMPLES, deadline=None, database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
 
 HOSTILE = [math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e-300, -1e-300, 1e300, -1e300,
@@ -154,7 +157,7 @@ def _numeric_fields(data, prefix=""):
 FIELDS = sorted(_numeric_fields(Aircraft.reference().to_dict()), key=str)
 
 
-@settings(max_examples=6, deadline=None, database=None,
+@settings(max_examples=2 * EXAMPLES, deadline=None, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
 @given(field=st.sampled_from(FIELDS), value=st.one_of(st.sampled_from(HOSTILE),
                                                       st.floats(-10.0, 10.0)))
@@ -181,8 +184,6 @@ def test_aircraft_file_fields(tmp_path, field, value):
 def test_config_that_is_not_a_regular_file(tmp_path, special):
     """Issue 12, failure 9: a FIFO or /dev/urandom as --config hung, /dev/zero was read without
     limit."""
-    import os
-
     path = {"fifo": tmp_path / "f", "folder": tmp_path}.get(special, special)
     if special == "fifo":
         os.mkfifo(path)

@@ -98,7 +98,7 @@ def free_wing_outputs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
         out[0] = np.arctan2(x[9], x[7])
         out[1] = V
         out[9] = out[0] + x[6]
-        out[10] = np.arcsin(x[8] / V)
+        out[10] = np.arcsin(x[8] / V) if V > 0.0 else 0.0  # sideslip; none at rest
     out[2] = x[4]
     out[3] = x[11]
     out[4] = x[6]
