@@ -313,3 +313,26 @@ def test_dask_dashboard_is_off():
         if port is not None:
             with pytest.raises(urllib.error.HTTPError):  # no route answers, no dashboard
                 urllib.request.urlopen(f"http://127.0.0.1:{port}/status", timeout=10)
+
+
+def test_interrupt_prints_the_promised_line(monkeypatch, capsys):
+    """Failure 12: step and trim exited 130 on SIGINT without the "interrupted" line (and a
+    Ctrl-C during a library's import came out as an ImportError, exit 1)."""
+    import freewing.analysis.trim as trim_mod
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(trim_mod, "trim", interrupted)
+    assert main(["trim"]) == 130
+    assert capsys.readouterr().err.strip() == "interrupted: nothing half-written was left behind"
+
+    def import_interrupted(*args, **kwargs):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+
+    monkeypatch.setattr(trim_mod, "trim", import_interrupted)
+    assert main(["trim"]) == 130
+    assert capsys.readouterr().err.startswith("interrupted")

@@ -49,6 +49,9 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Exit as exc:
         return int(exc.exit_code)
     except Exception as exc:
+        if _interrupted(exc):  # e.g. Ctrl-C while a library was importing
+            print("interrupted: nothing half-written was left behind", file=sys.stderr)
+            return 130
         if hasattr(exc, "show") and hasattr(exc, "exit_code"):  # usage errors (click's kind)
             exc.show()
             return int(exc.exit_code)
@@ -57,4 +60,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {type(exc).__name__}: {exc} (run with --debug for the traceback)",
               file=sys.stderr)
         return 1
+    if code == 130:  # typer turns KeyboardInterrupt into exit code 130, silently
+        print("interrupted: nothing half-written was left behind", file=sys.stderr)
     return int(code or 0)
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """True if a KeyboardInterrupt is among the causes of ``exc``."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
