@@ -197,6 +197,10 @@ BAD = [
     (["sweep", "--param", "hinge.sweep_deg=1:2:1000", "--param", "hinge.dihedral_deg=0:1:1000"],
      "--max-points"),
     (["optimize", "--var", "hinge.sweep_deg=0:5", "--seed", "-2"], "--seed"),
+    (["montecarlo", "zero-g", "--dt", "1e-300"], "budget"),
+    (["montecarlo", "zero-g", "--gust-dt", "1e-9"], "budget"),
+    (["sweep", "--param", "hinge.sweep_deg=1:2:2", "--alpha-deg", "nan"], "--alpha-deg"),
+    (["sweep", "--param", "hinge.sweep_deg=1:2:2", "--airspeed", "1e9"], "Mach"),
 ]  # fmt: skip
 
 

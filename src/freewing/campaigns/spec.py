@@ -143,6 +143,12 @@ class CampaignSpec:
         if self.scenario == "level" and self.transient >= self.t_final:
             raise ConfigError(f"transient = {self.transient} s must be shorter than t_final "
                               f"= {self.t_final} s")  # fmt: skip
+        for name in ("dt", "gust_dt"):  # the step budget of one run, and its gust record
+            steps = self.t_final / getattr(self, name)
+            if steps > validation.MAX_STEPS:
+                raise ConfigError(f"t_final / {name} = {steps:.3g} steps, more than the budget "
+                                  f"of {validation.MAX_STEPS} per run; shorten t_final or raise "
+                                  f"{name}")  # fmt: skip
         if self.series_dt is not None:
             put(self, "series_dt", _number("series_dt", self.series_dt, 0.0, strict=True))
         disp = []

@@ -66,7 +66,10 @@ PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
 
 def _study(configuration, airspeed, altitude, alpha_deg, min_damping, lateral, weight_nx):
     from ..design import Study
+    from ..validation import check_envelope, number
 
+    check_envelope(airspeed, altitude, what="trim")  # before any point is assessed
+    number("--alpha-deg", alpha_deg, -90.0, 90.0, low_open=True, high_open=True, unit="deg")
     return Study(configuration=str(configuration), airspeed=airspeed, altitude=altitude,
                  alpha=math.radians(alpha_deg), min_damping=min_damping, lateral=lateral,
                  weight_nx=weight_nx)  # fmt: skip
