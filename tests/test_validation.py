@@ -103,6 +103,11 @@ def test_trim_envelope_and_named_constraint():
 
 
 def test_envelope_bounds():
+    from freewing.environment import atmosphere
+    from freewing.validation import MAX_ALTITUDE, MIN_ALTITUDE
+
+    assert (MIN_ALTITUDE, MAX_ALTITUDE) == (atmosphere.ISA_CORE_MIN_ALTITUDE,
+                                            atmosphere.ISA_CORE_MAX_ALTITUDE)  # fmt: skip
     assert check_envelope(150.0, 0.0) == (150.0, 0.0)
     for v, h in ((150.0, 25000.0), (0.0, 0.0), (math.nan, 0.0), (150.0, math.inf)):
         with pytest.raises(ConfigError):

@@ -20,6 +20,10 @@ in parallel too.
   rescheduled by the scheduler, and one that still fails (e.g. ``KilledWorker``) is submitted
   again by the engine, ``retries`` times at most. Dask is imported only here, lazily: the
   optional extra ``freewing[dask]``.
+
+Workers of both pools die with the coordinator (:mod:`freewing.campaigns.lifetime`): a campaign
+killed with SIGKILL leaves no worker behind. The LocalCluster serves no dashboard and no HTTP
+routes, on a random loopback port (not 8787).
 """
 
 from __future__ import annotations
