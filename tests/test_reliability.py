@@ -376,3 +376,13 @@ def test_reproduce_refuses_the_current_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     with pytest.raises(FreewingError, match="current folder"):
         prepare(None, Path("."))
+
+
+def test_publish_through_a_symlinked_folder(tmp_path):
+    real = tmp_path / "real"
+    real.mkdir()
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    publish.publish(link, {"report.html": b"A", "results.json": b"{}"}, {})
+    assert link.is_symlink() and (real / "report.html").read_bytes() == b"A"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]

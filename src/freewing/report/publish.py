@@ -126,6 +126,8 @@ def manifest_of(files: dict[str, bytes], meta: dict) -> dict:
 def publish(out: Path, files: dict[str, bytes], meta: dict) -> Path:
     """Replace the report set of folder ``out`` by ``files`` in one step (module docstring)."""
     out = Path(out).absolute()
+    if out.is_symlink():  # swap the folder it points to, keep the link
+        out = out.resolve()
     parent = out.parent
     try:
         staging = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.staging-{os.getpid()}-"))
