@@ -11,7 +11,7 @@ import typer
 
 from ..report.reproduce import DEFAULT_OUT, Listener
 from .app import app
-from .common import CONFIG_OPTION
+from .common import CONFIG_OPTION, load_aircraft
 
 
 @app.command()
@@ -36,6 +36,7 @@ def reproduce(
 
     from ..report.reproduce import prepare, reproduce
 
+    load_aircraft(config)  # plausibility warnings (errors under --strict)
     prepare(config, out)  # fails before any work, with one line
     console = Console()
     try:
