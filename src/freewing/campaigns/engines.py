@@ -20,6 +20,10 @@ in parallel too.
   rescheduled by the scheduler, and one that still fails (e.g. ``KilledWorker``) is submitted
   again by the engine, ``retries`` times at most. Dask is imported only here, lazily: the
   optional extra ``freewing[dask]``.
+
+Workers of both pools die with the coordinator (:mod:`freewing.campaigns.lifetime`): a campaign
+killed with SIGKILL leaves no worker behind. The LocalCluster serves no dashboard and no HTTP
+routes, on a random loopback port (not 8787).
 """
 
 from __future__ import annotations
@@ -40,10 +44,6 @@ def available_cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         return os.cpu_count() or 1
-
-
-def _ignore_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class SerialEngine:
@@ -124,7 +124,10 @@ class ProcessEngine(_Windowed):
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        self._pool = ProcessPoolExecutor(self.workers, initializer=_ignore_sigint,
+        from .lifetime import pool_worker_init  # workers die with this process
+
+        self._pool = ProcessPoolExecutor(self.workers, initializer=pool_worker_init,
+                                         initargs=(os.getpid(),),
                                          mp_context=multiprocessing.get_context("spawn"))
 
     def __enter__(self):
@@ -184,14 +187,21 @@ class DaskEngine(_Windowed):
             # worker processes inherit SIGINT ignored: Ctrl-C reaches only the coordinator
             main = threading.current_thread() is threading.main_thread()
             old = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-            try:
-                self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                            processes=True, host="127.0.0.1",
-                                            dashboard_address=None, silence_logs=logging.ERROR)
+            import dask
+
+            try:  # no dashboard, no HTTP routes, no fixed port (only loopback, port 0)
+                with dask.config.set({"distributed.scheduler.http.routes": []}):
+                    self.cluster = LocalCluster(
+                        n_workers=self.workers, threads_per_worker=1, processes=True,
+                        host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR,
+                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
             finally:
                 if main:
                     signal.signal(signal.SIGINT, old)
             self.client = Client(self.cluster)
+            from .dask_plugin import DieWithParent  # workers die with this process
+
+            self.client.register_plugin(DieWithParent())
         else:
             try:
                 self.client = Client(self.address, timeout="20s")

@@ -21,6 +21,8 @@ def init(
     """Write a commented copy of a shipped aircraft (SI units, degrees in *_deg keys)."""
     from ..config.aircraft import reference_text
 
+    if file.is_dir():
+        raise FreewingError(f"{file}: is a folder; give the name of the aircraft file to write")
     if file.exists() and not force:
         raise FreewingError(f"{file}: exists; use --force to overwrite it")
     text = reference_text(aircraft)
