@@ -1,11 +1,35 @@
-"""freewing: flight dynamics of free-wing aircraft.
+"""freewing: flight dynamics of free-wing aircraft (SI units, radians; n in g).
 
-Public API (imported lazily so that ``import freewing`` stays fast and never runs SymPy)::
+The workflow, one call each (``import freewing as fw``)::
 
-    import freewing as fw
-    ac = fw.Aircraft.reference()
-    model = fw.FreeWing(ac)
-    xdot = model.derivatives(x, fw.Inputs(elevator=0.0, thrust=0.0, hinge_moment=0.0))
+    ac = fw.Aircraft.reference()          # config: a validated aircraft (or .from_toml(file))
+    model = fw.FreeWing(ac)               # model: the 7-DOF equations of motion, compiled
+    tr = fw.trim(model, airspeed=150.0)   # trim: the steady flight condition (fw.TrimResult)
+    lin = fw.linearize(model, tr)         # linearize: a python-control StateSpace about trim
+    fw.modes(lin)                         # modes: eigenmotions, named (fw.Mode)
+    fw.step_response(model, tr)           # steps: nonlinear and linear (paper Figs. 4, 5)
+    fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, compiled RK4 (fw.SimulationResult)
+    fw.run_scenario("zero-g")             # scenarios: the paper's reduced-g trajectories
+    fw.gust_encounter()                   # gusts: one fw.Dryden turbulence field, three aircraft
+    fw.gust_models(ac)                    # gusts: transfer functions, PSDs, variances (Fig. 10)
+    fw.run_campaign(fw.CampaignSpec(...), folder)  # campaigns: Monte Carlo, resumable
+    fw.sweep(...), fw.optimize(...)       # design: grid sweeps and optimisation
+    fw.reproduce()                        # report: the paper's whole study as one HTML page
+
+Controllers: ``fw.AlphaController``, ``fw.NzController`` (paper Table 2). Errors: every error
+the toolkit raises is a ``fw.FreewingError`` (``fw.ConfigError``, ``fw.TrimError``, ...).
+Command line: ``freewing --help``. Every name is imported on first use, so ``import freewing``
+stays fast and never runs SymPy.
+
+Rooms (sub-packages and modules), lowest first; a room imports only from rooms below it
+(tests/test_layers.py checks every import, also those inside functions)::
+
+    errors -> io -> progress -> plotting -> config -> equations -> environment
+    -> aerodynamics -> core -> model -> control -> simulation -> analysis -> scenarios
+    -> campaigns -> report -> design -> cli -> __main__
+
+The package itself (this file) holds only ``__version__`` and the lazy exports; any room may
+read ``__version__`` from it.
 """
 
 from __future__ import annotations
@@ -14,13 +38,61 @@ import importlib
 
 __version__ = "0.1.0"
 
+#: Public name -> the module that defines it (imported on first access).
 _EXPORTS = {
-    "Aircraft": "freewing.config",
-    "ConfigError": "freewing.errors",
+    # errors
     "FreewingError": "freewing.errors",
+    "ConfigError": "freewing.errors",
+    "TrimError": "freewing.analysis.trim",
+    # configuration and model
+    "Aircraft": "freewing.config",
     "FreeWing": "freewing.model",
     "Inputs": "freewing.model",
     "STATE_NAMES": "freewing.model",
+    # environment
+    "Dryden": "freewing.environment",
+    "isa": "freewing.environment",
+    # control
+    "AlphaController": "freewing.control",
+    "NzController": "freewing.control",
+    "with_wing_damping": "freewing.control",
+    # simulation
+    "simulate": "freewing.simulation",
+    "SimulationResult": "freewing.simulation",
+    "EndConditions": "freewing.simulation",
+    # analysis
+    "trim": "freewing.analysis",
+    "TrimResult": "freewing.analysis",
+    "linearize": "freewing.analysis",
+    "longitudinal": "freewing.analysis",
+    "modes": "freewing.analysis",
+    "Mode": "freewing.analysis",
+    "step_response": "freewing.analysis",
+    "StepResponse": "freewing.analysis",
+    "free_and_fixed": "freewing.analysis",
+    "gust_models": "freewing.analysis",
+    "GustModels": "freewing.analysis",
+    "variance_table": "freewing.analysis",
+    # scenarios (the mission of issue 14 joins here: "mission": "freewing.scenarios")
+    "run_scenario": "freewing.scenarios",
+    "run_cases": "freewing.scenarios",
+    "reduced_g_metrics": "freewing.scenarios",
+    "gust_encounter": "freewing.scenarios",
+    # campaigns
+    "CampaignSpec": "freewing.campaigns",
+    "CampaignResult": "freewing.campaigns",
+    "run_campaign": "freewing.campaigns",
+    "summarize": "freewing.campaigns",
+    "load_rows": "freewing.campaigns",
+    # report
+    "reproduce": "freewing.report",
+    # design
+    "Design": "freewing.design",
+    "Study": "freewing.design",
+    "sweep": "freewing.design",
+    "optimize": "freewing.design",
+    "parse_grid": "freewing.design",
+    "parse_bounds": "freewing.design",
 }
 
 __all__ = sorted(_EXPORTS) + ["__version__"]

@@ -28,6 +28,13 @@ import numpy as np
 #: Zero eigenvalues below this magnitude (1/s) are integrators (position, heading).
 ZERO_EIG = 1e-6
 
+#: The modes' names in words, for tables and figures (:attr:`Mode.label`).
+MODE_LABELS = {"short_period": "short period", "phugoid": "phugoid", "wing": "wing mode",
+               "dutch_roll": "Dutch roll", "roll_subsidence": "roll subsidence",
+               "spiral": "spiral", "wing_subsidence": "wing subsidence",
+               "speed_subsidence": "speed subsidence", "pitch_subsidence": "pitch subsidence",
+               "altitude": "altitude (neutral)", "neutral": "neutral"}  # fmt: skip
+
 
 @dataclass(frozen=True)
 class Mode:
@@ -47,7 +54,13 @@ class Mode:
     time_to_half: float | None
     dominant: tuple[str, ...]
 
+    @property
+    def label(self) -> str:
+        """The name in words ("short period", "Dutch roll"), :data:`MODE_LABELS`."""
+        return MODE_LABELS.get(self.name, self.name.replace("_", " "))
+
     def as_dict(self, keys=None) -> dict:
+        """The fields as a dict (all, or ``keys`` in that order)."""
         d = asdict(self)
         d["dominant"] = list(self.dominant)
         return d if keys is None else {k: d[k] for k in keys}

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io import atomic_write
 from .summary import SUMMARISED, kind, label, metric_values
 
 #: Axis labels of the plotted metrics.
@@ -31,10 +30,9 @@ def plot_distributions(spec, rows, folder, metrics=None, summary=None) -> list[P
     level-flight campaign, the Lyapunov variances are drawn as dotted lines."""
     linear = {(v["case"], v["wing"]): v["lyapunov"] for v in (summary or {}).get("variants", [])
               if "nz_var_g2" in v.get("lyapunov", {})}  # fmt: skip
-    import matplotlib
-
-    matplotlib.use("Agg")
     from matplotlib.figure import Figure
+
+    from ..plotting import save
 
     ok = rows[rows["error"].isna()]
     paths = []
@@ -70,6 +68,5 @@ def plot_distributions(spec, rows, folder, metrics=None, summary=None) -> list[P
         g = "" if spec.scenario == "level" else f" at {spec.g:g} g"
         fig.suptitle(f"{spec.scenario}{g}: {spec.runs} runs, Dryden sigma {spec.sigma:g} m/s, "
                      f"L {spec.length_scale:g} m")  # fmt: skip
-        path = Path(folder) / f"fig-{m}.png"
-        paths.append(atomic_write(path, lambda p, fig=fig: fig.savefig(p, format="png", dpi=100)))
+        paths += save(fig, Path(folder) / f"fig-{m}", ("png",), dpi=100, bbox_inches=None)
     return paths

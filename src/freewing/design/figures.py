@@ -4,12 +4,10 @@ sensitivity bars, and the convergence history of an optimisation."""
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+from matplotlib.patches import Rectangle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+from ..plotting import plt
 
 #: Marker colour of each reason a point is infeasible.
 STATUS_COLOURS = {"config": "tab:gray", "trim": "tab:brown", "unstable": "tab:red",

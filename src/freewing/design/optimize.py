@@ -141,7 +141,7 @@ class OptimizationResult:
         found, optimum.toml (the optimised aircraft; the control settings are in the JSON)."""
         import json
 
-        from ..report.figures import save
+        from ..plotting import save
         from .figures import convergence_figure
 
         out = Path(out)

@@ -104,7 +104,7 @@ class SweepResult:
     def figures(self, out: str | Path) -> list[Path]:
         """sweep.png (a line for one swept parameter, a contour map for two or more) and
         sensitivity.png, in folder ``out``."""
-        from ..report.figures import save
+        from ..plotting import save
         from .figures import sensitivity_figure, sweep_figure
 
         out = Path(out)

@@ -1,22 +1,15 @@
-"""Figures of the study (matplotlib, Agg backend), written atomically as PNG (and SVG)."""
+"""Figures of the study in the paper's layouts (:mod:`freewing.plotting`: style, colours,
+panel layouts, atomic PNG and SVG)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from pathlib import Path
-
 import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from ..plotting import COLOURS, paper_panels, plt, save
 
-from ..io import atomic_write  # noqa: E402
-
-#: Colours of the configurations, used in every figure.
-COLOURS = {"free": "tab:blue", "fixed": "tab:red", "free+alpha": "tab:green",
-           "free+alpha+moment": "tab:purple", "none": "tab:gray", "alpha": "tab:green",
-           "alpha+nz": "tab:purple"}  # fmt: skip
+__all__ = ["COLOURS", "modes_figure", "psd_figure", "reduced_g_figure", "save", "step_figure",
+           "transfer_figure"]  # fmt: skip
 
 _LABELS = {
     "alpha": ("fuselage α", "deg", np.degrees),
@@ -30,25 +23,12 @@ _LABELS = {
 }
 
 
-def save(fig, path: str | Path, formats: Sequence[str] = ("png",), dpi: int = 130) -> list[Path]:
-    """Save ``fig`` as path.<fmt> for each format, atomically; close it; return the paths."""
-    path = Path(path)
-    out = []
-    for fmt in formats:
-        target = path.with_suffix(f".{fmt}")
-        atomic_write(target, lambda p, f=fmt: fig.savefig(p, format=f, dpi=dpi,
-                                                         bbox_inches="tight"))
-        out.append(target)
-    plt.close(fig)
-    return out
-
-
 def step_figure(responses: dict, title: str):
     """Paper Figs. 4/5 layout: four panels (α and θ; V and q; n_z and n_x; θ_w and s), each
     with two quantities on twin axes; ``responses`` maps a label ("free", "fixed") to a
     :class:`freewing.analysis.step.StepResponse`. Nonlinear solid, linear dashed."""
     pairs = [("alpha", "theta"), ("airspeed", "q"), ("n_z", "n_x"), ("theta_w", "s")]
-    fig, axes = plt.subplots(4, 2, figsize=(11, 11), sharex=True)
+    fig, axes = paper_panels("step")
     for row, pair in enumerate(pairs):
         for col, key in enumerate(pair):
             ax = axes[row, col]
@@ -79,7 +59,7 @@ def _gust_grid(models, curve, title, ylabel, suptitle, omega=None):
     from ..analysis.spectra import CONFIGURATIONS
 
     omega = np.logspace(-3, 2.5, 2000) if omega is None else omega
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
+    fig, axes = paper_panels("gust_spectra")
     for row, gust in enumerate(("u", "w")):
         for col, resp in enumerate(("n_x", "n_z")):
             ax = axes[row, col]
@@ -168,7 +148,7 @@ def reduced_g_figure(results: dict, g_level: float, title: str):
               ("d) hinge moment M [N m]", "hinge_moment", None, 1.0),
               ("e) fuselage α [deg]", "alpha", None, 180.0 / np.pi),
               ("f) wing deflection θ_w [deg]", "theta_w", None, 180.0 / np.pi)]  # fmt: skip
-    fig, axes = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
+    fig, axes = paper_panels("reduced_g")
     for ax, (label, key, cases, scale) in zip(axes.ravel(), panels, strict=True):
         for case, res in results.items():
             if cases is None or case in cases:

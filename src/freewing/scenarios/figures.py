@@ -8,8 +8,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..io import atomic_write
-
 _LABELS = {"none": "uncontrolled", "alpha": "alpha control", "alpha+nz": "alpha + n_z control"}
 _STYLE = {"none": ("tab:gray", "-"), "alpha": ("tab:blue", "--"), "alpha+nz": ("tab:red", "-")}
 
@@ -17,10 +15,9 @@ _STYLE = {"none": ("tab:gray", "-"), "alpha": ("tab:blue", "--"), "alpha+nz": ("
 def plot_cases(results: dict, path, title: str | None = None) -> Path:
     """Write the six-panel figure of {case: SimulationResult} (cases of
     :data:`freewing.scenarios.CASES`) to ``path`` (PNG, atomically); returns the path."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     from matplotlib.figure import Figure
+
+    from ..plotting import save
 
     fig = Figure(figsize=(11, 10), layout="constrained")
     ax = fig.subplots(3, 2, sharex=True).ravel()
@@ -54,4 +51,4 @@ def plot_cases(results: dict, path, title: str | None = None) -> Path:
         a.set_xlabel("time [s]")
     if title:
         fig.suptitle(title)
-    return atomic_write(path, lambda p: fig.savefig(p, format="png", dpi=110))
+    return save(fig, path, ("png",), dpi=110, bbox_inches=None)[0]

@@ -74,9 +74,9 @@ def plot_gust_encounter(results: dict, path: str | Path, formats=("png", "svg"))
     """Fig. 9 layout: a) free wing: fuselage alpha, wing deflection (from trim) and their sum,
     the wing angle of attack; b) n_z free vs fixed; c) n_z free+alpha vs fixed; d) elevator
     activity with alpha control. Angles in degrees."""
-    from ..report.figures import COLOURS, plt, save
+    from ..plotting import COLOURS, paper_panels, save
 
-    fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
+    fig, axes = paper_panels("gust_encounter")
     free = results["free"]
     t = free.time
     x0 = free.states[0]  # the trim
