@@ -10,10 +10,10 @@ import pytest
 
 from freewing.cli import main
 
-TRIM_KEYS = {"airspeed", "altitude", "alpha", "hinge_moment", "elevator", "thrust",
-             "wing_deflection", "residual"}  # fmt: skip
-MODE_KEYS = {"name", "eigenvalue_real", "eigenvalue_imag", "damping", "natural_frequency",
-             "period"}  # fmt: skip
+TRIM_KEYS = {"airspeed", "altitude", "alpha", "gamma", "load_factor", "hinge_moment", "elevator",
+             "thrust", "wing_deflection", "residual"}  # fmt: skip
+MODE_KEYS = {"name", "label", "eigenvalue_real", "eigenvalue_imag", "damping",
+             "natural_frequency", "period", "time_to_half", "time_to_double"}  # fmt: skip
 
 
 def run_json(capsys, *args):
@@ -23,16 +23,31 @@ def run_json(capsys, *args):
 
 def test_trim_json(capsys):
     d = run_json(capsys, "trim", "--json")
-    assert set(d) == TRIM_KEYS
+    assert set(d) == TRIM_KEYS | {"units"}
+    assert set(d["units"]) == TRIM_KEYS
     assert d["hinge_moment"] == pytest.approx(67.39, rel=5e-3)
+
+
+def test_trim_records_gamma_and_load_factor(capsys):
+    d = run_json(capsys, "trim", "--gamma-deg", "10", "--load-factor", "1.5", "--json")
+    assert d["gamma"] == pytest.approx(0.174533, rel=1e-5) and d["load_factor"] == 1.5
+    assert main(["trim", "--gamma-deg", "10", "--load-factor", "1.5"]) == 0
+    assert "γ = 10°, n = 1.5" in capsys.readouterr().out
+
+
+def test_trim_below_stall_speed_says_stall(capsys):
+    assert main(["trim", "--airspeed", "20"]) == 2
+    err = capsys.readouterr().err
+    assert "stall" in err and "limits.wing_alpha_deg" in err and "12 deg" in err
 
 
 def test_modes_json(capsys):
     d = run_json(capsys, "modes", "--json")
-    assert set(d) == {"free", "fixed"}
-    for kind in d.values():
-        for m in kind:
+    assert set(d) == {"free", "fixed", "files", "units"}
+    for kind in ("free", "fixed"):
+        for m in d[kind]:
             assert set(m) == MODE_KEYS
+            assert m["time_to_double"] is None or m["time_to_double"] > 0
     names = {m["name"] for m in d["free"]}
     assert {"short_period", "phugoid", "wing"} <= names
     assert "wing" not in {m["name"] for m in d["fixed"]}
@@ -59,8 +74,11 @@ def test_missing_config_file(tmp_path, capsys):
 def test_help_lists_commands():
     out = subprocess.run([sys.executable, "-m", "freewing", "--help"], capture_output=True,
                          text=True, check=True).stdout
-    for cmd in ("equations", "trim", "modes", "step"):
-        assert cmd in out
+    listed = [line.split()[0] for line in out.split("Commands:", 1)[1].splitlines()
+              if line.strip()]
+    workflow = ["init", "equations", "trim", "modes", "step", "simulate", "gust", "psd",
+                "variance", "montecarlo", "sweep", "optimize", "reproduce"]
+    assert [c for c in listed if c in workflow] == workflow
 
 
 def test_init_writes_loadable_commented_copy(tmp_path, capsys):
@@ -69,13 +87,17 @@ def test_init_writes_loadable_commented_copy(tmp_path, capsys):
     target = tmp_path / "mine.toml"
     assert main(["init", str(target)]) == 0
     assert "#" in target.read_text()
-    assert Aircraft.from_toml(target) == Aircraft.reference()
+    mine = Aircraft.from_toml(target)
+    assert mine.name == "mine"
+    assert mine.model_copy(update={"name": "reference"}) == Aircraft.reference()
     assert main(["init", str(target)]) == 2  # no silent overwrite
     assert "exists" in capsys.readouterr().err
 
 
 def test_variance_json_has_exact_keys(capsys):
-    rows = run_json(capsys, "variance", "--json")
+    d = run_json(capsys, "variance", "--json")
+    rows = d["variances"]
+    assert set(d["units"]) == {k for k in rows[0] if k.startswith("var_")}
     keys = {"configuration", "gust", "var_nx_psd", "var_nx_lyapunov", "var_nz_psd",
             "var_nz_lyapunov"}  # fmt: skip
     assert [set(r) for r in rows] == [keys] * 8

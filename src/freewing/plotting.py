@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from .io import atomic_write  # noqa: E402
 
 __all__ = ["CASE_LABELS", "COLOURS", "LAYOUTS", "envelope", "panel_title", "paper_panels",
-           "plt", "save"]  # fmt: skip
+           "plt", "running_envelope", "save"]  # fmt: skip
 
 #: Colours of the configurations and control cases, the same in every figure.
 COLOURS = {"free": "tab:blue", "fixed": "tab:red", "free+alpha": "tab:green",
@@ -65,6 +65,23 @@ def envelope(t, y, points: int = 2000):
     hi = np.maximum.reduceat(y, edges[:-1])
     mid = t[(edges[:-1] + edges[1:] - 1) // 2]
     return mid, lo, hi
+
+
+def running_envelope(t, y, width: float):
+    """(lower, upper) of ``y`` (times ``t`` s, evenly spaced): its running mean over a window of
+    ``width`` s plus the running min and max of what is left about that mean, smoothed over
+    half the window. A window of about two periods of a fast oscillation draws it as a band of
+    its amplitude around the slow motion, and a slow curve (even a steep one) as one line."""
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d, uniform_filter1d
+
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    n = max(1, int(round(width / float(t[1] - t[0])))) if len(t) > 1 else 1
+    mean = uniform_filter1d(y, n, mode="nearest")
+    rest = y - mean
+    m = max(1, n // 2)
+    lo = mean + uniform_filter1d(minimum_filter1d(rest, n, mode="nearest"), m, mode="nearest")
+    hi = mean + uniform_filter1d(maximum_filter1d(rest, n, mode="nearest"), m, mode="nearest")
+    return np.minimum(lo, y), np.maximum(hi, y)
 
 
 def save(fig, path: str | Path, formats: Sequence[str] = ("png",), dpi: int = 130,

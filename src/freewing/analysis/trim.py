@@ -56,6 +56,7 @@ class TrimResult:
         """The machine-readable summary (SI, radians)."""
         return {
             "airspeed": self.airspeed, "altitude": self.altitude, "alpha": self.alpha,
+            "gamma": self.gamma, "load_factor": self.load_factor,
             "hinge_moment": self.hinge_moment, "elevator": self.elevator, "thrust": self.thrust,
             "wing_deflection": self.wing_deflection, "residual": self.residual,
         }  # fmt: skip
@@ -148,6 +149,9 @@ def trim(
     xdot = model.derivatives(x, u)
     res = float(np.max(np.abs(xdot[7:14])))
     if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not sol.success:
+        stall = _stall(model, x, u, vals["gamma"], load_factor)
+        if stall:
+            raise TrimError(stall)
         raise TrimError(
             f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {vals['gamma']} rad, n = "
             f"{load_factor} did not converge: max |omega_dot| = {res:.3g} ({sol.message.strip()})"
@@ -173,6 +177,43 @@ def _check_condition(airspeed, altitude, gamma, load_factor):
         raise TrimError(f"trim: altitude {altitude} m outside the ISA model range -2000..20000 m")
     if abs(gamma) >= math.pi / 2:
         raise TrimError(f"trim: |gamma| must be < pi/2 rad, got {gamma}")
+
+
+def _stall(model: FreeWing, x, u: Inputs, gamma: float, load_factor: float) -> str | None:
+    """Why a trim that did not converge has no solution, if the reason is stall: the wing
+    angle of attack that the lift n W cos(gamma) needs at this airspeed, from the wing's lift
+    at the solver's last iterate and its lift slope (linear lift curve, wing lift only), is
+    beyond the wing's limit ``limits.wing_alpha_deg``; with the lowest airspeed at which the
+    limit still carries that lift (V = sqrt(2 L / (rho S C_L,limit))). None otherwise."""
+    if not model.aerodynamics:
+        return None
+    from ..aerodynamics import resolve
+
+    ac = model.aircraft
+    d = model.diagnostics(x, u)
+    qS = d["dynamic_pressure"] * ac.wing.area
+    if not (np.isfinite(qS) and qS > 0.0):
+        return None
+    slope = resolve(ac).wing_lift_slope
+    alpha_w = 0.5 * (d["alpha_wing_right"] + d["alpha_wing_left"])
+    cl_now = d["wing_lift"] / qS
+    lift = load_factor * ac.total_mass * model.g * math.cos(gamma)
+    cl_need = lift / qS
+    alpha_need = alpha_w + (cl_need - cl_now) / slope
+    lo, hi = np.radians(ac.limits.wing_alpha_deg)
+    limit = hi if alpha_need > hi else lo if alpha_need < lo else None
+    if limit is None:
+        return None
+    cl_limit = cl_now + slope * (limit - alpha_w)
+    v = d["airspeed"]
+    speed = (f"; the limit carries that lift from about "
+             f"{math.sqrt(2.0 * lift / (d['density'] * ac.wing.area * cl_limit)):.3g} m/s"
+             if cl_limit * cl_need > 0 else "")  # fmt: skip
+    return (f"trim at V = {v:.6g} m/s, n = {load_factor:g}, gamma = {gamma:.3g} rad: stall. The "
+            f"lift n W cos(gamma) = {lift:.4g} N needs a wing lift coefficient of {cl_need:.3g}, "
+            f"i.e. a wing angle of attack of about {math.degrees(alpha_need):.3g} deg, beyond "
+            f"the wing's limit of {math.degrees(limit):.3g} deg (limits.wing_alpha_deg, "
+            f"C_L {cl_limit:.3g} there){speed}")
 
 
 def _check_limits(model: FreeWing, x, u: Inputs, vals: dict) -> None:

@@ -7,13 +7,24 @@ from enum import StrEnum
 from pathlib import Path
 
 import typer
-from rich.table import Table
 
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    TRIM_UNITS,
+    console,
+    load_aircraft,
+    out_option,
+    print_json,
+    table,
+)
 
-MODE_KEYS = ("name", "eigenvalue_real", "eigenvalue_imag", "damping", "natural_frequency",
-             "period")  # fmt: skip
+MODE_KEYS = ("name", "label", "eigenvalue_real", "eigenvalue_imag", "damping",
+             "natural_frequency", "period", "time_to_half", "time_to_double")  # fmt: skip
+MODE_UNITS = {"eigenvalue_real": "1/s", "eigenvalue_imag": "rad/s", "damping": "-",
+              "natural_frequency": "rad/s", "period": "s", "time_to_half": "s",
+              "time_to_double": "s"}  # fmt: skip
 
 
 @app.command()
@@ -30,23 +41,36 @@ def trim(
     rad)."""
     import freewing as fw
 
-    from ..analysis.trim import trim as do_trim
-
     model = fw.FreeWing(load_aircraft(config))
-    r = do_trim(model, airspeed=airspeed, altitude=altitude, alpha=math.radians(alpha_deg),
+    r = fw.trim(model, airspeed=airspeed, altitude=altitude, alpha=math.radians(alpha_deg),
                 gamma=math.radians(gamma_deg), load_factor=load_factor)  # fmt: skip
     if json_out:
-        print_json(r.as_dict())
+        print_json(r.as_dict(), units=TRIM_UNITS)
         return
-    t = Table(title=f"Trim at {airspeed} m/s, {altitude} m, α = {alpha_deg}°")
+    t = table(f"Trim at V = {airspeed:g} m/s, h = {altitude:g} m, α = {alpha_deg:g}°, "
+              f"γ = {gamma_deg:g}°, n = {load_factor:g}")  # fmt: skip
     t.add_column("quantity")
     t.add_column("value", justify="right")
     for label, value in (("hinge moment M0 [N m]", r.hinge_moment),
                          ("elevator δe0 [rad]", r.elevator), ("thrust T0 [N]", r.thrust),
                          ("wing deflection δw0 [rad]", r.wing_deflection),
-                         ("residual max|ω̇|", r.residual)):  # fmt: skip
+                         ("residual max|dω/dt| [m/s², rad/s²]", r.residual)):  # fmt: skip
         t.add_row(label, f"{value:.6g}")
     console().print(t)
+
+
+def _halve_or_double(m) -> str:
+    if m.time_to_half is None:
+        return "–"
+    return f"{m.time_to_half:.4g}" if m.time_to_half > 0 else f"×2 {-m.time_to_half:.4g}"
+
+
+def _mode_json(m) -> dict:
+    d = m.as_dict()
+    t = d.pop("time_to_half")
+    return {**{k: d[k] for k in MODE_KEYS if k in d}, "label": m.label,
+            "time_to_half": t if t is not None and t > 0 else None,
+            "time_to_double": -t if t is not None and t < 0 else None}  # fmt: skip
 
 
 @app.command()
@@ -54,34 +78,46 @@ def modes(
     config: Path | None = CONFIG_OPTION,
     airspeed: float = typer.Option(150.0, help="Trim airspeed [m/s]."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m]."),
-    out: Path | None = typer.Option(
-        None, "--out", help="Also write the eigenvalue map modes.png into this folder."
-    ),
+    out: Path | None = out_option(None, "Also write the eigenvalue map modes.png and .svg into "
+                                  "this folder."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Eigenmotions of the free wing and of the same aircraft with the wing locked (eigenvalue
-    1/s, damping, natural frequency rad/s, period s)."""
-    from ..analysis.study import free_and_fixed_modes
+    1/s, damping, natural frequency rad/s, period s, time to half or double amplitude s)."""
+    from ..analysis import ZERO_EIG, free_and_fixed_modes
 
     result = free_and_fixed_modes(load_aircraft(config), airspeed=airspeed, altitude=altitude)
+    written = []
     if out is not None:
         from ..report.figures import modes_figure, save
 
-        save(modes_figure(result), out / "modes")
+        written = save(modes_figure(result), out / "modes", ("png", "svg"))
     if json_out:
-        print_json({k: [m.as_dict(MODE_KEYS) for m in v] for k, v in result.items()})
+        print_json({**{k: [_mode_json(m) for m in v] for k, v in result.items()},
+                    "files": [str(p) for p in written]}, units=MODE_UNITS)  # fmt: skip
         return
-    out = console()
+    con = console()
+    neutral = []
     for kind, ms in result.items():
-        t = Table(title=f"{kind} wing")
-        for col in ("mode", "eigenvalue [1/s]", "ζ", "ω0 [rad/s]", "period [s]", "T½ [s]"):
-            t.add_column(col, justify="right")
+        t = table(f"{kind} wing")
+        for col in ("mode", "Re λ [1/s]", "Im λ [rad/s]", "ζ", "ω0 [rad/s]",
+                    "P [s]", "T½ [s]"):  # fmt: skip
+            t.add_column(col, justify="left" if col == "mode" else "right",
+                         no_wrap=col == "mode")
         for m in ms:
-            t.add_row(m.name, f"{m.eigenvalue_real:.4g} ± {m.eigenvalue_imag:.4g}j",
-                      f"{m.damping:.3g}", f"{m.natural_frequency:.4g}",
-                      "-" if m.period is None else f"{m.period:.4g}",
-                      "-" if m.time_to_half is None else f"{m.time_to_half:.4g}")  # fmt: skip
-        out.print(t)
+            if m.natural_frequency < ZERO_EIG:
+                neutral.append(f"{kind} wing {m.label}")
+                continue
+            im = f"±{m.eigenvalue_imag:.4g}" if m.eigenvalue_imag else "0"
+            t.add_row(m.label, f"{m.eigenvalue_real:.4g}", im, f"{m.damping:.3g}",
+                      f"{m.natural_frequency:.4g}",
+                      "–" if m.period is None else f"{m.period:.4g}", _halve_or_double(m))
+        con.print(t)
+    con.print(f"P: period; T½: time to half amplitude; ×2: an unstable mode's time to "
+              f"double; –: not oscillatory (P) or neutral (T½). Not shown: modes with |λ| < "
+              f"{ZERO_EIG:g} 1/s (neutral: {', '.join(neutral) or 'none'}).")  # fmt: skip
+    for p in written:
+        con.print(f"wrote {p}", soft_wrap=True)
 
 
 class StepInput(StrEnum):
@@ -97,24 +133,34 @@ def step(
     ),
     t_final: float = typer.Option(30.0, "--t-final", help="Duration [s]."),
     config: Path | None = CONFIG_OPTION,
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figure."),
+    out: Path = out_option(Path("."), "Folder for the figure (PNG and SVG)."),
+    json_out: bool = JSON_OPTION,
 ) -> None:
-    """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5)."""
-    from ..analysis.study import step_responses
+    """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);
+    the table: how far the nonlinear response departs from the linear one."""
+    from ..analysis import step_responses
     from ..report.figures import save, step_figure
 
     name = "hinge_moment" if input is StepInput.hinge_moment else "elevator"
     resp = step_responses(load_aircraft(config), name, amplitude=amplitude, t_final=t_final)
     a = next(iter(resp.values())).amplitude
     unit = "rad" if name == "elevator" else "N m"
-    paths = save(step_figure(resp, f"{name} step {a:+g} {unit}"), out / f"step_{name}")
-    t = Table(title="nonlinear vs linear: max |difference| / max |linear|")
+    paths = save(step_figure(resp, f"{name.replace('_', ' ')} step {a:+g} {unit}"),
+                 out / f"step_{name}", ("png", "svg"))  # fmt: skip
+    agreements = {k: r.agreement() for k, r in resp.items()}
+    if json_out:
+        print_json({"input": name, "amplitude": a, "t_final_s": t_final,
+                    "nonlinear_vs_linear": agreements, "files": [str(p) for p in paths]},
+                   units={"amplitude": unit, "nonlinear_vs_linear": "- (max |nonlinear - "
+                          "linear| / max |linear| per output)"})  # fmt: skip
+        return
+    t = table("Nonlinear vs linear: max |difference| / max |linear|")
     t.add_column("output")
     for k in resp:
-        t.add_column(k, justify="right")
-    agreements = {k: r.agreement() for k, r in resp.items()}
+        t.add_column(f"{k} wing", justify="right")
     for key in next(iter(agreements.values())):
         t.add_row(key, *[f"{agreements[k][key]:.2%}" for k in resp])
     c = console()
     c.print(t)
-    c.print(f"wrote {', '.join(str(p) for p in paths)}")
+    for p in paths:
+        c.print(f"wrote {p}", soft_wrap=True)

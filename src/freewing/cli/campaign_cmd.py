@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import typer
 
 from ..errors import ConfigError
+from ..report.markup import NOISE_FLOOR
 from .app import app
-from .common import CONFIG_OPTION, console, load_aircraft, print_json
+from .common import CONFIG_OPTION, console, load_aircraft, out_option, print_json, writable_folder
 
 #: Columns of the text table: metric, format.
 _SHOWN = {"reduced-g": (("rms_deviation_late_g", "{:.4f}"), ("peak_deviation_late_g", "{:.4f}"),
@@ -50,8 +52,8 @@ def montecarlo(
                              "numpy SeedSequence(S).spawn(N)[i]."),
     g: float | None = typer.Option(None, "--g", help="g-level 0..1 of partial-g [g0]."),
     config: Path | None = CONFIG_OPTION,
-    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
-                                    "./montecarlo-SCENARIO); run again to continue it."),
+    out: Path | None = out_option(None, "Campaign folder (default ./montecarlo-SCENARIO); run "
+                                  "again to continue it."),
     control: str = typer.Option("all", "--control", help="none, alpha, alpha+nz or all "
                                 "(or a comma-separated list)."),
     compare_fixed: bool = typer.Option(False, "--compare-fixed", help="Also fly the locked "
@@ -99,6 +101,8 @@ def montecarlo(
     from ..campaigns import CampaignSpec, run_campaign
     from ..scenarios import CASES
 
+    folder = writable_folder(out or Path(f"montecarlo-{scenario}"))
+
     cases = CASES if control == "all" else tuple(c.strip() for c in control.split(","))
     spec = CampaignSpec(scenario=scenario, runs=runs, seed=seed, g=g, cases=cases,
                         compare_fixed=compare_fixed, sigma=sigma, length_scale=length_scale,
@@ -107,7 +111,6 @@ def montecarlo(
                         tolerance=tolerance, damping_factor=damping_factor,
                         dispersions=_dispersions(disperse), series_dt=series_dt,
                         aircraft=load_aircraft(config))  # fmt: skip
-    folder = out or Path(f"montecarlo-{scenario}")
     res = run_campaign(spec, folder, engine=_engine(scheduler, local_cluster, serial,
                                                     processes),
                        workers=workers, scheduler=scheduler, batch=batch,
@@ -123,32 +126,73 @@ def montecarlo(
     _print(spec, res)
 
 
+#: Metric names in words for the table.
+_WORDS = {"rms_deviation_late_g": "RMS n_z error from 5 s [g]",
+          "peak_deviation_late_g": "peak |n_z error| from 5 s [g]",
+          "settling_time_s": "settling time [s]", "usable_duration_s": "usable time [s]",
+          "nz_var_g2": "n_z variance [g²]", "nz_rms_g": "RMS n_z [g]",
+          "nz_peak_g": "peak |Δn_z| [g]", "nx_var_g2": "n_x variance [g²]"}  # fmt: skip
+
+
 def _fmt(fmt, v):
-    return "-" if v is None else (v if isinstance(v, str) else fmt.format(v + 0.0))
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    if isinstance(v, str):  # the summary's "inf" / "-inf"
+        v = float(v) if v in ("inf", "-inf") else v
+        if isinstance(v, str):
+            return v
+    if math.isinf(v):
+        return "never" if v > 0 else "-inf"
+    return fmt.format(0.0 if abs(v) < NOISE_FLOOR else v)
+
+
+def min_runs(q: float | None, level: float = 0.95) -> int:
+    """Fewest runs with a finite two-sided ``level`` interval: 2 for the mean (q None), else
+    the order-statistic interval of the q-quantile (:func:`freewing.campaigns.stats.
+    quantile_interval`: both ranks within 1..n)."""
+    if q is None:
+        return 2
+    from scipy import stats
+
+    a = (1.0 - level) / 2
+    n = 1
+    while not (stats.binom.ppf(a, n, q) >= 1 and stats.binom.ppf(1 - a, n, q) + 1 <= n):
+        n += 1
+    return n
+
+
+def _cell(fmt, x: dict, n: int, q: float | None) -> str:
+    """Value, and its interval on a second line; "needs N runs" where n is too few."""
+    v = _fmt(fmt, x["value" if "value" in x else "mean"])
+    need = min_runs(q)
+    if n < need:
+        return f"{v}\n(≥ {need} runs)"
+    lo, hi = x["ci"]
+    return f"{v}\n[{_fmt(fmt, lo)}, {_fmt(fmt, hi)}]"
 
 
 def _print(spec, res) -> None:
-    from rich import box
-    from rich.table import Table
-
     from ..campaigns.summary import kind
+    from .common import table
 
     con = console()
     s = res.summary
     shown = _SHOWN[kind(spec)]
-    t = Table(title=f"{spec.scenario}: {spec.runs} runs, seed {spec.seed}; [95 % interval]: "
-                    "mean t-interval, percentiles by order statistics", box=box.SIMPLE_HEAD)
-    for head in ("variant", "metric", "n", "mean", "p50", "p95"):
-        t.add_column(head, justify="left" if head in ("variant", "metric") else "right")
     for v in s["variants"]:
-        for i, (m, fmt) in enumerate(shown):
+        t = table(f"{v['label']}: {v['n']} runs (seed {spec.seed})")
+        for head in ("metric", "n", "mean", "p50", "p95"):
+            t.add_column(head, justify="left" if head == "metric" else "right",
+                         max_width=22 if head == "metric" else None)
+        for m, fmt in shown:
             d = v["metrics"][m]
-            cells = [f"{_fmt(fmt, x['value' if 'value' in x else 'mean'])} "
-                     f"[{_fmt(fmt, x['ci'][0])}, {_fmt(fmt, x['ci'][1])}]"
-                     for x in (d, d["p50"], d["p95"])]  # fmt: skip
-            t.add_row(v["label"] if i == 0 else "", m, str(d["n"]), *cells,
-                      end_section=i == len(shown) - 1)  # fmt: skip
-    con.print(t)
+            t.add_row(_WORDS.get(m, m), str(d["n"]), _cell(fmt, d, d["n"], None),
+                      _cell(fmt, d["p50"], v["n"], 0.5), _cell(fmt, d["p95"], v["n"], 0.95),
+                      end_section=True)  # fmt: skip
+        con.print(t)
+    con.print("[95 % intervals]: of the mean by Student's t (n: the runs where the metric is "
+              "defined), of the percentiles by order statistics; 'never': a time not reached; "
+              f"'(≥ N runs)': too few runs for that interval ({spec.runs} flown); run again with "
+              "a larger --runs to extend the campaign.")
     for v in s["variants"]:
         if "settled" in v:
             p = v["settled"]
@@ -166,6 +210,6 @@ def _print(spec, res) -> None:
             con.print(f"{first}: {c['a']} - {c['b']} = {c['mean_difference']:+.4g} "
                       f"[{c['ci'][0]:+.4g}, {c['ci'][1]:+.4g}] (paired, {c['n']} runs)")
     for path in res.figures:
-        con.print(f"wrote {path}")
+        con.print(f"wrote {path}", soft_wrap=True)
     con.print(f"runs in {res.folder} (computed now: {res.computed}; "
-              f"{res.timing['wall_s']:.1f} s)")
+              f"{res.timing['wall_s']:.1f} s)", soft_wrap=True)

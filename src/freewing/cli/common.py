@@ -1,18 +1,60 @@
-"""Helpers shared by the commands: loading the aircraft, printing JSON."""
+"""Helpers shared by the commands: loading the aircraft, the one rule of ``--out``, printing
+JSON with units, tables that fit 80 columns."""
 
 from __future__ import annotations
 
 import json
+import os
+import tempfile
 from pathlib import Path
 
 import typer
 
+from ..errors import FreewingError
 from ..io import json_safe
 
 CONFIG_OPTION = typer.Option(
     None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft)."
 )
-JSON_OPTION = typer.Option(False, "--json", help="Print machine-readable JSON (SI units, rad).")
+JSON_OPTION = typer.Option(
+    False, "--json", help="Print machine-readable JSON: everything the table shows, SI units "
+    "(rad), each number's unit in its key or in the \"units\" map."
+)  # fmt: skip
+
+#: Said of every ``--out`` in its help.
+OUT_RULE = "Created if missing; checked writable before any work."
+
+#: Units of the trim quantities (``freewing trim --json``).
+TRIM_UNITS = {"airspeed": "m/s", "altitude": "m", "alpha": "rad", "gamma": "rad",
+              "load_factor": "-", "hinge_moment": "N m", "elevator": "rad", "thrust": "N",
+              "wing_deflection": "rad",
+              "residual": "m/s^2 or rad/s^2 (max |d omega/dt|)"}  # fmt: skip
+
+
+def writable_folder(out: Path | None) -> Path | None:
+    """The rule of every ``--out``: create the folder (with its parents) and check that a file
+    can be written in it, before any work. Raises FreewingError (exit 2) naming the folder and
+    the reason; None passes through (the command's own default)."""
+    if out is None:
+        return None
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise FreewingError(f"--out {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".freewing-probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise FreewingError(f"--out {out}: cannot create the folder or write in it "
+                            f"({exc.strerror})") from None  # fmt: skip
+    return out
+
+
+def out_option(default: Path | None, help: str):
+    """A ``--out`` option: ``help`` + :data:`OUT_RULE`, checked by :func:`writable_folder` while
+    the command line is parsed (so before the command runs)."""
+    return typer.Option(default, "--out", help=f"{help} {OUT_RULE}", callback=writable_folder)
 
 
 def load_aircraft(config: Path | None):
@@ -22,13 +64,35 @@ def load_aircraft(config: Path | None):
     return Aircraft.reference() if config is None else Aircraft.from_toml(config)
 
 
-def print_json(obj) -> None:
-    """Print strict JSON (NaN/inf become null)."""
+def print_json(obj, units: dict | None = None) -> None:
+    """Print strict JSON (NaN/inf become null); ``units`` (key -> unit) is added as "units"."""
+    if units is not None:
+        obj = {**obj, "units": units}
     typer.echo(json.dumps(json_safe(obj), indent=2, allow_nan=False))
 
 
 def console():
-    """A rich console that prints text literally (units like "[N m]" are not markup)."""
+    """A rich console that prints text literally (units like "[N m]" are not markup); tables
+    and notes are laid out for 80 columns at most, so they look the same in any terminal
+    (print paths with ``soft_wrap=True``: a long path stays one line to copy)."""
     from rich.console import Console
 
-    return Console(markup=False)
+    return Console(markup=False, width=min(80, _terminal_width()))
+
+
+def _terminal_width() -> int:
+    import shutil
+
+    return shutil.get_terminal_size((80, 24)).columns
+
+
+def table(title: str | None = None, **kw):
+    """A rich table in the commands' one style (a rule under the head, no borders, no
+    padding at the edges), at least as wide as its title; the columns of each command are
+    chosen to fit 80 terminal columns."""
+    from rich import box
+    from rich.table import Table
+
+    kw.setdefault("min_width", min(len(title or ""), 80))
+    return Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False,
+                 collapse_padding=True, **kw)

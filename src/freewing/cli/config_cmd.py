@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -17,9 +18,25 @@ def init(
     file: Path = typer.Argument(..., help="Aircraft TOML file to write."),
     force: bool = typer.Option(False, "--force", help="Overwrite an existing file."),
 ) -> None:
-    """Write a commented copy of the reference aircraft (SI units, degrees in *_deg keys)."""
+    """Write a commented copy of the reference aircraft (SI units, degrees in *_deg keys), named
+    after the file (mine.toml: name = "mine")."""
     if file.exists() and not force:
         raise FreewingError(f"{file}: exists; use --force to overwrite it")
     text = resources.files("freewing.config").joinpath("reference.toml").read_text("utf-8")
-    atomic_write_text(file, text)
+    atomic_write_text(file, named(text, file.stem))
     typer.echo(f"wrote {file}")
+
+
+def named(text: str, name: str) -> str:
+    """The aircraft file ``text`` with its top-level ``name`` set to ``name`` (the first
+    ``name = ...`` line before any table; comments kept)."""
+    head, sep, rest = text.partition("\n[")
+    line = f"name = {_toml_string(name)}"
+    new, n = re.subn(r"^name\s*=.*$", lambda _: line, head, count=1, flags=re.M)
+    if n == 0:
+        new = f"{line}\n{head}"
+    return new + sep + rest
+
+
+def _toml_string(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'

@@ -8,12 +8,10 @@ from enum import StrEnum
 from pathlib import Path
 
 import typer
-from rich.console import Console
-from rich.markup import escape
-from rich.table import Table
 
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, load_aircraft, print_json
+from .common import CONFIG_OPTION, JSON_OPTION, load_aircraft, out_option, print_json, table
+from .common import console as make_console
 
 
 class Configuration(StrEnum):
@@ -36,7 +34,10 @@ _NAMES = ("NAME: a dotted path of the aircraft file with an index for vector ent
           "(hinge.sweep_deg, wing.ac[0], wing_half.cg[0]; file units), a control setting "
           "(damping_factor, alpha.kp, alpha.ki, alpha.servo_tau, nz.kp, nz.ki, nz.sensor_tau) "
           "or a shortcut (hinge_to_ac, hinge_x, wing_cg_x, sweep, dihedral, hinge_damping, "
-          "damping_factor, alpha_kp, alpha_ki, servo_tau, nz_kp, nz_ki).")  # fmt: skip
+          "damping_factor, alpha_kp, alpha_ki, servo_tau, nz_kp, nz_ki). Signs: x forward, in "
+          "wing axes from the hinge; hinge_to_ac < 0 puts the wing's aerodynamic centre "
+          "behind the hinge (reference -cbar/8, statically stable wing), > 0 ahead of it; "
+          "hinge_x > 0: hinge ahead of the fuselage cg.")  # fmt: skip
 CONFIGURATION_OPTION = typer.Option(
     Configuration.free_alpha, "--configuration",
     help="Closed loop assessed: free wing, + alpha controller, + n_z (hinge-moment) controller.",
@@ -58,7 +59,7 @@ LATERAL_OPTION = typer.Option(
 )  # fmt: skip
 WEIGHT_OPTION = typer.Option(0.0, "--weight-nx",
                              help="Objective sigma_nz + W sigma_nx [g]; W [-].")
-OUT_OPTION = typer.Option(Path("."), "--out", help="Folder for tables, figures and files.")
+OUT_OPTION = out_option(Path("."), "Folder for tables, figures and files.")
 PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
                                help="Progress bar with ETA on stderr.")
 
@@ -77,16 +78,17 @@ def _base(config, damping_factor):
     return Design(load_aircraft(config), damping_factor=damping_factor)
 
 
-def _out(out: Path) -> Path:
-    from ..errors import FreewingError
-
-    if not out.is_dir():
-        raise FreewingError(f"--out {out}: folder does not exist")
-    return out
-
-
 def _fmt(v) -> str:
-    return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.5g}"
+    return "–" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.5g}"
+
+
+def _why_none(table) -> str:
+    """Why a sweep found no feasible point: each failing status with its count and the first
+    point's reason."""
+    bad = table[~table["feasible"].astype(bool)]
+    parts = [f"{status} at {len(rows)} of {len(table)} points (first: {rows['reason'].iloc[0]})"
+             for status, rows in bad.groupby("status", sort=False)]  # fmt: skip
+    return "no feasible point: " + "; ".join(parts)
 
 
 @app.command()
@@ -116,30 +118,33 @@ def sweep(
     from ..design import parse_grid
     from ..design import sweep as run
 
-    out = _out(out)
     base = _base(config, damping_factor)
     axes = [parse_grid(p, base.aircraft) for p in param]
     study = _study(configuration, airspeed, altitude, alpha_deg, min_damping, lateral,
                    weight_nx)  # fmt: skip
     res = run(axes, base, study, sensitivity=sensitivity, progress=progress and not json_out)
     files = res.write(out, [str(f) for f in table_format]) + res.figures(out)
-    if json_out:
-        print_json({**res.summary(), "files": [str(f) for f in files]})
-        return
-    console = Console()
-    t = Table(title=f"Sweep: {len(res.table)} points, {int(res.table['feasible'].sum())} "
-              f"feasible, {res.points_per_second:.0f} points/s ({study.configuration})")
     best = res.best()
+    if json_out:
+        print_json({**res.summary(), "files": [str(f) for f in files],
+                    "no_feasible_point": None if best is not None else _why_none(res.table)})
+        return
+    console = make_console()
+    t = table(f"Sweep: {len(res.table)} points, {int(res.table['feasible'].sum())} "
+              f"feasible, {res.points_per_second:.0f} points/s ({study.configuration})")
     for col in ("quantity", "reference", "best feasible"):
-        t.add_column(col, justify="right")
-    keys = [*(p.name for p in res.parameters), "objective", "sigma_nz", "sigma_nx",
-            "damping_margin", "hinge_moment"]
-    for k in keys:
-        t.add_row(escape(k), _fmt(res.reference[k]), "-" if best is None else _fmt(best[k]))
+        t.add_column(col, justify="left" if col == "quantity" else "right")
+    units = {**{p.name: p.unit for p in res.parameters}, "objective": "g", "sigma_nz": "g",
+             "sigma_nx": "g", "damping_margin": "-", "hinge_moment": "N m"}  # fmt: skip
+    for k, unit in units.items():
+        t.add_row(f"{k} [{unit}]", _fmt(res.reference[k]), "–" if best is None else _fmt(best[k]))
     console.print(t)
     counts = res.table["status"].value_counts().to_dict()
     console.print("status: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
-    console.print(escape(f"wrote {', '.join(str(f) for f in files)}"))
+    if best is None:
+        console.print(_why_none(res.table))
+    for f in files:
+        console.print(f"wrote {f}", soft_wrap=True)
 
 
 @app.command()
@@ -178,7 +183,6 @@ def optimize(
     from ..design import parse_bounds, verify_in_nonlinear
     from ..errors import FreewingError
 
-    out = _out(out)
     base = _base(config, damping_factor)
     variables = [parse_bounds(v, base.aircraft) for v in var]
     study = _study(configuration, airspeed, altitude, alpha_deg, min_damping, lateral,
@@ -201,23 +205,24 @@ def optimize(
 
 
 def _print_report(report: dict) -> None:
-    console = Console()
-    t = Table(title=f"Optimisation ({report['method']}, {report['configuration']}): "
+    console = make_console()
+    t = table(f"Optimisation ({report['method']}, {report['configuration']}): "
               f"{report['evaluations']} evaluations, {report['message']}")
     for col in ("quantity", "reference", "optimum", "bounds"):
         t.add_column(col, justify="right")
     for v in report["variables"]:
-        t.add_row(escape(f"{v['name']} [{v['unit']}]"), _fmt(v["reference"]), _fmt(v["optimum"]),
+        t.add_row(f"{v['name']} [{v['unit']}]", _fmt(v["reference"]), _fmt(v["optimum"]),
                   f"{v['lower']:g} .. {v['upper']:g}")
     for k, m in report["metrics"].items():
         t.add_row(k, _fmt(m["reference"]), _fmt(m["optimum"]), "")
     console.print(t)
-    console.print(escape(f"objective {report['objective']}: "
-                         f"{report['improvement_percent']:.1f} % below the reference design's"))
+    console.print(f"objective {report['objective']}: "
+                  f"{report['improvement_percent']:.1f} % below the reference design's")
     nl = report.get("nonlinear")
     if nl:
         lo, hi = nl["difference_ci95"]
         console.print(f"nonlinear, {len(nl['seeds'])} Dryden realisations: std n_z "
                       f"{nl['mean_std_nz_reference']:.4g} -> {nl['mean_std_nz_optimum']:.4g} g,"
                       f" difference 95 % CI [{lo:.3g}, {hi:.3g}] g")
-    console.print(escape(f"wrote {', '.join(report['files'])}"))
+    for f in report["files"]:
+        console.print(f"wrote {f}", soft_wrap=True)

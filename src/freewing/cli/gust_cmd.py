@@ -5,10 +5,21 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
-from rich.table import Table
 
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    console,
+    load_aircraft,
+    out_option,
+    print_json,
+    table,
+)
+
+#: Units of ``freewing variance --json``.
+VARIANCE_UNITS = {"var_nx_psd": "g^2", "var_nx_lyapunov": "g^2", "var_nz_psd": "g^2",
+                  "var_nz_lyapunov": "g^2"}  # fmt: skip
 
 DAMPING_OPTION = typer.Option(
     20.0, "--damping-factor",
@@ -26,7 +37,7 @@ def _models(config, damping_factor):
 @app.command()
 def psd(
     config: Path | None = CONFIG_OPTION,
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
+    out: Path = out_option(Path("."), "Folder for the figures (PNG and SVG)."),
     damping_factor: float = DAMPING_OPTION,
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
@@ -34,9 +45,12 @@ def psd(
     from ..report.figures import psd_figure, save, transfer_figure
 
     models = _models(config, damping_factor)
-    paths = save(psd_figure(models), out / "psd") + save(transfer_figure(models),
-                                                           out / "transfer")  # fmt: skip
-    console().print(f"wrote {', '.join(str(p) for p in paths)}")
+    formats = ("png", "svg")
+    paths = save(psd_figure(models), out / "psd", formats) + save(transfer_figure(models),
+                                                                  out / "transfer", formats)
+    con = console()
+    for p in paths:
+        con.print(f"wrote {p}", soft_wrap=True)
 
 
 @app.command()
@@ -51,11 +65,11 @@ def variance(
 
     rows = variance_table(_models(config, damping_factor))
     if json_out:
-        print_json(rows)
+        print_json({"variances": rows}, units=VARIANCE_UNITS)
         return
-    t = Table(title="Gust-induced variances [g²] (PSD integral / Lyapunov)")
+    t = table("Gust-induced variances [g²]: PSD integral and Lyapunov equation")
     for col in ("configuration", "gust", "σ²_nx PSD", "σ²_nx Lyap.", "σ²_nz PSD", "σ²_nz Lyap."):
-        t.add_column(col, justify="right")
+        t.add_column(col, justify="left" if col == "configuration" else "right")
     for r in rows:
         t.add_row(r["configuration"], r["gust"], *(f"{r[k]:.4g}" for k in (
             "var_nx_psd", "var_nx_lyapunov", "var_nz_psd", "var_nz_lyapunov")))
@@ -69,12 +83,16 @@ def gust(
     t_final: float = typer.Option(60.0, "--t-final", help="Duration [s]."),
     sigma: float = typer.Option(1.0, "--sigma", help="Gust intensity sigma [m/s]."),
     length_scale: float = typer.Option(300.0, "--length-scale", help="Scale length L [m]."),
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the figure and CSV files."),
+    out: Path = out_option(Path("."), "Folder for the figure (PNG, SVG) and the runs (Parquet, "
+                           "sampled at 50 Hz unless --full-rate)."),
+    full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
+                                   "(800 Hz) in the Parquet files (about 16 times larger)."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Free vs fixed wing (and free wing with alpha control) in one Dryden turbulence field:
     n_z [g], alpha and wing deflection [deg], elevator [deg] (paper Fig. 9)."""
     from ..scenarios.turbulence import gust_encounter, plot_gust_encounter
+    from ..simulation import KEPT_RATE
 
     runs = gust_encounter(load_aircraft(config), t_final=t_final, seed=seed, sigma=sigma,
                           length_scale=length_scale)  # fmt: skip
@@ -83,11 +101,12 @@ def gust(
         return
     paths = plot_gust_encounter(runs, out / f"gust_seed{seed}")
     for case, r in runs.items():
-        paths.append(r.to_csv(out / f"gust_seed{seed}_{case.replace('+', '_')}.csv"))
-    t = Table(title=f"Dryden turbulence, seed {seed}: standard deviations")
+        paths.append(r.to_parquet(out / f"gust_seed{seed}_{case.replace('+', '_')}.parquet",
+                                  rate=None if full_rate else KEPT_RATE))  # fmt: skip
+    t = table(f"Dryden turbulence, seed {seed}: standard deviations")
     for col in ("case", "σ n_z [g]", "σ n_x [g]", "σ α [rad]", "σ α_wing [rad]",
-                "σ elevator [rad]", "end"):
-        t.add_column(col, justify="right")
+                "σ δe [rad]", "end"):
+        t.add_column(col, justify="left" if col in ("case", "end") else "right")
     for case, r in runs.items():
         m = r.metrics
         t.add_row(case, *(f"{m[k]:.4g}" for k in ("std_n_z_g", "std_n_x_g", "std_alpha_rad",
@@ -95,4 +114,5 @@ def gust(
                   r.end_reason)  # fmt: skip
     c = console()
     c.print(t)
-    c.print(f"wrote {', '.join(str(p) for p in paths)}")
+    for p in paths:
+        c.print(f"wrote {p}", soft_wrap=True)

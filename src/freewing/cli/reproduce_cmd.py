@@ -11,16 +11,16 @@ import typer
 
 from ..report.reproduce import DEFAULT_OUT, Listener
 from .app import app
-from .common import CONFIG_OPTION
+from .common import CONFIG_OPTION, console, out_option, table
 
 
 @app.command()
 def reproduce(
     config: Path | None = CONFIG_OPTION,
-    out: Path = typer.Option(
-        DEFAULT_OUT, "--out",
-        help="Output folder: report.html, results.json (values with units: SI, rad, n in g, "
-             "variances in g^2), figures/*.png|svg, data/*.csv|parquet.",
+    out: Path = out_option(
+        DEFAULT_OUT,
+        "Output folder: report.html, results.json (values with units: SI, rad, n in g, "
+        "variances in g^2), figures/*.png|svg, data/*.csv|parquet (time series at 50 Hz).",
     ),
     fresh: bool = typer.Option(
         False, "--fresh", help="Recompute every stage instead of reusing OUT/.cache."
@@ -32,21 +32,19 @@ def reproduce(
     trajectories (n_z in g), gust PSDs (g^2 s/rad) and variances (g^2); a second run reuses
     OUT/.cache unless the aircraft file, the code or the parameters changed.
     """
-    from rich.console import Console
-
     from ..report.reproduce import prepare, reproduce
 
     prepare(config, out)  # fails before any work, with one line
-    console = Console()
+    con = console()
     try:
-        with _progress(console) as listener, _sigterm_interrupts():
+        with _progress(con) as listener, _sigterm_interrupts():
             summary = reproduce(config, out, fresh, listener)
     except KeyboardInterrupt:
         # typer turns KeyboardInterrupt into a return value that main() does not pass on;
         # exit here with the conventional 128 + SIGINT
         print("interrupted: nothing half-written was left behind", file=sys.stderr)
         raise SystemExit(130) from None
-    _print_summary(console, summary)
+    _print_summary(con, summary)
 
 
 class _RichListener(Listener):
@@ -94,23 +92,20 @@ def _sigterm_interrupts():
 
 
 def _print_summary(console, summary) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
     comp = summary.results["comparison"]
-    t = Table(title="Against the paper")
-    for col in ("", "ours (measured)", "verdict"):
-        t.add_column(col)
+    t = table("Against the paper")
+    for col, width in (("the paper says", 34), ("ours (measured)", 32), ("verdict", 10)):
+        t.add_column(col, max_width=width)
 
     def show(leaf):
         return f"{leaf['value']:.5g} {leaf['unit']}"
 
     for row in comp["trim"]:
-        t.add_row(f"trim {row['symbol']} ({row['ref']})",
-                  f"{show(row['ours'])} (paper {show(row['paper'])})", row["verdict"])
+        t.add_row(f"trim {row['symbol']} = {show(row['paper'])} ({row['ref']})",
+                  show(row["ours"]), row["verdict"])
     for i, row in enumerate(comp["claims"], 1):
-        t.add_row(f"claim {i}: {row['key']}", escape(row["measured"]), row["verdict"])
+        t.add_row(f"{i}. {row['claim']}", row["measured"], row["verdict"], end_section=True)
     console.print(t)
     cached = sum(r.cached for r in summary.records)
     console.print(f"{cached} of {len(summary.records) - 1} stages from the cache")
-    console.print(f"report: {summary.report}")
+    console.print(f"report: {summary.report}", soft_wrap=True)

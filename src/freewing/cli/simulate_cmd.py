@@ -9,10 +9,15 @@ from pathlib import Path
 import typer
 
 from .app import app
+from .common import console as make_console
+from .common import out_option, table, writable_folder
 
-#: Keys of each object printed by ``--json``.
+#: Keys of each object printed by ``--json`` (units in the names; m_s: m/s).
 JSON_KEYS = ("case", "settling_time_s", "rms_deviation_g", "peak_deviation_g",
-             "usable_duration_s", "min_airspeed", "end_reason")  # fmt: skip
+             "usable_duration_s", "quasi_steady_time_s", "rms_deviation_late_g",
+             "min_airspeed_m_s", "window_end_s", "window_end_reason", "end_reason")  # fmt: skip
+#: JSON key -> the metric it shows, where they differ.
+_METRIC = {"min_airspeed_m_s": "min_airspeed"}
 
 
 @app.command()
@@ -24,63 +29,66 @@ def simulate(
     t_final: float = typer.Option(30.0, "--t-final", help="Simulated time per case, s."),
     json_out: bool = typer.Option(False, "--json", help="Print the metrics of the three cases "
                                   "as one JSON list (null for a time that never came)."),
-    out: Path | None = typer.Option(None, "--out", help="Folder for the figure (PNG) and the "
-                                    "runs (Parquet); default: the current folder, none with "
-                                    "--json."),
+    out: Path | None = out_option(None, "Folder for the figure (PNG, SVG) and the runs "
+                                  "(Parquet, sampled at 50 Hz unless --full-rate); default: "
+                                  "the current folder, none with --json."),
+    full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
+                                   "(800 Hz) in the Parquet files (about 16 times larger)."),
 ) -> None:
     """Fly the paper's reduced-gravity trajectory uncontrolled, with alpha control and with
     alpha + n_z control (sec. IV.B); print the micro-g metrics and write the figure."""
-    run(scenario, g, config, t_final, json_out, out)
+    run(scenario, g, config, t_final, json_out, out, full_rate)
 
 
-def run(scenario, g, config, t_final, json_out, out) -> None:
-    from rich import box
-    from rich.console import Console
-    from rich.table import Table
-
+def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
     from ..config import Aircraft
-    from ..errors import ConfigError, FreewingError
-    from ..scenarios import plot_cases, run_cases
+    from ..errors import ConfigError
+    from ..plotting import save
+    from ..scenarios import reduced_g_figure, run_cases
+    from ..scenarios.metrics import QUASI_STEADY_WINDOW
     from ..scenarios.reduced_g import scenario_g
+    from ..simulation import KEPT_RATE
 
+    if out is None and not json_out:
+        out = writable_folder(Path("."))
     g_level = scenario_g(scenario, g)
     if not (math.isfinite(t_final) and t_final > 0.0):
         raise ConfigError(f"--t-final must be finite and > 0 s, got {t_final}")
     aircraft = Aircraft.from_toml(config) if config is not None else None
     results = run_cases(scenario, aircraft=aircraft, g=g_level, t_final=t_final)
-    if out is None and not json_out:
-        out = Path(".")
     written = []
     if out is not None:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise FreewingError(f"--out {out}: cannot create the folder ({exc.strerror})") from None
         stem = f"{scenario}-{g_level:g}g"
         title = f"{scenario}, {g_level:g} g, {aircraft.name if aircraft else 'reference'}"
-        written.append(plot_cases(results, out / f"{stem}.png", title=title))
-        written += [r.to_parquet(out / f"{stem}-{case}.parquet") for case, r in results.items()]
+        written += save(reduced_g_figure(results, g_level, title), out / stem, ("png", "svg"))
+        rate = None if full_rate else KEPT_RATE
+        written += [r.to_parquet(out / f"{stem}-{case}.parquet", rate=rate)
+                    for case, r in results.items()]  # fmt: skip
     if json_out:
-        print(json.dumps([{k: r.metrics[k] for k in JSON_KEYS} for r in results.values()]))
+        print(json.dumps([{k: r.metrics[_METRIC.get(k, k)] for k in JSON_KEYS}
+                          for r in results.values()]))  # fmt: skip
         return
-    console = Console()
-    table = Table(title=f"{scenario} at {g_level:g} g: payload n_z", box=box.SIMPLE_HEAD)
-    cols = [("case", "case", None), ("settle s", "settling_time_s", "{:.2f}"),
-            ("RMS g", "rms_deviation_g", "{:.4f}"), ("peak g", "peak_deviation_g", "{:.4f}"),
-            ("usable s", "usable_duration_s", "{:.1f}"),
-            ("trans. s", "quasi_steady_time_s", "{:.2f}"),
-            ("RMS>5s g", "rms_deviation_late_g", "{:.4f}"), ("min V", "min_airspeed", "{:.1f}")]
+    console = make_console()
+    tab = table(f"{scenario} at {g_level:g} g: payload n_z")
+    cols = [("case", "case", None), ("settles [s]", "settling_time_s", "{:.2f}"),
+            ("RMS [g]", "rms_deviation_g", "{:.4f}"), ("peak [g]", "peak_deviation_g", "{:.4f}"),
+            ("usable [s]", "usable_duration_s", "{:.1f}"),
+            ("transient [s]", "quasi_steady_time_s", "{:.2f}"),
+            ("RMS>5s [g]", "rms_deviation_late_g", "{:.4f}"),
+            ("min V [m/s]", "min_airspeed", "{:.1f}")]
     for head, _, _ in cols:
-        table.add_column(head, justify="left" if head == "case" else "right")
+        tab.add_column(head, justify="left" if head == "case" else "right")
     for r in results.values():
         m = r.metrics
-        table.add_row(*("-" if m[k] is None else (fmt.format(m[k]) if fmt else str(m[k]))
+        tab.add_row(*("–" if m[k] is None else (fmt.format(m[k]) if fmt else str(m[k]))
                         for _, k, fmt in cols))  # fmt: skip
-    console.print(table)
+    console.print(tab)
     ends = ", ".join(f"{c} {r.metrics['window_end_s']:.1f} s ({r.metrics['window_end_reason']})"
                      for c, r in results.items())  # fmt: skip
-    console.print("settle: n_z within +-0.01 g of the set-point until the window ends; trans.: "
-                  "n_z within +-0.01 g of its own level over every 1 s; RMS>5s: from 5 s to the "
-                  f"window end; min V in m/s; '-' = never. Window ends: {ends}")
+    tol = next(iter(results.values())).metrics["tolerance_g"]
+    console.print(f"settles: n_z within ±{tol:g} g of the set-point until the window ends; RMS, "
+                  f"peak: from settling; transient: n_z within ±{tol:g} g of its own level over "
+                  f"every {QUASI_STEADY_WINDOW:g} s; RMS>5s: from 5 s to the window end; '–': "
+                  f"never. Window ends: {ends}")
     for path in written:
-        console.print(f"wrote {path}")
+        console.print(f"wrote {path}", soft_wrap=True)

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 from html import escape
 
+from ..simulation.result import KEPT_RATE
+from ..simulation.simulate import DEFAULT_DT
 from . import sections
-from .markup import Figures, num, table, verdict
+from .markup import NOISE_FLOOR, Figures, num, table, verdict
 from .paper import SOURCE
 
 _CSS = """
@@ -32,6 +34,10 @@ nav a{margin-right:1em}code{font-size:.9em}
 """
 
 
+def _relative(v: float) -> str:
+    return "0" if abs(v) < NOISE_FLOOR else f"{v:+.2e}"
+
+
 def _against(r: dict) -> str:
     c = r["comparison"]
     cond = table("The conditions of this run beside the paper's.",
@@ -41,7 +47,7 @@ def _against(r: dict) -> str:
     trim = table("Our free-wing trim beside the paper's.",
                  ["quantity", "ours", "paper", "relative difference", "criterion", "verdict"],
                  [[escape(f"{x['symbol']} ({x['quantity']})"), num(x["ours"], 6),
-                   num(x["paper"], 6), f"{x['relative_difference']['value']:+.2e}",
+                   num(x["paper"], 6), _relative(x["relative_difference"]["value"]),
                    escape(x["criterion"]), verdict(x["verdict"])] for x in c["trim"]],
                  {1, 2, 3})  # fmt: skip
 
@@ -89,4 +95,10 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
             f"{escape(ac['content_hash'][:12])}), freewing {escape(m['freewing_version'])}, "
             f"source {escape(m['source_hash'][:12])}</p><nav>{nav}</nav>{''.join(body)}"
             f'<h2 id="files">Files</h2><p>Written with this page into the same folder:</p>'
-            f"<ul>{listing}</ul></body></html>")
+            f"<ul>{listing}<li><code>.cache/</code>: each stage's results, reused by the next "
+            "run unless the aircraft file, the code or the parameters change (safe to delete; "
+            "<code>--fresh</code> ignores it)</li></ul><p class=\"note\">Time series in "
+            f"<code>data/</code> are kept at {KEPT_RATE:g} samples per second (the integration "
+            f"runs at {1.0 / DEFAULT_DT:g}); <code>freewing simulate</code> and "
+            "<code>freewing gust</code> write every step with <code>--full-rate</code>.</p>"
+            "</body></html>")

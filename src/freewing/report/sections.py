@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from html import escape
 
-from .markup import num, table
+from ..analysis.modes import MODE_LABELS, ZERO_EIG
+from .markup import halving, num, table, value, words
 
 _MODE_KEYS = ("damping", "natural_frequency", "period", "time_to_half")
 _METRICS = ("settling_time_s", "quasi_steady_time_s", "rms_deviation_g", "rms_deviation_late_g",
@@ -21,17 +22,27 @@ def modes(r: dict, fig) -> str:
     keys = [k for k in r["trim"]["free"] if k != "residual"]
     out = '<h2 id="modes">Trim and modes</h2>' + table(
         f"Trim of the free wing and of the wing locked at its trim deflection, {V}.",
-        ["", *keys], [[kind, *(num(t[k], 6) for k in keys)] for kind, t in r["trim"].items()],
+        ["", *map(words, keys)],
+        [[kind, *(num(t[k], 6) for k in keys)] for kind, t in r["trim"].items()],
         set(range(1, len(keys) + 1)))  # fmt: skip
     for kind, ms in r["modes"].items():
+        shown = [m for m in ms if m["natural_frequency"]["value"] >= ZERO_EIG]
+        neutral = ", ".join(MODE_LABELS.get(m["name"], m["name"]) for m in ms if m not in shown)
         out += table(
-            f"Modes of the {kind} wing linearized about its trim, fastest first.",
-            ["mode", "eigenvalue", *_MODE_KEYS, "dominant"],
-            [[escape(m["name"]), f"{m['eigenvalue_real']['value']:.4g} ± "
-              f"{m['eigenvalue_imag']['value']:.4g}j 1/s", *(num(m[k]) for k in _MODE_KEYS),
-              escape(", ".join(m["dominant"]))] for m in ms], {1, 2, 3, 4, 5})  # fmt: skip
+            f"Modes of the {kind} wing linearized about its trim, fastest first"
+            + (f"; not shown: the neutral {neutral} mode (|λ| < {ZERO_EIG:g} 1/s)." if neutral
+               else "."),
+            ["mode", "eigenvalue [1/s]", *map(words, _MODE_KEYS), "dominant motion"],
+            [[escape(MODE_LABELS.get(m["name"], m["name"])), _eigenvalue(m),
+              *(halving(m[k]) if k == "time_to_half" else num(m[k]) for k in _MODE_KEYS),
+              escape(", ".join(m["dominant"]))] for m in shown], {1, 2, 3, 4, 5})  # fmt: skip
     return out + fig("modes", f"Eigenvalues of the free and the fixed wing linearized at {V}; "
                               "b) zooms on the slow modes.")  # fmt: skip
+
+
+def _eigenvalue(m: dict) -> str:
+    re, im = m["eigenvalue_real"]["value"], m["eigenvalue_imag"]["value"]
+    return value(re) if abs(im) < 1e-12 else f"{value(re)} ± {value(im)}j"
 
 
 def steps(r: dict, fig) -> str:
@@ -45,9 +56,11 @@ def steps(r: dict, fig) -> str:
             for kind in s["phugoid_speed_peak"]]  # fmt: skip
     return ('<h2 id="steps">Step responses (sec. IV.A)</h2>' +
             fig("step_elevator", f"Elevator step of {num(e['amplitude'])}: free vs fixed wing, "
-                "nonlinear solid, linear dashed (paper Fig. 4).") +
+                "nonlinear solid, linear dashed; a band: the running min to max of the wing "
+                "mode's fast oscillation (paper Fig. 4).") +
             fig("step_hinge_moment", f"Hinge-moment step of {num(h['amplitude'])} on the free "
-                "wing, nonlinear solid, linear dashed (paper Fig. 5).") +
+                "wing, nonlinear solid, linear dashed; a band: the running min to max of the "
+                "wing mode's fast oscillation (paper Fig. 5).") +
             table(f"Over 0-{num(e['t_final'])}: the phugoid's part of the airspeed response "
                   "(modal decomposition), peak deviations, and how far the nonlinear response "
                   "departs from the linear one.",
@@ -64,9 +77,12 @@ def trajectories(r: dict, fig) -> str:
         out += f"<h3>{escape(name)}, set-point {num(t['g_level'])}</h3>" + fig(
             name, f"Injected at θ0 = {num(cases['none']['theta0'])}, "
                   f"{num(r['trim']['free']['airspeed'])} with thrust cancelling drag: "
-                  f"uncontrolled, alpha and alpha + n_z control (paper Fig. {paper_fig}).")
+                  f"uncontrolled, alpha and alpha + n_z control (paper Fig. {paper_fig}). "
+                  "Dotted: the set-point and, in each case's colour, the end of its usable "
+                  "window; the n_z axes are clipped about the set-point, the insets show the "
+                  "whole range of the entry from 1 g.")
         out += table(f"Micro-g quality of the {name} cases (n_z of the payload).",
-                     ["metric", *cases], [[k, *(num(cases[c][k]) for c in cases)]
+                     ["metric", *cases], [[words(k), *(num(cases[c][k]) for c in cases)]
                                           for k in _METRICS], set(range(1, len(cases) + 1)))
     m = r["trajectories"]["zero-g"]
     tol, late = num(m["cases"]["none"]["tolerance_g"]), num(m["cases"]["none"]["late_start_s"])
@@ -87,15 +103,16 @@ def encounter(r: dict, fig) -> str:
                 f"{num(g['sigma'])}, seed {num(e['seed'])}): free, fixed and free wing with "
                 "alpha control (paper Fig. 9).") +
             table("Standard deviations over the flight through the same field.",
-                  ["quantity", *cases], [[k, *(num(cases[c][k]) for c in cases)] for k in keys],
+                  ["quantity", *cases],
+                  [[words(k), *(num(cases[c][k]) for c in cases)] for k in keys],
                   set(range(1, len(cases) + 1))))  # fmt: skip
 
 
 def gust(r: dict, fig) -> str:
     """The PSD and transfer-function figures, the variance, ratio and band tables."""
     g = r["gust"]
-    head = ["configuration", "gust", "σ²_nx PSD", "σ²_nx Lyapunov", "σ²_nz PSD",
-            "σ²_nz Lyapunov"]  # fmt: skip
+    head = ["configuration", "gust", "σ²_nx by the PSD", "σ²_nx by Lyapunov", "σ²_nz by the PSD",
+            "σ²_nz by Lyapunov"]  # fmt: skip
 
     def rows(tab):
         return [[escape(x["configuration"]), escape(x["gust"]), *(num(x[k]) for k in _VARIANCES)]

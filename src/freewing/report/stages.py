@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..simulation.result import KEPT_RATE
 from .paper import CONDITIONS
 
 #: Simulated time of each reduced-gravity case (s; the paper's Figs. 7, 8 span about 30 s).
@@ -132,7 +133,7 @@ def _trajectory(aircraft, scenario, g_level, t_final, damping_factor) -> StageRe
     with tempfile.TemporaryDirectory() as tmp:
         for case, r in runs.items():
             name = f"{scenario}-{case}.parquet"
-            files[name] = r.to_parquet(Path(tmp) / name).read_bytes()
+            files[name] = r.to_parquet(Path(tmp) / name, rate=KEPT_RATE).read_bytes()
     metrics = {case: {k: r.metrics[k] for k in METRICS} for case, r in runs.items()}
     fig = reduced_g_figure(runs, g_level, f"{scenario} trajectory, set-point {g_level:g} g")
     return StageResult({"g_level": g_level, "t_final": t_final, "cases": metrics,
@@ -141,17 +142,16 @@ def _trajectory(aircraft, scenario, g_level, t_final, damping_factor) -> StageRe
 
 
 def _encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor) -> StageResult:
-    from ..scenarios.turbulence import gust_encounter, plot_gust_encounter
+    from ..scenarios.turbulence import gust_encounter, gust_encounter_figure
 
     runs = gust_encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor)
     files = {}
     with tempfile.TemporaryDirectory() as tmp:
-        png = plot_gust_encounter(runs, Path(tmp) / "gust_encounter")[0].read_bytes()
         for case, r in runs.items():
             name = f"gust-encounter-{case}.parquet"
-            files[name] = r.to_parquet(Path(tmp) / name).read_bytes()
+            files[name] = r.to_parquet(Path(tmp) / name, rate=KEPT_RATE).read_bytes()
     data = {"t_final": t_final, "seed": seed, "cases": {c: r.metrics for c, r in runs.items()}}
-    return StageResult(data, {"gust_encounter": {"png": png}}, files)
+    return StageResult(data, _rendered({"gust_encounter": gust_encounter_figure(runs)}), files)
 
 
 def _short_periods(models_by_kind: dict) -> dict:

@@ -70,11 +70,24 @@ def gust_encounter(aircraft: Aircraft | None = None, t_final: float = 60.0, seed
     return out
 
 
-def plot_gust_encounter(results: dict, path: str | Path, formats=("png", "svg")) -> list[Path]:
-    """Fig. 9 layout: a) free wing: fuselage alpha, wing deflection (from trim) and their sum,
-    the wing angle of attack; b) n_z free vs fixed; c) n_z free+alpha vs fixed; d) elevator
-    activity with alpha control. Angles in degrees."""
-    from ..plotting import COLOURS, paper_panels, save
+#: Points of the drawn traces: longer records are drawn as min/max envelopes of this many
+#: bins (60 s: 0.03 s each), so the 800 Hz samples do not fill the page (and the SVG).
+DRAWN_POINTS = 2000
+
+
+def gust_encounter_figure(results: dict):
+    """Fig. 9 layout (matplotlib Figure): a) free wing: fuselage alpha, wing deflection (from
+    trim) and their sum, the wing angle of attack; b) n_z free vs fixed; c) n_z free+alpha vs
+    fixed; d) elevator activity with alpha control. Angles in degrees. Each trace is drawn as
+    the min/max envelope of :data:`DRAWN_POINTS` bins (a thin filled band; at this density it
+    looks like the trace, and its peaks are kept)."""
+    from ..plotting import COLOURS, envelope, panel_title, paper_panels
+
+    def trace(ax, t, y, **style):
+        tt, lo, hi = envelope(t, y, DRAWN_POINTS)
+        colour = style.pop("color", None)
+        line = ax.plot(tt, 0.5 * (lo + hi), color=colour, lw=0.5, **style)[0]
+        ax.fill_between(tt, lo, hi, color=line.get_color(), lw=0.0, alpha=0.85)
 
     fig, axes = paper_panels("gust_encounter")
     free = results["free"]
@@ -83,23 +96,23 @@ def plot_gust_encounter(results: dict, path: str | Path, formats=("png", "svg"))
     a = np.degrees(free["alpha"] - np.arctan2(x0[9], x0[7]))
     d = np.degrees(free["theta_w"] - x0[6])
     ax = axes[0]
-    ax.plot(t, a, lw=0.8, label="fuselage α_f")
-    ax.plot(t, d, lw=0.8, label="wing deflection δ_w")
-    ax.plot(t, a + d, lw=1.2, color="k", label="sum α_f + δ_w ≈ wing α_w")
+    trace(ax, t, a, label="fuselage α_f")
+    trace(ax, t, d, label="wing deflection δ_w")
+    trace(ax, t, a + d, color="k", label="sum α_f + δ_w ≈ wing α_w")
     ax.set_ylabel("Δ angle [deg]")
-    ax.set_title("a) free wing: the wing adjusts to the airflow", loc="left", fontsize=9)
+    panel_title(ax, "a", "free wing: the wing adjusts to the airflow")
     for ax, case in ((axes[1], "free"), (axes[2], "free+alpha")):
         for name in ("fixed", case):
             r = results[name]
-            ax.plot(r.time, r["n_z"], lw=0.8, color=COLOURS[name], label=name)
+            trace(ax, r.time, r["n_z"], color=COLOURS[name], label=f"{name} wing"
+                  if name != "free+alpha" else "free wing + alpha control")  # fmt: skip
         ax.set_ylabel("n_z [g]")
-    axes[1].set_title("b) normal specific acceleration, free vs fixed wing", loc="left",
-                      fontsize=9)  # fmt: skip
-    axes[2].set_title("c) free wing with alpha control vs fixed wing", loc="left", fontsize=9)
+    panel_title(axes[1], "b", "normal specific acceleration, free vs fixed wing")
+    panel_title(axes[2], "c", "free wing with alpha control vs fixed wing")
     r = results["free+alpha"]
-    axes[3].plot(r.time, np.degrees(r["elevator"]), lw=0.8, color=COLOURS["free+alpha"])
+    trace(axes[3], r.time, np.degrees(r["elevator"]), color=COLOURS["free+alpha"])
     axes[3].set_ylabel("elevator [deg]")
-    axes[3].set_title("d) elevator activity of the alpha controller", loc="left", fontsize=9)
+    panel_title(axes[3], "d", "elevator activity of the alpha controller")
     axes[3].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
@@ -107,4 +120,11 @@ def plot_gust_encounter(results: dict, path: str | Path, formats=("png", "svg"))
             ax.legend(fontsize=8, loc="upper right")
     fig.suptitle("Free-wing and fixed-wing UAV in the same Dryden turbulence field")
     fig.tight_layout()
-    return save(fig, path, formats)
+    return fig
+
+
+def plot_gust_encounter(results: dict, path: str | Path, formats=("png", "svg")) -> list[Path]:
+    """Write :func:`gust_encounter_figure` to path.<format> (atomically); returns the paths."""
+    from ..plotting import save
+
+    return save(gust_encounter_figure(results), path, formats)

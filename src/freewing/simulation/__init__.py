@@ -2,8 +2,8 @@
 gusts and end conditions."""
 
 from .events import REASONS, EndConditions
-from .result import CONTROL_NAMES, SimulationResult
+from .result import CONTROL_NAMES, KEPT_RATE, SimulationResult
 from .simulate import DEFAULT_DT, simulate
 
-__all__ = ["CONTROL_NAMES", "DEFAULT_DT", "REASONS", "EndConditions", "SimulationResult",
-           "simulate"]
+__all__ = ["CONTROL_NAMES", "DEFAULT_DT", "KEPT_RATE", "REASONS", "EndConditions",
+           "SimulationResult", "simulate"]

@@ -19,6 +19,10 @@ CONTROL_NAMES: tuple[str, ...] = ("elevator", "thrust", "hinge_moment")
 _DERIVATIVES = tuple(f"d_{n}" for n in STATE_NAMES)
 _CSV_TAG = "# freewing-simulation "
 
+#: Sample rate (Hz) of the time series kept for people (report data, ``freewing gust`` and
+#: ``simulate`` files): figures and inspection need no more; full rate on request.
+KEPT_RATE = 50.0
+
 
 @dataclass
 class SimulationResult:
@@ -61,6 +65,27 @@ class SimulationResult:
         """Time of the last sample, s."""
         return float(self.time[-1])
 
+    def sampled(self, rate: float | None) -> SimulationResult:
+        """A copy with the samples nearest to a grid of spacing 1/``rate`` s (Hz) from the
+        first sample, the last sample kept; None or a rate at or above the run's own returns
+        ``self``. Metrics and end reason are the run's, computed at full rate."""
+        if rate is None or not rate > 0.0 or len(self.time) < 3:
+            return self
+        step = 1.0 / rate
+        grid = np.arange(self.time[0], self.time[-1], step)
+        if len(grid) >= len(self.time) - 1:
+            return self
+        idx = np.unique(np.r_[np.searchsorted(self.time, grid - 1e-9 * step), len(self.time) - 1])
+        return SimulationResult(
+            time=self.time[idx], states=self.states[idx],
+            controller_states=self.controller_states[idx],
+            state_derivatives=self.state_derivatives[idx],
+            controls={k: v[idx] for k, v in self.controls.items()},
+            outputs={k: v[idx] for k, v in self.outputs.items()},
+            end_reason=self.end_reason, end_message=self.end_message, method=self.method,
+            dt=float(np.median(np.diff(self.time[idx]))), metrics=self.metrics,
+        )  # fmt: skip
+
     def to_frame(self):
         """pandas DataFrame, one row per sample: time, states, controller states, state
         derivatives (d_<state>), controls, and the outputs that are not states."""
@@ -78,9 +103,10 @@ class SimulationResult:
         return json.dumps({"end_reason": self.end_reason, "end_message": self.end_message,
                            "method": self.method, "dt": self.dt, "metrics": self.metrics})
 
-    def to_csv(self, path) -> Path:
-        """Write a CSV file atomically: one JSON metadata comment line, then the frame."""
-        frame = self.to_frame()
+    def to_csv(self, path, rate: float | None = None) -> Path:
+        """Write a CSV file atomically: one JSON metadata comment line, then the frame;
+        ``rate`` (Hz): keep only :meth:`sampled` samples (None: every sample)."""
+        frame = self.sampled(rate).to_frame()
 
         def write(p):
             with open(p, "w", encoding="utf-8", newline="") as f:
@@ -89,14 +115,16 @@ class SimulationResult:
 
         return atomic_write(path, write)
 
-    def to_parquet(self, path) -> Path:
-        """Write a Parquet file atomically (pyarrow); metadata in the schema key 'freewing'."""
+    def to_parquet(self, path, rate: float | None = None) -> Path:
+        """Write a Parquet file atomically (pyarrow); metadata in the schema key 'freewing';
+        ``rate`` (Hz): keep only :meth:`sampled` samples (None: every sample)."""
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        table = pa.Table.from_pandas(self.to_frame(), preserve_index=False)
+        kept = self.sampled(rate)
+        table = pa.Table.from_pandas(kept.to_frame(), preserve_index=False)
         table = table.replace_schema_metadata({**(table.schema.metadata or {}),
-                                               b"freewing": self._metadata().encode()})
+                                               b"freewing": kept._metadata().encode()})
         return atomic_write(path, lambda p: pq.write_table(table, p))
 
     @classmethod
