@@ -4,7 +4,9 @@ as an error, with all network access blocked.
 A copy of the page gets a probe script at the very top of <head>: it records window errors
 (including failed resource loads, caught in the capture phase) and console.error calls, and on
 load writes them with each <img>'s naturalWidth into a <pre> that ``--dump-dom`` prints. Skipped
-when no Chromium is installed (CI installs Debian's ``chromium``, see .ci/run).
+when no Chromium is installed (CI installs Debian's ``chromium``, see .ci/run). The rendered
+page also shows no rounding noise (no table cell holds a number below 1e-12 in magnitude other
+than 0) and every figure has its caption (issue 11).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import subprocess
 
 import pytest
 
+from freewing.report.markup import NOISE_FLOOR
 from freewing.report.reproduce import reproduce
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
@@ -38,6 +41,11 @@ window.addEventListener("load", function () {
   p.textContent = JSON.stringify({
     images: Array.prototype.map.call(document.images, function (i) {
       return {width: i.naturalWidth, height: i.naturalHeight}; }),
+    cells: Array.prototype.map.call(document.querySelectorAll("td, th"), function (c) {
+      return c.textContent; }),
+    figures: Array.prototype.map.call(document.querySelectorAll("figure"), function (f) {
+      var c = f.querySelector("figcaption");
+      return {images: f.querySelectorAll("img").length, caption: c ? c.textContent : ""}; }),
     errors: window.__errors});
   document.body.appendChild(p);
 });
@@ -77,3 +85,19 @@ def test_report_renders_every_image_without_errors(report, tmp_path):
     assert probe["errors"] == []
     assert len(probe["images"]) == n_images
     assert all(img["width"] > 0 and img["height"] > 0 for img in probe["images"]), probe
+    noise = [c for c in probe["cells"] for x in NUMBER.findall(c.replace("−", "-"))
+             if 0.0 < abs(float(x)) < NOISE_FLOOR]  # fmt: skip
+    assert noise == []
+    assert probe["figures"] and all(f["images"] == 1 and len(f["caption"].split()) >= 5
+                                    for f in probe["figures"]), probe["figures"]
+    assert sum(f["images"] for f in probe["figures"]) == n_images
+
+
+#: A decimal number, possibly with an exponent ("4.1e-18", "-0.5", "3").
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def test_the_number_pattern_sees_noise():
+    cells = ["4.1e-18 rad", "0", "−6e-13 ± 0j", "1.5e-07 g²", "doubles in 328.7 s"]
+    found = [float(x) for c in cells for x in NUMBER.findall(c.replace("−", "-"))]
+    assert [x for x in found if 0 < abs(x) < NOISE_FLOOR] == [4.1e-18, -6e-13]

@@ -1,5 +1,5 @@
 """Analysis about a trimmed flight condition (paper sec. IV.A, IV.C): trim, linearization,
-eigenmotions, step responses, and the gust transfer functions, PSDs and variances.
+eigenmotions, step responses, and the gust transfer functions, PSDs and variances::
 
     from freewing.analysis import trim, linearize, modes
     tr = trim(model, airspeed=150.0)

@@ -37,7 +37,7 @@ class StepResponse:
     locked: bool
 
     def agreement(self, floor: float = 1e-10) -> dict:
-        """Per output: max |nonlinear - linear| / max |linear| (0 = identical); outputs that
+        """Per output: ``max |nonlinear - linear| / max |linear|`` (0 = identical); outputs that
         stay below ``floor`` in both (theta_w and s of a locked wing) count as identical."""
         out = {}
         for k in STEP_OUTPUTS:

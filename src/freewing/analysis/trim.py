@@ -35,7 +35,7 @@ class TrimResult:
     """A trimmed flight condition. Angles rad, airspeed m/s, altitude m, thrust N, moments N m.
 
     ``state`` (14,) in :data:`freewing.STATE_NAMES` order; ``inputs`` the trim controls;
-    ``residual``: max |omega_dot| at the solution (m/s^2 and rad/s^2 mixed).
+    ``residual``: ``max |omega_dot|`` at the solution (m/s^2 and rad/s^2 mixed).
     """
 
     airspeed: float

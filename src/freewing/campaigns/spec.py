@@ -162,8 +162,8 @@ class CampaignSpec:
     # ------------------------------------------------------------------------ the runs
     @property
     def variants(self) -> tuple[tuple[str, str], ...]:
-        """(case, wing) flown for every run: the cases on the free wing, then the locked wing's
-        counterparts (deduplicated) if ``compare_fixed``."""
+        """The pairs (case, wing) flown for every run; the cases on the free wing, then the
+        locked wing's counterparts (deduplicated) if ``compare_fixed``."""
         free = tuple((c, "free") for c in self.cases)
         if not self.compare_fixed:
             return free

@@ -63,7 +63,7 @@ class Hinge(ConfigModel):
 
     position: hinge-line intersection from the fuselage cg [m], fuselage axes; y = 0.
     sweep_deg, dihedral_deg: hinge-axis sweepback Lambda and dihedral Gamma [deg], positive
-    when the hinge lines are swept back and directed upward; |angle| < 90.
+    when the hinge lines are swept back and directed upward; ``|angle| < 90``.
     damping: mechanical hinge damping [N m s/rad] about the hinge, both halves together, >= 0.
     """
 

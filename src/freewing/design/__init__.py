@@ -1,7 +1,7 @@
 """Design studies of the free-wing aircraft (issue 7; paper sec. V: "the design of the UAV
 should be optimized, using the tools presented in this paper"): grid sweeps with
 sensitivities, constrained optimisation of the gust response, and verification of an optimum
-in the nonlinear model.
+in the nonlinear model::
 
     from freewing.design import Design, Study, parse_grid, sweep
     base = Design.reference()

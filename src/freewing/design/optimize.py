@@ -93,7 +93,7 @@ class _Problem:
 @dataclass
 class OptimizationResult:
     """A finished optimisation. variables: ((Parameter, lo, hi), ...); optimum: the best
-    feasible design found (None if none); *_row: its metrics (:data:`freewing.design.
+    feasible design found (None if none); ``*_row``: its metrics (:data:`freewing.design.
     evaluate.METRICS`); history: every evaluation in order (column ``evaluation``, the
     variables, the metrics); seconds: wall time."""
 

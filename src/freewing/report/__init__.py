@@ -1,5 +1,5 @@
 """The paper's whole study as one report (``freewing reproduce``): stages run through a cache,
-a results tree with units, verdicts against the paper, figures and one self-contained HTML page.
+a results tree with units, verdicts against the paper, figures and one self-contained HTML page::
 
     from freewing.report import reproduce
     summary = reproduce(out="freewing-results")   # summary.report: the report.html path

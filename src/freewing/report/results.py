@@ -21,6 +21,7 @@ UNITS = {
     "natural_frequency": "rad/s", "period": "s", "time_to_half": "s",
     "theta": "rad", "q": "rad/s", "n_z": "g", "n_x": "g", "theta_w": "rad", "s": "rad/s",
     "g_level": "g", "theta0": "rad", "hinge_damping": "N m s/rad", "min_airspeed": "m/s",
+    "load_factor": "-",
     "t_final": "s", "delay": "s", "damping_factor": "-", "length": "m", "sigma": "m/s",
 }  # fmt: skip
 _SUFFIX_UNITS = (("_s", "s"), ("_g", "g"), ("_m", "m"), ("_rad", "rad"))

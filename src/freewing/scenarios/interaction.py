@@ -21,7 +21,7 @@ COLUMNS: tuple[str, ...] = (
 def wing_interaction_study(name: str = "zero-g", control: str = "alpha+nz",
                            initial_s: float = 0.5, damping_factor: float = 20.0,
                            **options) -> list[dict]:
-    """Rows {"variant", "damping_factor", "initial_s", *COLUMNS} for: the paper's damping,
+    """Rows ``{"variant", "damping_factor", "initial_s", *COLUMNS}`` for: the paper's damping,
     no extra damping, and both with the wing mode excited by s0 = ``initial_s`` rad/s.
     ``options`` go to :func:`freewing.scenarios.run_scenario`."""
     rows = []

@@ -68,7 +68,7 @@ def simulate(
     (:meth:`Dryden.sample`), its u along the initial heading, v to the right of it, w down.
     The tailplane and fin see the gust delayed by ``tail_delay`` s, default
     the wing-to-tail arm (aerodynamic parameter ``downwash_arm``) over the initial airspeed
-    |(u, v, w)(x0)|, the trim airspeed when x0 is a trim (frozen field, Taylor's hypothesis).
+    ``|(u, v, w)(x0)|``, the trim airspeed when x0 is a trim (frozen field, Taylor's hypothesis).
 
     dt: output spacing and RK4 step (s); the step is shortened to t_final / ceil(t_final/dt)
     so that the run ends at t_final. end: :class:`EndConditions` (None = defaults). Returns a
