@@ -39,15 +39,23 @@ def test_every_command_with_out_is_covered():
     assert with_out == set(COMMANDS)
 
 
-@pytest.mark.parametrize("name", sorted(COMMANDS))
-def test_out_is_created_before_any_work(name, tmp_path, capsys):
-    """A missing --out (two levels deep) exists before the command reads its aircraft file
-    (which is missing here, so the command stops right after)."""
+@pytest.mark.parametrize("name", sorted(set(COMMANDS) - {"reproduce"}))
+def test_out_is_created(name, tmp_path, capsys):
+    """A missing --out, two levels deep, is created and the command's files land in it
+    (``reproduce`` into a missing folder: tests/test_reproduce.py)."""
     out = tmp_path / "new" / "deeper"
-    args = [*COMMANDS[name], "--out", str(out), "--config", str(tmp_path / "missing.toml")]
-    assert main(args) == 2
-    assert "missing.toml" in capsys.readouterr().err
-    assert out.is_dir()
+    assert main([*COMMANDS[name], "--out", str(out)]) == 0
+    written = [p.name for p in out.iterdir() if not p.name.startswith(".")]
+    assert written, name
+    assert not [p for p in out.iterdir() if p.name.startswith(".freewing-probe")]
+
+
+def test_a_bad_aircraft_file_stops_before_out_is_created(tmp_path, capsys):
+    out = tmp_path / "never"
+    for args in COMMANDS.values():
+        assert main([*args, "--out", str(out), "--config", str(tmp_path / "missing.toml")]) == 2
+        assert "missing.toml" in capsys.readouterr().err
+    assert not out.exists()
 
 
 def test_unwritable_out_fails_first_for_every_command(tmp_path):
@@ -75,12 +83,3 @@ def test_unwritable_out_fails_first_for_every_command(tmp_path):
         assert rc == 2, (name, err)
         assert err.startswith("error: --out ") and err.count("\n") == 1, (name, err)
     assert d["heavy"] == []
-
-
-def test_modes_and_step_write_into_a_new_folder(tmp_path, capsys):
-    out = tmp_path / "figs" / "here"
-    assert main([*COMMANDS["modes"], "--out", str(out)]) == 0
-    assert main([*COMMANDS["step"], "--out", str(out)]) == 0
-    names = {p.name for p in out.iterdir()}
-    assert {"modes.png", "modes.svg", "step_elevator.png", "step_elevator.svg"} <= names
-    assert not [n for n in names if n.startswith(".freewing-probe")]

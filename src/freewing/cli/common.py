@@ -13,9 +13,22 @@ import typer
 from ..errors import FreewingError
 from ..io import json_safe
 
+
+def checked_config(config: Path | None) -> Path | None:
+    """typer callback of every ``--config``: the file loads and validates (ConfigError, exit
+    2, otherwise), checked first, while the command line is parsed, so that a bad file stops
+    a command before its ``--out`` folder is created."""
+    if config is not None:
+        from ..config import Aircraft
+
+        Aircraft.from_toml(config)
+    return config
+
+
 CONFIG_OPTION = typer.Option(
-    None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft)."
-)
+    None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft).",
+    callback=checked_config, is_eager=True,
+)  # fmt: skip
 JSON_OPTION = typer.Option(
     False, "--json", help="Print machine-readable JSON: everything the table shows, SI units "
     "(rad), each number's unit in its key or in the \"units\" map."

@@ -9,8 +9,8 @@ from pathlib import Path
 import typer
 
 from .app import app
+from .common import CONFIG_OPTION, out_option, table, writable_folder
 from .common import console as make_console
-from .common import out_option, table, writable_folder
 
 #: Keys of each object printed by ``--json`` (units in the names; m_s: m/s).
 JSON_KEYS = ("case", "settling_time_s", "rms_deviation_g", "peak_deviation_g",
@@ -24,8 +24,7 @@ _METRIC = {"min_airspeed_m_s": "min_airspeed"}
 def simulate(
     scenario: str = typer.Argument(..., help="zero-g or partial-g."),
     g: float | None = typer.Option(None, "--g", help="g-level 0..1 (partial-g; default 0.38)."),
-    config: Path | None = typer.Option(None, "--config", help="Aircraft TOML file "
-                                       "(default: the shipped reference aircraft)."),
+    config: Path | None = CONFIG_OPTION,
     t_final: float = typer.Option(30.0, "--t-final", help="Simulated time per case, s."),
     json_out: bool = typer.Option(False, "--json", help="Print the metrics of the three cases "
                                   "as one JSON list (null for a time that never came)."),
