@@ -27,6 +27,8 @@ _LABELS = {
 #: Window (s) of the min/max envelopes of the step figures: about two periods of the free
 #: wing's wing mode (34.8 rad/s, period 0.18 s).
 STEP_ENVELOPE_WINDOW = 0.4
+#: About this many points of each envelope are drawn (the PNG looks the same, the SVG is small).
+STEP_DRAWN_POINTS = 500
 
 
 def step_figure(responses: dict, title: str):
@@ -49,12 +51,13 @@ def step_figure(responses: dict, title: str):
                 nl, li = resp.nonlinear[key], resp.linear[key]
                 if conv is not None:
                     nl, li = conv(nl), conv(li)
-                t = resp.time
-                lo, hi = running_envelope(t, nl, STEP_ENVELOPE_WINDOW)
+                k = slice(None, None, max(1, len(resp.time) // STEP_DRAWN_POINTS))
+                lo, hi = running_envelope(resp.time, nl, STEP_ENVELOPE_WINDOW)
+                t, lo, hi = resp.time[k], lo[k], hi[k]
                 ax.fill_between(t, lo, hi, color=c, alpha=0.3, lw=0)
                 ax.plot(t, lo, color=c, lw=2.2, label=f"{name} wing, nonlinear")
                 ax.plot(t, hi, color=c, lw=2.2)
-                lo, hi = running_envelope(t, li, STEP_ENVELOPE_WINDOW)
+                lo, hi = (x[k] for x in running_envelope(resp.time, li, STEP_ENVELOPE_WINDOW))
                 ax.plot(t, lo, color="k", lw=0.9, ls=(0, (3, 2)), alpha=0.8,
                         label="linear (each wing)" if name == next(iter(responses)) else None)
                 ax.plot(t, hi, color="k", lw=0.9, ls=(0, (3, 2)), alpha=0.8)

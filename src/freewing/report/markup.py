@@ -13,20 +13,20 @@ NOISE_FLOOR = 1e-12
 #: What an en dash in a table means.
 DASH_NOTE = "–: never reached (a time), not defined (a period or damping) or not computed."
 
-#: Row and column names in words, with units, of the results' keys.
+#: Row and column names in words of the results' keys (the cells carry the units).
 WORDS = {
-    "settling_time_s": "settling time [s]", "quasi_steady_time_s": "transient time [s]",
-    "rms_deviation_g": "RMS n_z error from settling [g]",
-    "rms_deviation_late_g": "RMS n_z error from 5 s [g]",
-    "peak_deviation_g": "peak |n_z error| from settling [g]",
-    "peak_deviation_late_g": "peak |n_z error| from 5 s [g]",
-    "usable_duration_s": "usable time after settling [s]", "min_airspeed": "lowest airspeed",
-    "altitude_gained_m": "altitude gained [m]", "altitude_lost_m": "altitude lost [m]",
-    "window_end_reason": "usable window ends by", "window_end_s": "usable window ends [s]",
+    "settling_time_s": "settling time", "quasi_steady_time_s": "transient time",
+    "rms_deviation_g": "RMS n_z error from settling",
+    "rms_deviation_late_g": "RMS n_z error, late",
+    "peak_deviation_g": "peak |n_z error| from settling",
+    "peak_deviation_late_g": "peak |n_z error|, late",
+    "usable_duration_s": "usable time after settling", "min_airspeed": "lowest airspeed",
+    "altitude_gained_m": "altitude gained", "altitude_lost_m": "altitude lost",
+    "window_end_reason": "usable window ends by", "window_end_s": "usable window ends",
     "damping": "damping ratio ζ", "natural_frequency": "natural frequency ω0",
     "period": "period", "time_to_half": "time to half (or double) amplitude",
-    "std_n_z_g": "σ n_z [g]", "std_n_x_g": "σ n_x [g]", "std_alpha_rad": "σ fuselage α [rad]",
-    "std_alpha_wing_rad": "σ wing α [rad]", "std_elevator_rad": "σ elevator [rad]",
+    "std_n_z_g": "σ n_z", "std_n_x_g": "σ n_x", "std_alpha_rad": "σ fuselage α",
+    "std_alpha_wing_rad": "σ wing α", "std_elevator_rad": "σ elevator",
     "airspeed": "airspeed V", "altitude": "altitude h", "alpha": "fuselage α",
     "gamma": "flight-path angle γ", "load_factor": "load factor n",
     "hinge_moment": "hinge moment M0", "elevator": "elevator δe0", "thrust": "thrust T0",

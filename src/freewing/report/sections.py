@@ -7,12 +7,14 @@ from __future__ import annotations
 from html import escape
 
 from ..analysis.modes import MODE_LABELS, ZERO_EIG
+from ..plotting import CASE_LABELS
 from .markup import halving, num, table, value, words
 
 _MODE_KEYS = ("damping", "natural_frequency", "period", "time_to_half")
 _METRICS = ("settling_time_s", "quasi_steady_time_s", "rms_deviation_g", "rms_deviation_late_g",
             "peak_deviation_late_g", "usable_duration_s", "min_airspeed", "altitude_gained_m",
             "window_end_reason")  # fmt: skip
+_WINGS = {"free": "free wing", "fixed": "fixed wing", "free+alpha": "free wing + alpha control"}
 _VARIANCES = ("var_nx_psd", "var_nx_lyapunov", "var_nz_psd", "var_nz_lyapunov")
 
 
@@ -30,8 +32,7 @@ def modes(r: dict, fig) -> str:
         neutral = ", ".join(MODE_LABELS.get(m["name"], m["name"]) for m in ms if m not in shown)
         out += table(
             f"Modes of the {kind} wing linearized about its trim, fastest first"
-            + (f"; not shown: the neutral {neutral} mode (|λ| < {ZERO_EIG:g} 1/s)." if neutral
-               else "."),
+            + (f"; not shown: {neutral} (|λ| < {ZERO_EIG:g} 1/s)." if neutral else "."),
             ["mode", "eigenvalue [1/s]", *map(words, _MODE_KEYS), "dominant motion"],
             [[escape(MODE_LABELS.get(m["name"], m["name"])), _eigenvalue(m),
               *(halving(m[k]) if k == "time_to_half" else num(m[k]) for k in _MODE_KEYS),
@@ -82,7 +83,8 @@ def trajectories(r: dict, fig) -> str:
                   "window; the n_z axes are clipped about the set-point, the insets show the "
                   "whole range of the entry from 1 g.")
         out += table(f"Micro-g quality of the {name} cases (n_z of the payload).",
-                     ["metric", *cases], [[words(k), *(num(cases[c][k]) for c in cases)]
+                     ["metric", *(CASE_LABELS.get(c, c) for c in cases)],
+                     [[words(k), *(num(cases[c][k]) for c in cases)]
                                           for k in _METRICS], set(range(1, len(cases) + 1)))
     m = r["trajectories"]["zero-g"]
     tol, late = num(m["cases"]["none"]["tolerance_g"]), num(m["cases"]["none"]["late_start_s"])
@@ -103,7 +105,7 @@ def encounter(r: dict, fig) -> str:
                 f"{num(g['sigma'])}, seed {num(e['seed'])}): free, fixed and free wing with "
                 "alpha control (paper Fig. 9).") +
             table("Standard deviations over the flight through the same field.",
-                  ["quantity", *cases],
+                  ["quantity", *(_WINGS.get(c, c) for c in cases)],
                   [[words(k), *(num(cases[c][k]) for c in cases)] for k in keys],
                   set(range(1, len(cases) + 1))))  # fmt: skip
 

@@ -71,8 +71,8 @@ def gust_encounter(aircraft: Aircraft | None = None, t_final: float = 60.0, seed
 
 
 #: Points of the drawn traces: longer records are drawn as min/max envelopes of this many
-#: bins (60 s: 0.03 s each), so the 800 Hz samples do not fill the page (and the SVG).
-DRAWN_POINTS = 2000
+#: bins (60 s: 0.05 s each), so the 800 Hz samples do not fill the page (and the SVG).
+DRAWN_POINTS = 1200
 
 
 def gust_encounter_figure(results: dict):
