@@ -97,7 +97,7 @@ def simulate(
     (:meth:`Dryden.sample`), its u along the initial heading, v to the right of it, w down.
     The tailplane and fin see the gust delayed by ``tail_delay`` s, default
     the wing-to-tail arm (aerodynamic parameter ``downwash_arm``) over the initial airspeed
-    |(u, v, w)(x0)|, the trim airspeed when x0 is a trim (frozen field, Taylor's hypothesis).
+    ``|(u, v, w)(x0)|``, the trim airspeed when x0 is a trim (frozen field, Taylor's hypothesis).
 
     dt: sample spacing (s; for "rk4" also the step), None = :data:`DEFAULT_OUTPUT_DT` for
     "dopri5", :data:`DEFAULT_DT` otherwise; it is shortened to t_final / ceil(t_final/dt) so
