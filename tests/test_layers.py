@@ -28,6 +28,10 @@ def room_of(module: str) -> str | None:
     return parts[1] if len(parts) > 1 else None
 
 
+def _is_room(name: str, root: Path) -> bool:
+    return (root / name / "__init__.py").exists() or (root / f"{name}.py").exists()
+
+
 def imports_of(path: Path, root: Path = PACKAGE) -> list[tuple[int, str, list[str]]]:
     """(line, absolute module, imported names) of every import statement in ``path``, a file
     of the package in folder ``root``."""
@@ -47,6 +51,10 @@ def imports_of(path: Path, root: Path = PACKAGE) -> list[tuple[int, str, list[st
             if node.level and node.module is None and len(base) > 1:
                 # "from . import x" inside a room: the room's own modules
                 out += [(node.lineno, f"{module}.{n}", []) for n in names]
+            elif module == "freewing" and any(_is_room(n, root) for n in names):
+                # "from .. import validation": the room itself, not a name of the package
+                out += [(node.lineno, f"freewing.{n}" if _is_room(n, root) else module,
+                         [] if _is_room(n, root) else [n]) for n in names]
             else:
                 out.append((node.lineno, module, names))
     return out
