@@ -38,6 +38,7 @@ from freewing.config.base import (
     _in_symmetry_plane,
     _readonly,
 )
+from freewing.config.envelope import Envelope
 from freewing.errors import ConfigError
 
 # --- sections -------------------------------------------------------------------------------
@@ -107,6 +108,7 @@ class Aircraft(ConfigModel):
     body: Body | None = None
     propulsion: Propulsion = Propulsion()
     limits: Limits = Limits()
+    envelope: Envelope = Envelope()
 
     def require_aerodynamics(self, source: str = "aircraft") -> None:
         """Raise ConfigError naming the missing sections the aerodynamic model needs."""
