@@ -202,10 +202,10 @@ class MissionSpec:
 def max_speed(aircraft, altitude: float) -> float:
     """The tightest of the airspeed, q-bar and Mach limits at ``altitude`` as a true airspeed
     (m/s); inf if none is set."""
-    from ..environment.atmosphere import isa
+    from ..environment.atmosphere import isa_core
 
     env = aircraft.envelope
-    rho, _, _, a = isa(altitude)
+    rho, _, _, a = isa_core(min(max(float(altitude), -2000.0), 20000.0))
     v = [math.inf]
     if env.max_airspeed is not None:
         v.append(env.max_airspeed)
@@ -224,7 +224,7 @@ def reachable_entry(spec: MissionSpec, dgamma: float = 0.002) -> dict:
     less the margin, and the wing's stall (C_L = n W / (q S) above C_L_alpha,w (alpha_w,max -
     alpha_0)). Returns {"gamma_max" rad, "limit": what stops it, "airspeed" m/s there}."""
     from ..aerodynamics.parameters import AERO_INDEX, aero_parameters_of
-    from ..environment.atmosphere import isa
+    from ..environment.atmosphere import isa_core
 
     ac = spec.aircraft
     ap, _ = aero_parameters_of(ac)
@@ -235,7 +235,7 @@ def reachable_entry(spec: MissionSpec, dgamma: float = 0.002) -> dict:
     m, g, n, T = ac.total_mass, 9.80665, spec.n_pull, ac.propulsion.max_thrust
     V, h, gam = spec.airspeed, spec.altitude, 0.0
     while gam < math.pi / 2 - dgamma:
-        rho, _, _, a = isa(min(max(h, -2000.0), 20000.0))
+        rho = isa_core(min(max(h, -2000.0), 20000.0))[0]
         q = 0.5 * rho * V * V
         limit = None
         if n * m * g / (q * S) > cl_max:

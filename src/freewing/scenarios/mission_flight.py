@@ -119,6 +119,7 @@ class MissionSetup:
         z0[1] = inputs.elevator
         z0[2] = out["n_z"]
         inf = math.inf
+        ap = plain.arrays.ap
         limits = {
             "n_pull": spec.n_pull, "n_target": spec.target_g, "jerk": spec.jerk,
             "gamma_entry": spec.gamma_entry, "gamma_exit": spec.gamma_exit,
@@ -136,6 +137,9 @@ class MissionSetup:
             "max_mach": inf if env.max_mach is None else env.max_mach,
             "margin": spec.margin, "fixed_wing": 1.0 if fixed else 0.0,
             "max_time": spec.max_time, "max_load_factor": env.max_load_factor,
+            "drag_cd0": ap[AERO_INDEX["cd0_w"]] + ap[AERO_INDEX["cd0_b"]],
+            "drag_k": ap[AERO_INDEX["k_w"]], "area_over_mass": ac.wing.area / ac.total_mass,
+            "mass": ac.total_mass,
         }  # fmt: skip
         sp = np.array([limits[k] for k in mk.SCHEDULE], float)
         ev = np.array([*np.radians(lim.fuselage_alpha_deg), *np.radians(lim.wing_alpha_deg),

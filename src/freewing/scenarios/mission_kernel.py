@@ -58,12 +58,15 @@ SCHEDULE: tuple[str, ...] = (
     "n_pull", "n_target", "jerk", "gamma_entry", "gamma_exit", "hinge_moment_per_g",
     "elevator_cl0", "elevator_per_cl", "wing_loading", "thrust_pull_up", "thrust_level", "thrust_pull_out",
     "level_time", "recovery_time", "floor", "max_airspeed", "max_dynamic_pressure",
-    "max_mach", "margin", "fixed_wing", "max_time", "max_load_factor",
+    "max_mach", "margin", "fixed_wing", "max_time", "max_load_factor", "drag_cd0", "drag_k",
+    "area_over_mass", "mass",
 )  # fmt: skip
 S = {k: i for i, k in enumerate(SCHEDULE)}
 N_AUG = 19
 N_EXTRA = 4  # stored per sample: n_ref (g), phase, dynamic pressure (Pa), Mach number
 N_PHASE_LOG = len(PHASES)
+#: Interval (s) at which the arc predicts the pull-out against the limits.
+PREDICT_INTERVAL = 0.05
 
 _NPULL, _NTGT, _JERK, _GENT, _GEXIT = (S[k] for k in ("n_pull", "n_target", "jerk",
                                                       "gamma_entry", "gamma_exit"))
@@ -74,6 +77,7 @@ _TLEVEL0, _TREC, _FLOOR = S["level_time"], S["recovery_time"], S["floor"]
 _VMAX, _QMAX, _MMAX, _MARGIN = (S[k] for k in ("max_airspeed", "max_dynamic_pressure",
                                                "max_mach", "margin"))
 _FIXED, _TMAX, _NMAX = S["fixed_wing"], S["max_time"], S["max_load_factor"]
+_CD0, _K, _SM, _MASS = S["drag_cd0"], S["drag_k"], S["area_over_mass"], S["mass"]
 _N_REF, _ALPHA_INERTIAL = _CP["nz_ref"], _CP["alpha_inertial"]
 
 
@@ -153,21 +157,39 @@ def mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, r
 
 
 @_jit
-def pull_out_prediction(V, gamma, g, sp):
-    """(altitude lost m, peak airspeed m/s) of a pull-out begun now at airspeed V (m/s) and
-    flight-path angle gamma (rad): the ramp to n_pull flown straight (conservative), then a
-    pull-out at constant n_pull, dh = V^2/g ln((n - cos gamma)/(n - 1)) (from d gamma/dt =
-    (n - cos gamma) g / V at constant V, e.g. Etkin & Reid, sec. 6.9), V raised to the speed
-    the height loss gives without drag, V_pk^2 = V^2 + 2 g dh (three fixed-point passes)."""
-    n = sp[_NPULL]
-    tau = ramp_time(sp[_NTGT], n, sp[_JERK])
-    dh_ramp = V * max(-math.sin(gamma), 0.0) * tau
-    gam = min(gamma, 0.0)
-    circle = math.log((n - math.cos(gam)) / (n - 1.0)) / g
-    dh = dh_ramp + V * V * circle
-    for _ in range(3):
-        dh = dh_ramp + (V * V + 2.0 * g * dh) * circle
-    return dh, math.sqrt(V * V + 2.0 * g * dh)
+def pull_out_prediction(V, gamma, alt, g, sp, step=0.1):
+    """(altitude lost m, peak airspeed m/s) of a pull-out begun now at airspeed V (m/s),
+    flight-path angle gamma (rad) and altitude alt (m): a point mass flying the pull-out's
+    set-point (the ramp from the target to n_pull, then n_pull until gamma = 0) along its
+    normal with the pull-out thrust and the parabolic drag polar,
+    d gamma/dt = (n - cos gamma) g / V, dV/dt = (T - D)/m - g sin gamma, dh/dt = V sin gamma,
+    D/m = (S/m) q (C_D0 + k C_L^2), C_L = n m g / (q S) (e.g. Etkin & Reid, *Dynamics of
+    Flight*, sec. 6.9; Anderson, *Aircraft Performance and Design*, ch. 5), integrated in
+    ``step`` s (semi-implicit Euler). A best estimate; the phase logic keeps ``margin``."""
+    ramp = np.array([0.0, ramp_time(sp[_NTGT], sp[_NPULL], sp[_JERK]), sp[_NTGT], sp[_NPULL]])
+    sm = sp[_SM]
+    h = dh = 0.0
+    vmax = V
+    t = 0.0
+    for _ in range(4000):
+        if gamma >= 0.0 and t >= ramp[1]:
+            break
+        n = ramp_value(ramp, t)
+        h_now = min(max(alt + h, ISA_CORE_MIN_ALTITUDE), ISA_CORE_MAX_ALTITUDE)
+        q = 0.5 * isa_core(h_now)[0] * V * V
+        cl = n * g / (sm * q)
+        drag = sm * q * (sp[_CD0] + sp[_K] * cl * cl)
+        V += (sp[_TPO] / sp[_MASS] - drag - g * math.sin(gamma)) * step
+        if V <= 1.0:
+            break
+        gamma += (n - math.cos(gamma)) * g / V * step
+        h += V * math.sin(gamma) * step
+        dh = max(dh, -h)
+        vmax = max(vmax, V)
+        t += step
+        if gamma >= 0.0 and t >= ramp[1]:
+            break
+    return dh, vmax
 
 
 @_jit
@@ -237,6 +259,7 @@ def mission_run(y0, dt, stride, plant, damping, aero_on, locked, payload, g, cp0
     kept = 0
     k = 0
     reason = 0
+    predict_every = max(1, int(round(PREDICT_INTERVAL / dt)))
     cap = T.shape[0]
     while True:
         t = k * dt
@@ -270,8 +293,8 @@ def mission_run(y0, dt, stride, plant, damping, aero_on, locked, payload, g, cp0
             elif ph == 2:
                 if t >= ramp[0] + ramp[1] - 0.5 * dt:
                     new_phase, why = 3, 2
-            elif ph == 3:
-                dh, vpk = pull_out_prediction(out[1], out[12], g, sp)
+            elif ph == 3 and (k % predict_every == 0 or out[12] <= -sp[_GEXIT]):
+                dh, vpk = pull_out_prediction(out[1], out[12], alt, g, sp)
                 low = max(alt - dh * (1.0 + sp[_MARGIN]), ISA_CORE_MIN_ALTITUDE)
                 rho_low, _, _, a_low = isa_core(low)
                 if out[12] <= -sp[_GEXIT]:
