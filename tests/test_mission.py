@@ -89,8 +89,8 @@ def test_limits_that_end_phases_are_named():
 
 
 def test_a_hard_limit_ends_the_mission_and_is_named():
-    """A pull-up that needs more wing incidence than the theta_w limit ends the mission, the phase says
-    so."""
+    """A pull-up that needs more wing incidence than the theta_w limit ends the mission, the
+    phase says so."""
     ac = MissionSpec().aircraft.replace(**{"limits.theta_w_deg": [-25.0, 4.0]})
     res = fly(MissionSpec(aircraft=ac))
     assert res.end_reason == "theta_w limit"

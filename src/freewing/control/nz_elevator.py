@@ -7,16 +7,18 @@ payload n_z, time constant ``sensor_tau``) and e = n_z,ref - n_m (g)
 
     delta_c = delta_ff(n_z,ref) - (K_P e + K_I int e) + K_q q,
 
-delta_ff the elevator that trims a steady pull-up at n_z,ref (scheduled by the caller:
-delta_e0 + (n_z,ref - 1) d delta_e / d n, the "elevator angle per g", Etkin & Reid, *Dynamics
-of Flight*, sec. 6.9). Positive elevator is trailing edge down and pitches the nose down, so
-more n_z needs less elevator: the minus sign. The pitch-rate term K_q q (q in rad/s from a
-rate gyro) is the pitch damper every load-factor autopilot has inside its n_z loop (a pure n_z
-PI through the elevator leaves the short period of the reference twin at zeta ~ 0.2; Stevens &
-Lewis, *Aircraft Control and Simulation*, sec. 4.5, the normal-acceleration autopilot). The elevator servo is the first-order lag of
-``servo_tau`` with deflection and rate limits of :class:`~freewing.control.AlphaController`,
-and the integrator has the same conditional anti-windup (it stops while the command is beyond
-a deflection limit in the direction the error drives it).
+delta_ff the elevator that trims a steady pull-up at n_z,ref, scheduled by the caller (the
+mission: linear in the lift coefficient n_z,ref W / (q S) through the trims at 1 and 2 g, from
+which the "elevator angle per g" follows, Etkin & Reid, *Dynamics of Flight*, sec. 6.9).
+Positive elevator is trailing edge down and pitches the nose down, so more n_z needs less
+elevator: the minus sign. The pitch-rate term K_q q (q in rad/s from a rate gyro) is the pitch
+damper every load-factor autopilot has inside its n_z loop (a pure n_z PI through the elevator
+leaves the short period of the reference twin at zeta ~ 0.2; Stevens & Lewis, *Aircraft
+Control and Simulation*, sec. 4.5, the normal-acceleration autopilot). The elevator servo is
+the first-order lag of ``servo_tau`` with the deflection and rate limits of
+:class:`~freewing.control.AlphaController`, and the integrator has the same conditional
+anti-windup (it stops while the command is beyond a deflection limit in the direction the
+error drives it).
 
 Default gains K_P = 0.03 rad/g, K_I = 0.15 rad/(g s), K_q = 0.3 s: for the reference
 aircraft's locked-wing twin at 150 m/s (elevator per g -0.025 rad/g from trims at 1 and 2 g)

@@ -37,8 +37,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields, replace
 
-import numpy as np
-
 from ..errors import ConfigError
 
 #: Named target levels (g): Earth's Moon and Mars surface gravity over g0 (NASA planetary fact

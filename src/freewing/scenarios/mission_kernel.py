@@ -56,7 +56,8 @@ END_REASONS: tuple[str, ...] = (
 #: Layout of the schedule parameter vector ``sp``.
 SCHEDULE: tuple[str, ...] = (
     "n_pull", "n_target", "jerk", "gamma_entry", "gamma_exit", "hinge_moment_per_g",
-    "elevator_cl0", "elevator_per_cl", "wing_loading", "thrust_pull_up", "thrust_level", "thrust_pull_out",
+    "elevator_cl0", "elevator_per_cl", "wing_loading", "thrust_pull_up", "thrust_level",
+    "thrust_pull_out",
     "level_time", "recovery_time", "floor", "max_airspeed", "max_dynamic_pressure",
     "max_mach", "margin", "fixed_wing", "max_time", "max_load_factor", "drag_cd0", "drag_k",
     "area_over_mass", "mass",
