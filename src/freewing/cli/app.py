@@ -21,3 +21,4 @@ def _root(
     debug: bool = typer.Option(False, "--debug", help="Show Python tracebacks on errors."),
 ) -> None:
     """Flight dynamics of free-wing aircraft."""
+from . import mission_cmd  # noqa: E402,F401  (registers ``freewing mission``)

@@ -145,8 +145,10 @@ def plot_plan(plan: dict, path) -> Path:
                 color="tab:red", label="best plan within the limits")  # fmt: skip
     ax.set_xlabel("start airspeed [m/s]")
     ax.set_ylabel("duration within +-0.01 g [s]")
-    ax.set_title(f"{plan['control']}, target {plan['target_g']:g} g: reduced-g time "
-                 f"(dotted: point-mass bound of the arc, {plan['bound']})", fontsize=10)
+    ax.plot([], [], "kx", label="entry not reachable / a hard limit crossed")
+    ax.plot([], [], "k:", label=f"bound of the arc ({plan['bound']})")
+    ax.set_title(f"{plan['control']}, target {plan['target_g']:g} g: reduced-g time of whole "
+                 "missions", fontsize=10)  # fmt: skip
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=8)
     return _save(fig, path)

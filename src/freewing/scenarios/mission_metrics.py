@@ -8,7 +8,9 @@ transient: from the end of the injection ramp to the start of the longest 0.01 g
 (0 if it starts earlier), and the peak |n_z - n_t| in the first ``ENTRY_WINDOW`` s of the arc.
 Mission: altitude lost and gained (m, from the start), peak and least n_z (g), the largest
 excess of n_z over n_pull in pull-up, pull-out and recovery (g), peak airspeed (m/s), q-bar
-(Pa) and Mach, the injection state, and the point-mass bound of the arc (:func:`arc_bound`).
+(Pa) and Mach, the injection state (at the arc's start), and the point-mass bound
+(:func:`arc_bound`) from the start of the longest 0.01 g n_z stretch (else the arc's start) to
+-gamma_exit: the longest the arc could last from there.
 """
 
 from __future__ import annotations
@@ -96,7 +98,9 @@ def mission_metrics(res) -> dict:
         m["entry_peak_deviation_g"] = _peak(dev[first])
         m["injection"] = {"time_s": float(t[k]), "airspeed": float(V[k]),
                           "gamma": float(res["gamma"][k]), "altitude": float(alt[k])}
-        m["arc_bound_s"] = arc_bound(float(V[k]), float(res["gamma"][k]), s.gamma_exit, nt)
+        # the bound from where the 0.01 g window starts (else the arc start) to -gamma_exit
+        kb = np.flatnonzero(t >= w0)[0] if math.isfinite(w0) else k
+        m["arc_bound_s"] = arc_bound(float(V[kb]), float(res["gamma"][kb]), s.gamma_exit, nt)
         m["arc_duration_s"] = float(ph["arc"]["end_s"] - ta)
     else:
         m.update(entry_transient_s=None, entry_peak_deviation_g=None, injection=None,

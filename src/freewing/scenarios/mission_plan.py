@@ -5,9 +5,9 @@ Every grid point is a whole mission on the full nonlinear model (:func:`freewing
 mission_flight.fly`). A point whose entry angle cannot be reached before a limit
 (:meth:`~freewing.scenarios.mission.MissionSpec.check`) is listed with the reason and not
 flown; a mission ended by a hard limit is listed with it and is not a plan. Beside each run
-the point-mass bound of its arc from the injection state (:func:`freewing.scenarios.
-mission_metrics.arc_bound`: for 0 g the ballistic 2 V sin(gamma) / g, V and gamma at the
-injection, to -gamma).
+the point-mass bound of its arc (:func:`freewing.scenarios.mission_metrics.arc_bound`: for 0 g
+the ballistic (V sin gamma + V cos gamma tan gamma_exit) / g = 2 V sin gamma / g for a
+symmetric arc) from the state where its 0.01 g window starts.
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ from __future__ import annotations
 from ..errors import ConfigError
 from .mission import MissionSpec
 from .mission_flight import fly
-from .mission_metrics import arc_bound
 
 DEFAULT_SPEEDS = (80.0, 90.0, 100.0, 110.0, 120.0, 130.0)
 DEFAULT_ANGLES_DEG = (30.0, 40.0, 45.0, 50.0, 60.0, 70.0)
@@ -55,8 +54,7 @@ def plan(base: MissionSpec | None = None, speeds=DEFAULT_SPEEDS,
                 duration_nz_10mg_s=m["duration_nz_10mg_s"],
                 duration_nz_50mg_s=m["duration_nz_50mg_s"],
                 duration_vec_10mg_s=m["duration_vec_10mg_s"], arc_duration_s=m["arc_duration_s"],
-                bound_s=None if inj is None else arc_bound(inj["airspeed"], inj["gamma"],
-                                                           inj["gamma"], spec.target_g),
+                bound_s=m["arc_bound_s"],
                 injection_airspeed=None if inj is None else inj["airspeed"],
                 injection_gamma_deg=None if inj is None else math.degrees(inj["gamma"]),
                 arc_ended_by=None if arc is None else arc["ended_by"],
@@ -65,7 +63,7 @@ def plan(base: MissionSpec | None = None, speeds=DEFAULT_SPEEDS,
             rows.append(row)
     done = [r for r in rows if r["completed"]]
     best = max(done, key=lambda r: r["duration_nz_10mg_s"]) if done else None
-    bound = ("ballistic 2 V sin(gamma)/g at the injection" if base.target_g == 0.0
-             else f"point mass at {base.target_g:g} g from the injection")  # fmt: skip
+    bound = ("ballistic, 2 V sin(gamma)/g" if base.target_g == 0.0
+             else f"point mass at {base.target_g:g} g")  # fmt: skip
     return {"rows": rows, "best": best, "target_g": base.target_g, "control": base.control,
             "bound": bound, "base": base.as_dict()}

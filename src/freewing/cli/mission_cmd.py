@@ -1,0 +1,279 @@
+"""``freewing mission``: one whole parabola from level flight and back (figures, ``--json`` with
+every metric); ``freewing mission plan``: the reduced-g time against start airspeed and entry
+angle; ``freewing mission weather``: weather availability in Dryden turbulence."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from ..errors import ConfigError
+from .app import app
+from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+
+mission_app = typer.Typer(
+    help="Whole reduced-g missions: level flight, pull-up, injection, arc, pull-out, recovery "
+         "(SI units; angles in deg where marked _deg).",
+    no_args_is_help=False, add_completion=False, rich_markup_mode=None,
+)  # fmt: skip
+app.add_typer(mission_app, name="mission")
+
+TARGET = typer.Option("zero-g", "--target", help="Target level: a number [g] or zero-g, moon "
+                      "(0.165), mars (0.38).")
+N_PULL = typer.Option(2.0, "--n-pull", help="Pull-up and pull-out load factor [g] (<= the "
+                      "aircraft's envelope.max_load_factor).")
+GAMMA = typer.Option(45.0, "--gamma-entry-deg", help="Flight-path angle ending the pull-up "
+                     "[deg].")
+AIRSPEED = typer.Option(100.0, "--airspeed", help="Airspeed of the level flight at the start "
+                        "[m/s].")
+ALTITUDE = typer.Option(1500.0, "--altitude", help="Altitude of the start [m].")
+FLOOR = typer.Option(None, "--floor", help="Altitude floor [m] (default: the aircraft's "
+                     "envelope.min_altitude).")
+JERK = typer.Option(1.0, "--jerk", help="Largest load-factor rate of the transitions [g/s].")
+
+
+def _spec(config, **kw):
+    from ..scenarios.mission import MissionSpec
+
+    return MissionSpec(aircraft=load_aircraft(config), **kw)
+
+
+def _cases(text: str):
+    from ..scenarios.mission import CONTROLS
+
+    cases = CONTROLS if text == "all" else tuple(c.strip() for c in text.split(","))
+    bad = [c for c in cases if c not in CONTROLS]
+    if bad:
+        raise ConfigError(f"--cases {text!r}: unknown {bad}; expected all or some of "
+                          f"{', '.join(CONTROLS)}")  # fmt: skip
+    return cases
+
+
+def _floats(text: str, name: str) -> tuple[float, ...]:
+    try:
+        return tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise ConfigError(f"{name} {text!r}: expected comma-separated numbers") from None
+
+
+@mission_app.callback(invoke_without_command=True)
+def mission(
+    ctx: typer.Context,
+    config: Path | None = CONFIG_OPTION,
+    target: str = TARGET,
+    n_pull: float = N_PULL,
+    gamma_entry_deg: float = GAMMA,
+    gamma_exit_deg: float | None = typer.Option(None, "--gamma-exit-deg", help="Flight-path "
+                                                "angle -gamma ending the arc [deg] (default: "
+                                                "the entry angle)."),
+    airspeed: float = AIRSPEED,
+    altitude: float = ALTITUDE,
+    control: str = typer.Option("alpha+nz", "--control", help="none, alpha, alpha+nz (free "
+                                "wing) or fixed (fixed-wing twin, elevator n_z loop)."),
+    twin: bool = typer.Option(False, "--twin", help="Also fly the fixed-wing twin and draw it "
+                              "beside the free wing."),
+    floor: float | None = FLOOR,
+    jerk: float = JERK,
+    sigma: float = typer.Option(0.0, "--sigma", help="Dryden u and w intensity [m/s] (0 = "
+                                "calm air)."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
+    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
+    json_out: bool = JSON_OPTION,
+) -> None:
+    """Fly one whole mission on the full nonlinear model and report every phase, what ended
+    it, and the payload metrics [s, g, m, m/s, Pa]."""
+    if ctx.invoked_subcommand is not None:
+        return
+    from ..scenarios.mission_figures import plot_controls, plot_mission
+    from ..scenarios.mission_flight import fly
+
+    spec = _spec(config, target_g=target, n_pull=n_pull, gamma_entry_deg=gamma_entry_deg,
+                 gamma_exit_deg=gamma_exit_deg, airspeed=airspeed, altitude=altitude,
+                 control=control, floor=floor, jerk=jerk, sigma=sigma, seed=seed)
+    res = fly(spec)
+    others = {}
+    if twin and control != "fixed":
+        others["fixed wing"] = fly(spec.replace(control="fixed"))
+    paths = []
+    if figures:
+        if not out.is_dir():
+            raise ConfigError(f"--out {out}: folder does not exist")
+        paths = [plot_mission(res, out / "mission.png", others),
+                 plot_controls(res, out / "mission-controls.png")]
+    if json_out:
+        print_json({"spec": spec.as_dict(), "end_reason": res.end_reason,
+                    "metrics": res.metrics, "trim": res.trim,
+                    "twin": {k: r.metrics for k, r in others.items()},
+                    "figures": [str(p) for p in paths]})  # fmt: skip
+        return
+    _print_run(res, others, paths)
+
+
+def _print_run(res, others, paths):
+    from rich.table import Table
+
+    con = console()
+    t = Table(title=f"Mission ({res.spec.control}, target {res.spec.target_g:g} g): "
+                    f"{res.end_reason}")  # fmt: skip
+    for col in ("phase", "start [s]", "end [s]", "ended by", "n_z range [g]"):
+        t.add_column(col)
+    for p in res.metrics["phases"]:
+        t.add_row(p["phase"], f"{p['start_s']:.2f}", f"{p['end_s']:.2f}", p["ended_by"],
+                  f"{p['min_n_z_g']:.3f} .. {p['max_n_z_g']:.3f}")  # fmt: skip
+    con.print(t)
+    runs = {res.spec.control: res, **{k: r for k, r in others.items()}}
+    m = Table(title="Payload metrics")
+    m.add_column("metric")
+    for k in runs:
+        m.add_column(k, justify="right")
+    for key, fmt in (("duration_nz_10mg_s", "{:.2f}"), ("duration_nz_50mg_s", "{:.2f}"),
+                     ("duration_vec_10mg_s", "{:.2f}"), ("arc_rms_nz_g", "{:.4f}"),
+                     ("arc_peak_nz_g", "{:.4f}"), ("entry_transient_s", "{:.2f}"),
+                     ("arc_bound_s", "{:.2f}"), ("peak_load_g", "{:.3f}"),
+                     ("altitude_lost_m", "{:.1f}"), ("altitude_gained_m", "{:.1f}"),
+                     ("peak_airspeed", "{:.1f}"), ("peak_dynamic_pressure", "{:.0f}"),
+                     ("peak_mach", "{:.3f}")):  # fmt: skip
+        m.add_row(key, *("-" if r.metrics[key] is None else fmt.format(r.metrics[key])
+                         for r in runs.values()))  # fmt: skip
+    con.print(m)
+    if paths:
+        con.print(f"wrote {', '.join(str(p) for p in paths)}")
+
+
+@mission_app.command("plan")
+def plan_cmd(
+    config: Path | None = CONFIG_OPTION,
+    target: str = TARGET,
+    control: str = typer.Option("alpha+nz", "--control", help="none, alpha, alpha+nz or "
+                                "fixed."),
+    speeds: str = typer.Option("80,90,100,110,120,130", "--speeds", help="Start airspeeds "
+                               "[m/s], comma-separated."),
+    angles_deg: str = typer.Option("30,40,45,50,60,70", "--angles-deg", help="Entry angles "
+                                   "[deg], comma-separated."),
+    n_pull: float = N_PULL,
+    altitude: float = ALTITUDE,
+    floor: float | None = FLOOR,
+    jerk: float = JERK,
+    out: Path = typer.Option(Path("."), "--out", help="Folder for plan.png and plan.csv."),
+    json_out: bool = JSON_OPTION,
+) -> None:
+    """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
+    mission), the ballistic bound beside it, and the best plan within the limits."""
+    import pandas as pd
+
+    from ..io import atomic_write
+    from ..scenarios.mission_figures import plot_plan
+    from ..scenarios.mission_plan import plan
+
+    base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
+                 floor=floor, jerk=jerk)
+    if not out.is_dir():
+        raise ConfigError(f"--out {out}: folder does not exist")
+    result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
+    frame = pd.DataFrame(result["rows"])
+    csv = atomic_write(out / "plan.csv", lambda p: frame.to_csv(p, index=False))
+    png = plot_plan(result, out / "plan.png")
+    if json_out:
+        print_json({**result, "files": [str(csv), str(png)]})
+        return
+    from rich.table import Table
+
+    t = Table(title=f"Plan ({control}, target {base.target_g:g} g): time within 0.01 g [s]")
+    for col in ("V [m/s]", "gamma_entry [deg]", "0.01 g [s]", "0.05 g [s]", "bound [s]",
+                "arc ended by / status"):  # fmt: skip
+        t.add_column(col)
+    for r in result["rows"]:
+        t.add_row(f"{r['airspeed']:g}", f"{r['gamma_entry_deg']:g}",
+                  f"{r['duration_nz_10mg_s']:.2f}", f"{r['duration_nz_50mg_s']:.2f}",
+                  "-" if r["bound_s"] is None else f"{r['bound_s']:.2f}",
+                  r["arc_ended_by"] if r["completed"] else
+                  "entry not reachable" if str(r["status"]).startswith("not flown")
+                  else f"ended: {r['status']}")
+    con = console()
+    con.print(t)
+    b = result["best"]
+    con.print("no plan completes within the limits" if b is None else
+              f"best plan: {b['airspeed']:g} m/s, gamma_entry {b['gamma_entry_deg']:g} deg: "
+              f"{b['duration_nz_10mg_s']:.2f} s within 0.01 g (bound {b['bound_s']:.2f} s)")
+    con.print(f"wrote {csv}, {png}")
+
+
+@mission_app.command("weather")
+def weather_cmd(
+    config: Path | None = CONFIG_OPTION,
+    target: str = TARGET,
+    runs: int = typer.Option(50, "--runs", help="Turbulence realisations per sigma and case "
+                             "(more runs later extend a campaign)."),
+    sigmas: str = typer.Option("0.05,0.1,0.25,0.5,1,2,3", "--sigmas", help="Dryden u and w "
+                               "intensities [m/s], comma-separated."),
+    cases: str = typer.Option("all", "--cases", help="all, or some of none, alpha, alpha+nz, "
+                              "fixed (comma-separated)."),
+    threshold_s: float = typer.Option(10.0, "--threshold-s", help="Time within the band a run "
+                                      "must give to deliver [s]."),
+    tolerance: float = typer.Option(0.01, "--tolerance", help="Headline band [g]: 0.01 or "
+                                    "0.05 (both are reported)."),
+    seed: int = typer.Option(0, "--seed", help="Root seed."),
+    n_pull: float = N_PULL,
+    gamma_entry_deg: float = GAMMA,
+    airspeed: float = AIRSPEED,
+    altitude: float = ALTITUDE,
+    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
+                                    "./mission-weather); run again to continue it."),
+    serial: bool = typer.Option(False, "--serial", help="Everything in this process."),
+    processes: bool = typer.Option(False, "--processes", help="Local process pool (no Dask)."),
+    scheduler: str | None = typer.Option(None, "--scheduler", help="Existing Dask scheduler, "
+                                         "tcp://HOST:PORT."),
+    workers: int | None = typer.Option(None, "--workers", help="Worker processes (default: the "
+                                       "available cores)."),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+    json_out: bool = JSON_OPTION,
+) -> None:
+    """Weather availability: P(>= T s within the band) against sigma for the free wing in its
+    three control cases and the fixed-wing twin, with 95 % intervals, and the largest sigma at
+    which it stays >= 0.95."""
+    from ..campaigns.weather import WeatherSpec, run_weather
+    from ..scenarios.mission import MissionSpec
+
+    if sum((serial, processes, scheduler is not None)) > 1:
+        raise ConfigError("choose one of --serial, --processes, --scheduler")
+    engine = ("serial" if serial else "processes" if processes
+              else "dask" if scheduler is not None else "auto")  # fmt: skip
+    from ..campaigns.weather import WEATHER_DT
+
+    mission = MissionSpec(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
+                          gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
+                          altitude=altitude, dt=WEATHER_DT, output_dt=0.01, level_time=0.5,
+                          recovery_time=1.0)  # fmt: skip
+    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
+                       seed=seed, cases=_cases(cases), threshold_s=threshold_s,
+                       tolerance=tolerance)  # fmt: skip
+    res = run_weather(spec, out or Path("mission-weather"), engine=engine, workers=workers,
+                      scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
+    if json_out:
+        print_json({"folder": str(res.folder), "complete": res.complete,
+                    "computed": res.computed, "timing": res.timing, "summary": res.summary,
+                    "figures": [str(p) for p in res.figures]})  # fmt: skip
+        return
+    from rich.table import Table
+
+    con = console()
+    s = res.summary
+    t = Table(title=f"P(>= {threshold_s:g} s within +-{tolerance:g} g), {runs} runs per point "
+                    "[95 % interval]")  # fmt: skip
+    t.add_column("sigma [m/s]")
+    for case in spec.cases:
+        t.add_column(case, justify="right")
+    for j, sig in enumerate(spec.sigmas):
+        cells = []
+        for case in spec.cases:
+            d = s["cases"][case]["by_sigma"][j]["delivered"]
+            cells.append(f"{d['fraction']:.2f} [{d['ci'][0]:.2f}, {d['ci'][1]:.2f}]")
+        t.add_row(f"{sig:g}", *cells)
+    con.print(t)
+    for case in spec.cases:
+        c = s["cases"][case]
+        con.print(f"{case}: P >= {spec.level:g} up to sigma = {c['sigma_available']} m/s "
+                  f"(lower bound: {c['sigma_available_lower_bound']} m/s)")
+    con.print(f"folder {res.folder}; figure {', '.join(str(p) for p in res.figures)}")
