@@ -24,7 +24,9 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-N_STAGES = 8
+N_STAGES = 9
+#: PNG-only figures of the "whole parabola" section (freewing.scenarios.mission_report).
+MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 
 
 def cli(*args, timeout=600):
@@ -48,6 +50,8 @@ def test_writes_report_results_figures_and_data(cold):
     assert f"report: {out / 'report.html'}" in stdout
     assert f"0 of {N_STAGES} stages from the cache" in stdout
     assert (out / "figures" / "gust_encounter.png").stat().st_size > 10_000
+    for name in MISSION_FIGURES:
+        assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
     for name in FIGURES:
         assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
         assert (out / "figures" / f"{name}.svg").read_text().lstrip().startswith("<?xml")
@@ -55,8 +59,9 @@ def test_writes_report_results_figures_and_data(cold):
         assert (out / "data" / name).stat().st_size > 10_000
     assert not list(out.rglob("*.tmp"))
     html = (out / "report.html").read_text()
-    assert html.count('<img src="data:image/png;base64,') == len(FIGURES) + 1
-    assert html.count("<figcaption>") == len(FIGURES) + 1
+    n_png = len(FIGURES) + 1 + len(MISSION_FIGURES)
+    assert html.count('<img src="data:image/png;base64,') == n_png
+    assert html.count("<figcaption>") == n_png
     assert html.count("<caption>") == html.count("<table>")
     assert "<script" not in html and "http://" not in html and "https://" not in html
     assert 'id="paper">Against the paper' in html

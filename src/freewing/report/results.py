@@ -104,4 +104,5 @@ def build(meta: dict, data: dict) -> dict:
                            "seed": q(data["gust-encounter"]["seed"], "-"),
                            "cases": {c: quantities(m)
                                      for c, m in data["gust-encounter"]["cases"].items()}},
+        "mission": data["mission"],  # already leaves (freewing.scenarios.mission_report)
     }  # fmt: skip

@@ -119,3 +119,69 @@ def gust(r: dict, fig) -> str:
                   rows(g["ratio_to_fixed"]), {2, 3, 4, 5}) +
             table("n_z variance by frequency band (PSD integrated over the band).", band_head,
                   band_rows, set(range(1, len(band_head)))))  # fmt: skip
+
+
+def mission(r: dict, fig) -> str:
+    """Beyond the paper: the whole parabola (:mod:`freewing.scenarios.mission_report`) --
+    phases, payload metrics per control case, target levels, the plan, weather availability,
+    and the published anchors beside them."""
+    m = r["mission"]
+    st = m["start"]
+    cases = m["cases"]
+    first = next(iter(m["phases"]))
+    out = ('<h2 id="mission">Beyond the paper: the whole parabola</h2><p>One whole mission on '
+           f"the nonlinear model: level flight at {num(st['airspeed'])} and "
+           f"{num(st['altitude'])}, pull-up at {num(st['n_pull'])} to γ = "
+           f"{num(st['gamma_entry'])}, a transition limited to {num(st['jerk'])}, the arc, "
+           f"pull-out and recovery above the floor {num(st['floor'])} (docs/mission.md).</p>")
+    out += fig("mission", "Zero-g mission of the free wing (alpha + n_z control) and of the "
+                          "fixed-wing twin (elevator n_z loop): trajectory with the phases "
+                          "shaded, payload n_z and n_x with the ±0.01 g and ±0.05 g bands.")
+    out += table("Phases of the free wing's mission (alpha + n_z) and what ended each.",
+                 ["phase", "start", "end", "ended by", "least n_z", "largest n_z"],
+                 [[escape(p["phase"]), num(p["start_s"]), num(p["end_s"]),
+                   escape(p["ended_by"]), num(p["min_n_z"]), num(p["max_n_z"])]
+                  for p in m["phases"].get("alpha+nz", m["phases"][first])],
+                 {1, 2, 4, 5})  # fmt: skip
+    keys = [k for k in next(iter(cases.values())) if k not in ("end_reason", "arc_ended_by")]
+    out += table("Payload metrics of the zero-g mission per control case (calm air).",
+                 ["metric", *cases],
+                 [[k, *(num(cases[c][k]) for c in cases)] for k in keys]
+                 + [["arc ended by", *(escape(str(cases[c]["arc_ended_by"])) for c in cases)],
+                    ["mission", *(escape(cases[c]["end_reason"]) for c in cases)]],
+                 set(range(1, len(cases) + 1)))  # fmt: skip
+    lev = m["levels"]
+    out += table("Target levels: time within ±0.01 g and ±0.05 g, arc duration and the "
+                 "point-mass bound of the arc.",
+                 ["level", "wing", "target", "±0.01 g", "±0.05 g", "arc", "bound"],
+                 [[escape(name), escape(w), num(v["target_g"]), num(v["duration_nz_10mg_s"]),
+                   num(v["duration_nz_50mg_s"]), num(v["arc_duration_s"]), num(v["arc_bound_s"])]
+                  for name, by_w in lev.items() for w, v in by_w.items()],
+                 {2, 3, 4, 5, 6})  # fmt: skip
+    b = m["plan"]["best"]
+    out += fig("mission_plan", "Planning: time within ±0.01 g against the start airspeed for "
+                               "each entry angle, whole missions; dotted the bound of the arc.")
+    out += ("<p>Best plan of the grid within the limits: " + (
+        "none completes." if b is None else
+        f"{num(b['airspeed'])}, γ_entry {num(b['gamma_entry_deg'])}: "
+        f"{num(b['duration_nz_10mg_s'])} within ±0.01 g (bound {num(b['bound_s'])}).") + "</p>")
+    w = m["weather"]
+    out += fig("mission_weather", f"Weather availability: probability of at least "
+                                  f"{num(w['threshold'])} within the band against the Dryden "
+                                  f"σ ({num(w['runs'])} runs per point).")
+    rows = []
+    for band, by_case in w["bands"].items():
+        for c, v in by_case.items():
+            rows.append([f"±{escape(band)} g", escape(c),
+                         *(f"{num(x['fraction'], 3)} [{num(x['ci_low'], 3)}, "
+                           f"{num(x['ci_high'], 3)}]" for x in v["by_sigma"]),
+                         num(v["sigma_available"]), num(v["sigma_available_lower_bound"])])
+    sig = next(iter(next(iter(w["bands"].values())).values()))["by_sigma"]
+    out += table(f"P(≥ {num(w['threshold'])} within the band) [95 % interval] and the largest "
+                 f"σ of the grid with P ≥ {num(w['level'])} (estimate, lower bound).",
+                 ["band", "case", *(f"σ = {num(x['sigma'])}" for x in sig), "σ available",
+                  "σ (lower bound)"], rows, set(range(2, len(sig) + 4)))  # fmt: skip
+    out += table("Published anchors (sources in docs/mission.md).",
+                 ["facility", "level", "time", "note", "source"],
+                 [[escape(x) for x in a] for a in m["anchors"]])
+    return out

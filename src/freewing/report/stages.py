@@ -205,6 +205,14 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, length, sigma) -> Sta
     return StageResult(data, figs, {"psd.csv": csv})
 
 
+def _mission(aircraft, **params) -> StageResult:
+    """Beyond the paper: whole missions, planning and weather availability
+    (:func:`freewing.scenarios.mission_report.mission_study`)."""
+    from ..scenarios.mission_report import mission_study
+
+    return StageResult(*mission_study(aircraft, **params))
+
+
 def stages() -> list[Stage]:
     """The stages in the order they run."""
     flight = {"airspeed": _c("airspeed"), "altitude": _c("altitude")}
@@ -230,4 +238,6 @@ def stages() -> list[Stage]:
         Stage("spectra", "gust PSDs and variances (Fig. 10)",
               {"damping_factor": k, "length": _c("gust_length"), "sigma": _c("gust_sigma"),
                **flight}, _spectra),
+        Stage("mission", "beyond the paper: the whole parabola, planning, weather",
+              {"weather_runs": 8, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
     ]  # fmt: skip
