@@ -180,3 +180,24 @@ def test_elevator_nz_loop_poles():
     assert np.abs(sp.real + 11.0).max() < 0.5 and np.abs(np.abs(sp.imag) - 7.9).max() < 0.5
     rest = poles[np.abs(poles) > 1e-6]
     assert np.all(rest.real < 0.0)
+
+
+def test_cli_mission_json_and_bad_input(capsys, tmp_path):
+    import json
+
+    from freewing.cli import main
+
+    assert main(["mission", "--json", "--out", str(tmp_path), "--target", "moon"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["end_reason"] == "completed" and out["metrics"]["target_g"] == 0.165
+    assert [p["phase"] for p in out["metrics"]["phases"]] == list(PHASES)
+    assert all((tmp_path / f).stat().st_size > 10_000
+               for f in ("mission.png", "mission-controls.png"))  # fmt: skip
+    assert main(["mission", "--target", "2.5", "--no-figures"]) == 2
+    assert "target_g = 2.5 g" in capsys.readouterr().err
+    assert main(["mission", "plan", "--speeds", "120", "--angles-deg", "20,60",
+                 "--out", str(tmp_path), "--json"]) == 0  # fmt: skip
+    plan = json.loads(capsys.readouterr().out)
+    assert plan["best"]["gamma_entry_deg"] == 20.0
+    assert plan["rows"][1]["status"].startswith("not flown: gamma_entry = 60 deg")
+    assert (tmp_path / "plan.csv").exists() and (tmp_path / "plan.png").exists()
