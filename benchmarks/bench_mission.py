@@ -15,8 +15,9 @@ Run from the repository root::
    RK4 step.
 3. Weather campaign: ``--runs`` missions (the sigma x case grid filled to that count) through
    :func:`freewing.campaigns.weather.run_weather` with a process pool of 2 workers: wall time
-   including the pool start, missions per second, and the CPU time the workers reported
-   (sum of their per-run wall times, ``wall_s``).
+   including the pool start, missions per second, and the time the workers reported: the sum
+   of their per-run wall times (``wall_s``) and CPU times (``cpu_s``); the CPU sum over the
+   workers is what the campaign takes on free cores.
 """
 
 from __future__ import annotations
@@ -78,7 +79,8 @@ def campaign(runs: int, workers: int) -> dict:
         res = run_weather(spec, tmp, engine="processes", workers=workers, figures=False)
         wall = time.perf_counter() - t0
     return {"missions": spec.total, "wall_s": wall, "per_s": spec.total / wall,
-            "worker_s": float(res.rows["wall_s"].sum()), "errors": res.summary["errors"]}
+            "worker_s": float(res.rows["wall_s"].sum()),
+            "worker_cpu_s": float(res.rows["cpu_s"].sum()), "errors": res.summary["errors"]}
 
 
 def main():
@@ -99,8 +101,9 @@ def main():
               f"{m['wall_s']:.3f} s, cpu {m['cpu_s']:.3f} s ({m['us_per_step']:.1f} us/step)")
     c = campaign(a.runs, a.workers)
     print(f"weather campaign: {c['missions']} missions on {a.workers} workers in "
-          f"{c['wall_s']:.1f} s wall ({c['per_s']:.1f} missions/s), worker time "
-          f"{c['worker_s']:.1f} s, errors {c['errors']}, load average "
+          f"{c['wall_s']:.1f} s wall ({c['per_s']:.1f} missions/s), worker wall "
+          f"{c['worker_s']:.1f} s, worker CPU {c['worker_cpu_s']:.1f} s (on {a.workers} free "
+          f"cores: {c['worker_cpu_s'] / a.workers:.1f} s), errors {c['errors']}, load average "
           f"{os.getloadavg()[0]:.1f}")
 
 

@@ -177,13 +177,13 @@ def _setup(spec: WeatherSpec, case: str):
 
 
 def fly_item(spec: WeatherSpec, item: WeatherItem) -> dict:
-    """One row: the item, sigma, end reason, :data:`METRICS`, compute time, worker;
+    """One row: the item, sigma, end reason, :data:`METRICS`, wall and CPU time (s), worker;
     on an exception the error instead (the other runs go on)."""
     import dataclasses
 
     from ..scenarios.mission_metrics import mission_metrics
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     sigma = spec.sigmas[item.sigma_index]
     row = {"sigma_index": item.sigma_index, "sigma": sigma, "run": item.run,
            "seed": item.seed, "case": item.case, "error": None}  # fmt: skip
@@ -196,6 +196,7 @@ def fly_item(spec: WeatherSpec, item: WeatherItem) -> dict:
     except Exception as exc:  # recorded with its seed
         row["error"] = f"{type(exc).__name__}: {exc}"
     row["wall_s"] = time.perf_counter() - t0
+    row["cpu_s"] = time.process_time() - c0
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     return row
 

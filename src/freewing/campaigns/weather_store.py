@@ -27,7 +27,7 @@ def schema():
             ("seed", pa.uint64()), ("case", pa.string()), ("error", pa.string()),
             ("end_reason", pa.string())]  # fmt: skip
     cols += [(m, pa.float64()) for m in METRICS]
-    cols += [("wall_s", pa.float64()), ("worker", pa.string())]
+    cols += [("wall_s", pa.float64()), ("cpu_s", pa.float64()), ("worker", pa.string())]
     return pa.schema(cols)
 
 

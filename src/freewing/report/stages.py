@@ -239,5 +239,6 @@ def stages() -> list[Stage]:
               {"damping_factor": k, "length": _c("gust_length"), "sigma": _c("gust_sigma"),
                **flight}, _spectra),
         Stage("mission", "beyond the paper: the whole parabola, planning, weather",
-              {"weather_runs": 8, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
+              {"plan_speeds": (90.0, 110.0), "plan_angles_deg": (40.0, 60.0),
+               "weather_runs": 6, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
     ]  # fmt: skip
