@@ -29,6 +29,7 @@ numbers as an uninterrupted one.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -155,10 +156,15 @@ class WeatherSpec:
         (:func:`freewing.campaigns.code_version`) and this module's source."""
         from .spec import code_version
 
-        src = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
         text = json.dumps({"arguments": self.arguments(), "code": code_version(),
-                           "weather": src}, sort_keys=True, separators=(",", ":"))
+                           "weather": _source_hash()}, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+@functools.cache
+def _source_hash() -> str:
+    """sha256 (16 hex digits) of this module: it computes the rows."""
+    return hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
 
 
 # ------------------------------------------------------------------------ flying (workers)
