@@ -272,8 +272,11 @@ def weather_cmd(
             cells.append(f"{d['fraction']:.2f} [{d['ci'][0]:.2f}, {d['ci'][1]:.2f}]")
         t.add_row(f"{sig:g}", *cells)
     con.print(t)
+    def sig(v):
+        return "none of the grid" if v is None else f"sigma = {v:g} m/s"
+
     for case in spec.cases:
         c = s["cases"][case]
-        con.print(f"{case}: P >= {spec.level:g} up to sigma = {c['sigma_available']} m/s "
-                  f"(lower bound: {c['sigma_available_lower_bound']} m/s)")
+        con.print(f"{case}: P >= {spec.level:g} up to {sig(c['sigma_available'])} (95 % "
+                  f"lower bound: up to {sig(c['sigma_available_lower_bound'])})")
     con.print(f"folder {res.folder}; figure {', '.join(str(p) for p in res.figures)}")
