@@ -115,9 +115,10 @@ def _gust_at(gust, gdt, t, ctrl, k0):
 
 @_jit
 def mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, ramp, thrust,
-                law, gust, gdt, delay, u_open, dy, ctrl, diag, out):
-    """dy (19,) of the closed loop at t; fills ctrl (9,), diag, out. Returns 0, or the end
-    reason code of a state outside the atmosphere range (2) or not finite (1)."""
+                law, gust, gdt, delay, u_open, r3, dy, ctrl, diag, out):
+    """dy (19,) of the closed loop at t; fills ctrl (9,), diag, out (u_open (3,), r3 (3,):
+    scratch). Returns 0, or the end reason code of a state outside the atmosphere range (2) or
+    not finite (1)."""
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
         return 2 if math.isfinite(alt) else 1
@@ -143,7 +144,6 @@ def mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, r
         qbar = 0.5 * isa_core(alt)[0] * (y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
         d_ff = sp[_DE0] + sp[_DEG] * n_ref * sp[_WS] / qbar
         d_c = elevator_command(n_ref, d_ff, y[16], y[18], y[11], fw)
-        r3 = np.empty(3)
         rates(n_ref, d_c, y[15], y[16], out[8], fw, r3)
         dy[14] = 0.0
         dy[15] = r3[0]
@@ -245,6 +245,7 @@ def mission_run(y0, dt, stride, plant, damping, aero_on, locked, payload, g, cp0
     sdiag = np.zeros(N_DIAG)
     sout = np.empty(N_OUT)
     u_open = np.zeros(3)
+    r3 = np.empty(3)
     cp = cp0.copy()
     ramp = np.zeros(4)
     for i in range(LOG.shape[0]):
@@ -265,7 +266,7 @@ def mission_run(y0, dt, stride, plant, damping, aero_on, locked, payload, g, cp0
     while True:
         t = k * dt
         r = mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, ramp,
-                        thrust, law, gust, gdt, delay, u_open, K[0], ctrl, diag, out)
+                        thrust, law, gust, gdt, delay, u_open, r3, K[0], ctrl, diag, out)
         if r == 0 and not (_finite(y) and _finite(K[0]) and _finite(out)):
             r = 1
         if r != 0:
@@ -362,8 +363,8 @@ def mission_run(y0, dt, stride, plant, damping, aero_on, locked, payload, g, cp0
             for i in range(N_AUG):
                 tmp[i] = y[i] + c * K[j - 1, i]
             r = mission_rhs(t + c, tmp, plant, damping, aero_on, locked, payload, g, cp, fw, sp,
-                            ramp, thrust, law, gust, gdt, delay, u_open, K[j], sctrl, sdiag,
-                            sout)
+                            ramp, thrust, law, gust, gdt, delay, u_open, r3, K[j], sctrl,
+                            sdiag, sout)
             if r != 0:
                 break
         if r != 0:
