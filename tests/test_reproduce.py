@@ -24,8 +24,10 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-#: 8 stages and one cached outcome per reading (freewing.report.readings.READINGS)
-N_STAGES = 8 + 4
+#: 9 stages and one cached outcome per reading (freewing.report.readings.READINGS)
+N_STAGES = 9 + 4
+#: PNG-only figures of the "whole parabola" section (freewing.scenarios.mission_report).
+MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 
 
 def cli(*args, timeout=600):
@@ -49,6 +51,8 @@ def test_writes_report_results_figures_and_data(cold):
     assert f"report: {out / 'report.html'}" in stdout
     assert f"0 of {N_STAGES} stages from the cache" in stdout
     assert (out / "figures" / "gust_encounter.png").stat().st_size > 10_000
+    for name in MISSION_FIGURES:
+        assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
     for name in FIGURES:
         assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
         assert (out / "figures" / f"{name}.svg").read_text().lstrip().startswith("<?xml")
@@ -61,7 +65,7 @@ def test_writes_report_results_figures_and_data(cold):
     changing = [x["key"] for x in r["robustness"]["readings"] if x["changed"]]
     for key in changing:
         assert (out / "figures" / f"reading_{key}.png").stat().st_size > 10_000
-    n_figures = len(FIGURES) + 1 + len(changing)
+    n_figures = len(FIGURES) + 1 + len(changing) + len(MISSION_FIGURES)
     assert html.count('<img src="data:image/png;base64,') == n_figures
     assert html.count("<figcaption>") == n_figures
     assert r["robustness"]["headline"]["text"] in html.replace("&#x27;", "'")

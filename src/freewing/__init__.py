@@ -10,9 +10,11 @@ The workflow, one call each (``import freewing as fw``)::
     fw.step_response(model, tr)           # steps: nonlinear and linear (paper Figs. 4, 5)
     fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, compiled RK4 (fw.SimulationResult)
     fw.run_scenario("zero-g")             # scenarios: the paper's reduced-g trajectories
+    fw.fly_mission(fw.MissionSpec())      # mission: a whole parabola from level flight and back
     fw.gust_encounter()                   # gusts: one fw.Dryden turbulence field, three aircraft
     fw.gust_models(ac)                    # gusts: transfer functions, PSDs, variances (Fig. 10)
     fw.run_campaign(fw.CampaignSpec(...), folder)  # campaigns: Monte Carlo, resumable
+    fw.run_weather(fw.WeatherSpec(...), folder)    # campaigns: the mission's weather availability
     fw.sweep(...), fw.optimize(...)       # design: grid sweeps and optimisation
     fw.reproduce()                        # report: the paper's whole study as one HTML page
 
@@ -73,7 +75,10 @@ _EXPORTS = {
     "gust_models": "freewing.analysis",
     "GustModels": "freewing.analysis",
     "variance_table": "freewing.analysis",
-    # scenarios (the mission of issue 14 joins here: "mission": "freewing.scenarios")
+    # scenarios, and beyond the paper the whole parabolic mission
+    "fly_mission": "freewing.scenarios",
+    "MissionSpec": "freewing.scenarios",
+    "MissionResult": "freewing.scenarios",
     "run_scenario": "freewing.scenarios",
     "run_cases": "freewing.scenarios",
     "reduced_g_metrics": "freewing.scenarios",
@@ -84,6 +89,8 @@ _EXPORTS = {
     "run_campaign": "freewing.campaigns",
     "summarize": "freewing.campaigns",
     "load_rows": "freewing.campaigns",
+    "WeatherSpec": "freewing.campaigns",
+    "run_weather": "freewing.campaigns",
     # report
     "reproduce": "freewing.report",
     # design

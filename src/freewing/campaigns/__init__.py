@@ -10,7 +10,10 @@
 - :func:`summarize`, :func:`load_rows` -- distributions with confidence intervals and paired
   comparisons (:mod:`.summary`, :mod:`.stats`); figures (:mod:`.figures`).
 
-Command line: ``freewing montecarlo``.
+- :class:`WeatherSpec`, :func:`run_weather` -- weather availability of the whole mission
+  (:mod:`.weather`).
+
+Command line: ``freewing montecarlo``, ``freewing mission weather``.
 """
 
 from .campaign import CampaignResult, run_campaign
@@ -19,6 +22,7 @@ from .flights import CampaignSetup, fly_items
 from .spec import CampaignSpec, Item, code_version
 from .storage import computed_keys, load_rows
 from .summary import summarize
+from .weather import WeatherSpec, run_weather
 
 __all__ = [
     "CampaignResult",
@@ -28,11 +32,13 @@ __all__ = [
     "Item",
     "ProcessEngine",
     "SerialEngine",
+    "WeatherSpec",
     "code_version",
     "computed_keys",
     "fly_items",
     "load_rows",
     "make_engine",
     "run_campaign",
+    "run_weather",
     "summarize",
 ]

@@ -46,6 +46,7 @@ from freewing.config.base import (
     _in_symmetry_plane,
     _readonly,
 )
+from freewing.config.envelope import Envelope
 from freewing.errors import ConfigError
 from freewing.validation import shown
 
@@ -130,6 +131,7 @@ class Aircraft(ConfigModel):
     propulsion: Propulsion = Propulsion()
     limits: Limits = Limits()
     aerodynamic_model: AerodynamicModel = AerodynamicModel()
+    envelope: Envelope = Envelope()
 
     def require_aerodynamics(self, source: str = "aircraft") -> None:
         """Raise ConfigError naming the missing sections the aerodynamic model needs."""

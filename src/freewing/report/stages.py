@@ -298,6 +298,15 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, le
     return StageResult(data, figs, {"psd.csv": csv})
 
 
+def _mission(aircraft, figures=True, **params) -> StageResult:
+    """Beyond the paper: whole missions, planning and weather availability
+    (:func:`freewing.scenarios.mission_report.mission_study`; always with its figures: no
+    claim reads it, so the readings never run it)."""
+    from ..scenarios.mission_report import mission_study
+
+    return StageResult(*mission_study(aircraft, **params))
+
+
 def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
     """The stages in the order they run, with the model ``options`` (:data:`OPTIONS`; None:
     the paper's) and ``figures`` (False: numbers only)."""
@@ -324,6 +333,9 @@ def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
         Stage("spectra", "gust PSDs and variances (Fig. 10)",
               {"length": _c("gust_length"), "sigma": _c("gust_sigma"), **k, **flight},
               _spectra),
+        Stage("mission", "beyond the paper: the whole parabola, planning, weather",
+              {"plan_speeds": (90.0, 110.0), "plan_angles_deg": (40.0, 60.0),
+               "weather_runs": 6, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
     ]  # fmt: skip
     return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
             for s in out]
