@@ -98,7 +98,13 @@ def test_init_writes_loadable_commented_copy(tmp_path, capsys):
 def test_variance_json_has_exact_keys(capsys):
     d = run_json(capsys, "variance", "--json")
     rows = d["variances"]
-    assert set(d["units"]) == {k for k in rows[0] if k.startswith("var_")}
+    assert set(d["units"]) == {k for k in rows[0] if k.startswith("var_")} | {"unstable"}
+    # the reference aircraft's uncontrolled free wing has a slowly divergent mode: named, and
+    # its Lyapunov variances are null (unbounded), the PSD integrals still given
+    for name, (re, _) in d["unstable"].items():
+        assert re > 0
+        assert all(r["var_nz_lyapunov"] is None for r in rows if r["configuration"] == name)
+        assert all(r["var_nz_psd"] > 0 for r in rows if r["configuration"] == name)
     keys = {"configuration", "gust", "var_nx_psd", "var_nx_lyapunov", "var_nz_psd",
             "var_nz_lyapunov"}  # fmt: skip
     assert [set(r) for r in rows] == [keys] * 8

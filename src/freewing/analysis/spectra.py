@@ -168,18 +168,19 @@ class UnstableLoopError(FreewingError, ValueError):
     exist (a one-line message naming the configuration and the eigenvalue)."""
 
 
-def require_stable(models: GustModels) -> GustModels:
-    """``models`` if no configuration has an eigenvalue with real part > 1e-6 1/s, else
-    UnstableLoopError naming the first that has (e.g. too little hinge damping)."""
+def unstable_configurations(models: GustModels, tol: float = 1e-6) -> dict[str, complex]:
+    """{configuration: its most unstable eigenvalue (1/s)} of every closed loop of ``models``
+    with an eigenvalue of real part > ``tol``. Such a loop has no stationary gust response:
+    its variances are unbounded (Lyapunov NaN in :func:`variance_table`), and its "PSD" is the
+    frequency-domain |H(j omega)|^2 S_gg that the paper's method computes whatever the
+    stability."""
+    out = {}
     for name, sys in models.systems.items():
         eig = np.linalg.eigvals(sys.A)
         worst = eig[np.argmax(eig.real)]
-        if worst.real > 1e-6:
-            raise UnstableLoopError(f"configuration {name!r}: the closed loop is unstable "
-                                    f"(eigenvalue {worst:.4g} 1/s), so its gust spectra and "
-                                    "variances do not exist; more hinge damping "
-                                    "(--damping-factor) may stabilise it")  # fmt: skip
-    return models
+        if worst.real > tol:
+            out[name] = complex(worst)
+    return out
 
 
 def _stable_part(A, B, C, tol: float = 1e-9):

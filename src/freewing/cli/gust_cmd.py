@@ -29,15 +29,19 @@ DAMPING_OPTION = typer.Option(
 
 
 def _models(config, damping_factor):
-    from ..analysis.spectra import gust_models
+    """The gust models and a one-line note on every unstable closed loop (stderr)."""
+    from ..analysis.spectra import gust_models, unstable_configurations
     from ..validation import number
 
-    # the PSDs and variances are those of a stable loop: some extra damping is needed
     number("--damping-factor", damping_factor, 0.0, 1e4, low_open=True)
-
-    from ..analysis.spectra import require_stable
-
-    return require_stable(gust_models(load_aircraft(config), damping_factor=damping_factor))
+    models = gust_models(load_aircraft(config), damping_factor=damping_factor)
+    unstable = unstable_configurations(models)
+    for name, eig in unstable.items():
+        typer.echo(f"note: configuration {name!r} has an unstable mode (eigenvalue "
+                   f"{eig.real:.4g}{eig.imag:+.4g}j 1/s): its variances are unbounded (Lyapunov "
+                   "NaN); its PSD is |H(jω)|² S_gg, the paper's frequency-domain quantity, "
+                   "not the spectrum of a stationary response", err=True)
+    return models, unstable
 
 
 @app.command()
@@ -50,7 +54,7 @@ def psd(
     gust transfer functions [g/(m/s)], four configurations (paper Fig. 10)."""
     from ..report.figures import psd_figure, save, transfer_figure
 
-    models = _models(config, damping_factor)
+    models, _ = _models(config, damping_factor)
     formats = ("png", "svg")
     paths = save(psd_figure(models), out / "psd", formats) + save(transfer_figure(models),
                                                                   out / "transfer", formats)
@@ -69,9 +73,13 @@ def variance(
     the PSD and by the Lyapunov equation."""
     from ..analysis.spectra import variance_table
 
-    rows = variance_table(_models(config, damping_factor))
+    models, unstable = _models(config, damping_factor)
+    rows = variance_table(models)
     if json_out:
-        print_json({"variances": rows}, units=VARIANCE_UNITS)
+        print_json({"variances": rows,
+                    "unstable": {k: [v.real, v.imag] for k, v in unstable.items()}},
+                   units={**VARIANCE_UNITS, "unstable": "1/s (real, imaginary part of the most "
+                          "unstable eigenvalue)"})  # fmt: skip
         return
     t = table("Gust-induced variances [g²]: PSD integral and Lyapunov equation")
     for col in ("configuration", "gust", "σ²_nx PSD", "σ²_nx Lyap.", "σ²_nz PSD", "σ²_nz Lyap."):
