@@ -10,7 +10,9 @@ imported: any edit anywhere in the package gives a fresh cache, an unchanged tre
 Subprocesses started by the tests (CLI, Dask workers) inherit the variable.
 
 A ``NUMBA_CACHE_DIR`` set by the user is kept as the parent of the keyed directories. Keyed
-directories unused for a week are removed.
+directories unused for a week are removed. ``FREEWING_NUMBA_CACHE_KEY`` replaces the hash by a
+fixed key: only for tools that change pure-Python modules alone and know the kernels are
+unchanged (scripts/mutation.py on ``analysis/``).
 """
 
 from __future__ import annotations
@@ -68,7 +70,8 @@ def _key_numba_cache() -> None:
     root = _cache_root()
     # remember the root for subprocesses, which see NUMBA_CACHE_DIR already keyed
     os.environ["FREEWING_NUMBA_CACHE_ROOT"] = str(root)
-    keyed = root / f"src-{package_source_hash()[:20]}"
+    key = os.environ.get("FREEWING_NUMBA_CACHE_KEY") or package_source_hash()[:20]
+    keyed = root / f"src-{key}"
     keyed.mkdir(parents=True, exist_ok=True)
     os.utime(keyed)
     os.environ["NUMBA_CACHE_DIR"] = str(keyed)

@@ -12,7 +12,8 @@ from numba.core import config
 
 def test_session_cache_is_keyed_on_the_current_sources():
     keyed = Path(os.environ["NUMBA_CACHE_DIR"])
-    assert keyed.name == f"src-{conftest.package_source_hash()[:20]}"
+    key = os.environ.get("FREEWING_NUMBA_CACHE_KEY") or conftest.package_source_hash()[:20]
+    assert keyed.name == f"src-{key}"
     assert Path(config.CACHE_DIR) == keyed
 
 

@@ -1,0 +1,193 @@
+#!/usr/bin/env python
+"""Mutation score of freewing's physics (core/ and analysis/) with cosmic-ray.
+
+    pip install ".[mutation]"
+    python scripts/mutation.py core --sample 120 --seed 18      # or: analysis, all
+    python scripts/mutation.py core --sample 0                   # every mutant (hours)
+
+What it does, per target (``src/freewing/<target>``):
+
+1. copies src/, tests/, pyproject.toml and scripts/mutation_nojit.py into a fresh work folder
+   (default /tmp/freewing-mutation/<target>), because cosmic-ray edits the source in place;
+2. ``cosmic-ray init`` (every mutant of every operator), then drops the operators that cannot
+   make a plausible physics error and only produce type errors on floats (bitwise, shift,
+   modulo, floor division: killed at once, they would only inflate the score) and the removal
+   of decorators (with the JIT disabled, ``@njit`` does nothing), and keeps a random sample of
+   ``--sample`` of the rest (``--seed``);
+3. ``cosmic-ray baseline`` (the unmutated tests must pass), then ``cosmic-ray exec``;
+4. writes <work>/<target>-report.md: score = killed / (killed + survived), and every
+   surviving mutant's diff, for docs/testing.md.
+
+Speed. For core/ the Numba kernels would recompile for every mutant (tens of seconds of CPU
+each); the runs set NUMBA_DISABLE_JIT=1 and load the pytest plugin scripts/mutation_nojit.py
+(pure-Python meanings of the two intrinsics), so a mutant costs one pytest start plus the
+tests in plain Python. analysis/ is plain Python: its runs keep the JIT and a fixed Numba cache
+key (FREEWING_NUMBA_CACHE_KEY, see tests/conftest.py), so the kernels compile once.
+
+Not run in CI (see docs/testing.md for the measured duration).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import random
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: The physics test subset run against each target's mutants (fast, sensitive files first:
+#: pytest -x stops at the first failure).
+TESTS = {
+    "core": ["tests/test_aero_reference.py", "tests/test_equations.py",
+             "tests/test_payload_transport.py"],
+    "analysis": ["tests/test_flight_characteristics.py", "tests/test_spectra.py"],
+}  # fmt: skip
+
+#: Operators left out (regex on cosmic-ray's operator name), with the reason above.
+EXCLUDED_OPERATORS = re.compile(
+    r"_(BitAnd|BitOr|BitXor|LShift|RShift|Mod|FloorDiv)$|/RemoveDecorator$|_Invert$")
+
+
+def _run(cmd, cwd, env, log):
+    with open(log, "a") as fh:
+        fh.write(f"$ {' '.join(map(str, cmd))}\n")
+        fh.flush()
+        return subprocess.run(cmd, cwd=cwd, env=env, stdout=fh, stderr=subprocess.STDOUT)
+
+
+def _prepare(target: str, work: Path) -> Path:
+    if work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True)
+    for name in ("src", "tests"):
+        shutil.copytree(ROOT / name, work / name,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    shutil.copy(ROOT / "pyproject.toml", work)
+    (work / "scripts").mkdir()
+    shutil.copy(ROOT / "scripts" / "mutation_nojit.py", work / "scripts")
+    return work
+
+
+def _environment(target: str, work: Path) -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(work / "src"), str(work / "scripts")])
+    env["FREEWING_NUMBA_CACHE_ROOT"] = str(work / "numba-cache")
+    if target == "core":
+        env["NUMBA_DISABLE_JIT"] = "1"
+    else:  # analysis/ holds no kernels: compile them once for the whole run
+        digest = hashlib.sha256()
+        for path in sorted((work / "src").rglob("*.py")):
+            digest.update(path.read_bytes())
+        env["FREEWING_NUMBA_CACHE_KEY"] = "mutation-" + digest.hexdigest()[:16]
+        env.pop("NUMBA_DISABLE_JIT", None)
+    return env
+
+
+def _config(target: str, work: Path, timeout: float) -> Path:
+    tests = " ".join(TESTS[target])
+    plugin = "-p mutation_nojit " if target == "core" else ""
+    cfg = work / f"{target}.toml"
+    cfg.write_text(
+        "[cosmic-ray]\n"
+        f'module-path = "src/freewing/{target}"\n'
+        f"timeout = {timeout}\n"
+        "excluded-modules = []\n"
+        f'test-command = "{sys.executable} -m pytest -x -q -p no:cacheprovider {plugin}{tests}"\n'
+        "\n[cosmic-ray.distributor]\n"
+        'name = "local"\n'
+    )
+    return cfg
+
+
+def _select(session: Path, sample: int, seed: int) -> tuple[int, int, int]:
+    """Mark excluded operators and the unsampled rest as skipped; (total, eligible, kept)."""
+    from cosmic_ray.work_db import WorkDB, use_db
+    from cosmic_ray.work_item import WorkerOutcome, WorkResult
+
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        items = sorted(db.work_items, key=lambda w: w.job_id)
+        eligible = [w for w in items
+                    if not any(EXCLUDED_OPERATORS.search(m.operator_name) for m in w.mutations)]
+        kept = eligible if sample <= 0 or sample >= len(eligible) else random.Random(
+            seed).sample(eligible, sample)  # fmt: skip
+        keep_ids = {w.job_id for w in kept}
+        skipped = WorkResult(worker_outcome=WorkerOutcome.SKIPPED)
+        db.set_multiple_results([w.job_id for w in items if w.job_id not in keep_ids], skipped)
+    return len(items), len(eligible), len(kept)
+
+
+def _report(target: str, session: Path, counts, seconds: float, out: Path) -> dict:
+    from cosmic_ray.work_db import WorkDB, use_db
+    from cosmic_ray.work_item import TestOutcome, WorkerOutcome
+
+    killed, survived, incompetent = 0, [], 0
+    with use_db(str(session), WorkDB.Mode.open) as db:
+        for item, result in db.completed_work_items:
+            if result.worker_outcome == WorkerOutcome.SKIPPED:
+                continue
+            if result.test_outcome == TestOutcome.KILLED:
+                killed += 1
+            elif result.test_outcome == TestOutcome.SURVIVED:
+                m = item.mutations[0]
+                survived.append({"job": item.job_id, "module": str(m.module_path),
+                                 "line": m.start_pos[0], "operator": m.operator_name,
+                                 "diff": result.diff or ""})  # fmt: skip
+            else:
+                incompetent += 1
+    total, eligible, kept = counts
+    tested = killed + len(survived)
+    summary = {"target": target, "mutants": total, "eligible": eligible, "sampled": kept,
+               "killed": killed, "survived": len(survived), "incompetent": incompetent,
+               "score": killed / tested if tested else None, "seconds": round(seconds),
+               "tests": TESTS[target]}  # fmt: skip
+    lines = [f"# Mutation run: src/freewing/{target}", "", "```json",
+             json.dumps(summary, indent=1), "```", "", "## Surviving mutants", ""]
+    for s in sorted(survived, key=lambda s: (s["module"], s["line"])):
+        lines += [f"### {Path(s['module']).name}:{s['line']} {s['operator'].split('/')[-1]} "
+                  f"(job {s['job']})", "", "```diff", s["diff"].strip(), "```", ""]
+    out.write_text("\n".join(lines))
+    (out.with_suffix(".json")).write_text(json.dumps({"summary": summary, "survived": survived},
+                                                     indent=1))
+    return summary
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("target", choices=["core", "analysis", "all"])
+    ap.add_argument("--sample", type=int, default=120,
+                    help="mutants per target, drawn at random (0 = all)")
+    ap.add_argument("--seed", type=int, default=18)
+    ap.add_argument("--timeout", type=float, default=900.0, help="s per mutant")
+    ap.add_argument("--work", type=Path, default=Path("/tmp/freewing-mutation"))
+    args = ap.parse_args(argv)
+    targets = ["core", "analysis"] if args.target == "all" else [args.target]
+    for target in targets:
+        work = _prepare(target, args.work / target)
+        env = _environment(target, work)
+        cfg = _config(target, work, args.timeout)
+        session, log = work / f"{target}.sqlite", work / f"{target}.log"
+        t0 = time.monotonic()
+        if _run(["cosmic-ray", "init", cfg, session], work, env, log).returncode:
+            sys.exit(f"cosmic-ray init failed, see {log}")
+        counts = _select(session, args.sample, args.seed)
+        print(f"{target}: {counts[0]} mutants, {counts[1]} eligible, {counts[2]} to run",
+              flush=True)  # fmt: skip
+        if _run(["cosmic-ray", "baseline", cfg], work, env, log).returncode:
+            sys.exit(f"the unmutated tests fail, see {log}")
+        _run(["cosmic-ray", "exec", cfg, session], work, env, log)
+        summary = _report(target, session, counts, time.monotonic() - t0,
+                          work / f"{target}-report.md")
+        print(json.dumps(summary), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
