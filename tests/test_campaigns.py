@@ -169,7 +169,7 @@ def test_interrupted_campaign_resumes_without_loss_or_repeat(tmp_path, sig, engi
     again completes it; the result equals an uninterrupted campaign's, and the log shows every
     run stored exactly once."""
     if engine == "--local-cluster":
-        pytest.importorskip("distributed")
+        import distributed  # noqa: F401  (declared in the [test] extra: missing fails, not skips)
     out = tmp_path / "mc"
     extra = (engine,) if engine == "--serial" else (engine, "--workers", "2")
     proc = subprocess.Popen(_cli(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,

@@ -13,23 +13,48 @@ from freewing.equations import codegen, generated
 from freewing.equations.derivation import derive, trig_coefficients
 
 
+#: Output shape of every generated function (its last argument); a function missing here fails
+#: the test below, so a new one cannot escape the comparison.
+OUTPUT_SHAPES = {
+    "mass_matrix_coefficients": (5, 7, 7),
+    "gravity_coefficients": (5, 7, 3),
+    "first_moment_coefficients": (5, 3),
+    "right_wing_point_jacobian_coefficients": (5, 3, 7),
+    "left_wing_point_jacobian_coefficients": (5, 3, 7),
+    "right_wing_rotation_coefficients": (5, 3, 3),
+    "left_wing_rotation_coefficients": (5, 3, 3),
+}
+
+
+def _functions(namespace) -> set[str]:
+    return {k for k, v in vars(namespace).items() if callable(v) and k.endswith("_coefficients")}
+
+
 def test_regeneration_reproduces_committed_module():
+    """Textually when the SymPy version is the one that wrote the file; always numerically, for
+    every generated function (another SymPy version may order CSE temporaries differently)."""
     source = codegen.generate_source()
     committed = codegen.GENERATED_PATH.read_text()
-    header_version = f"with SymPy {sp.__version__}."
-    if header_version in committed:
+    if f"with SymPy {sp.__version__}." in committed:
         assert source == committed, "run `freewing equations --regenerate`"
-    else:  # another SymPy version may order CSE temporaries differently: compare numerically
-        ns: dict = {}
-        exec(compile(source, "<regenerated>", "exec"), ns)
-        rng = np.random.default_rng(0)
+    ns: dict = {}
+    exec(compile(source, "<regenerated>", "exec"), ns)
+    regenerated = type("Regenerated", (), {k: staticmethod(v) for k, v in ns.items()
+                                           if callable(v)})  # fmt: skip
+    assert _functions(generated) == set(OUTPUT_SHAPES) == _functions(regenerated)
+    rng = np.random.default_rng(0)
+    for trial in range(3):
         mp = rng.normal(size=25)
-        for name in ("mass_matrix_coefficients", "gravity_coefficients"):
-            a, b = np.empty((5, 7, 7 if "mass" in name else 3)), None
-            b = np.empty_like(a)
-            getattr(generated, name)(mp, a)
-            ns[name](mp, b)
-            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+        r = rng.normal(size=3)
+        for name, shape in OUTPUT_SHAPES.items():
+            args = (mp, r) if "point_jacobian" in name else (mp,)
+            a, b = np.full(shape, np.nan), np.full(shape, np.nan)
+            getattr(generated, name)(*args, a)
+            ns[name](*args, b)
+            assert np.all(np.isfinite(a)), name  # every entry written
+            # same expressions, possibly another CSE order: round-off only
+            np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13 * np.abs(a).max(),
+                                       err_msg=f"{name} (trial {trial})")
 
 
 def test_trig_coefficients_reconstruct_mass_matrix():

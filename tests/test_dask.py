@@ -6,12 +6,11 @@ from __future__ import annotations
 import os
 import time
 
+import distributed  # declared in the [test] extra: a missing install fails, never skips
 import numpy as np
 import pytest
 
 from freewing.campaigns import CampaignSpec, DaskEngine, computed_keys, run_campaign
-
-distributed = pytest.importorskip("distributed")
 
 KEY = ["run", "case", "wing"]
 

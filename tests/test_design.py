@@ -125,8 +125,10 @@ def test_sweep_table_has_the_documented_columns_and_order(base):
 
 
 def test_one_dimensional_sweep_equals_a_direct_spectra_computation(base):
-    """Independent check: the sweep's sigma_nz at Lambda = 15 deg against freewing.analysis.
-    spectra (its own trims, interconnections, Lyapunov equations and PSD integrals)."""
+    """The sweep's sigma_nz at Lambda = 15 deg against freewing.analysis.spectra with its own
+    trims and interconnections: independently of the sweep's Lyapunov route through the PSD
+    integral (achieved 1.0e-4 relative, the quadrature's accuracy), and against spectra's
+    Lyapunov route, which is the same computation as the sweep's, at round-off (achieved 0)."""
     ac = base.aircraft
     for conf in ("free", "free+alpha", "free+alpha+moment"):
         res = sweep([parse_grid("sweep=5,15", ac)], base, Study(conf), sensitivity=False)
@@ -136,9 +138,9 @@ def test_one_dimensional_sweep_equals_a_direct_spectra_computation(base):
             psd = math.sqrt(sum(gm.variance_psd(conf, g, r) for g in "uw"))
             lyap = math.sqrt(sum(gm.variance_lyapunov(conf, g, r) for g in "uw"))
             ours = row[f"sigma_{r.replace('_', '')}"]
-            assert ours == pytest.approx(psd, rel=2e-4), (conf, r)
-            # spectra's own Lyapunov route agrees with its PSD integral to ~1 % (its test)
-            assert ours == pytest.approx(lyap, rel=1e-2), (conf, r)
+            assert ours == pytest.approx(psd, rel=1e-3), (conf, r)  # achieved 1.0e-4
+            # the same code path (Lyapunov equations of the same systems): round-off only
+            assert ours == pytest.approx(lyap, rel=1e-12), (conf, r)
 
 
 def test_sensitivities_are_central_differences(base):

@@ -39,10 +39,12 @@ def lins(pair):
     return linearize(free, tf), linearize(fixed, tx)
 
 
-def test_trim_reproduces_paper_within_half_percent(pair):
+def test_trim_reproduces_paper(pair):
     (_, tf), _ = pair
     for key, value in PAPER_TRIM.items():
-        assert getattr(tf, key) == pytest.approx(value, rel=5e-3), key
+        # the reference aircraft is calibrated to these values (scripts/calibrate_reference.py);
+        # achieved: 1.2e-6 relative (thrust), tolerance ~10x
+        assert getattr(tf, key) == pytest.approx(value, rel=1.5e-5), key
     assert tf.alpha == 0.0 and tf.residual < 1e-10
 
 
@@ -261,3 +263,31 @@ def test_trim_converges_or_raises(ref, sweep, dihedral, hinge_x, ac_x, tail_area
     assert r.residual < 1e-8
     values = [r.hinge_moment, r.elevator, r.thrust, r.wing_deflection, *r.state]
     assert np.all(np.isfinite(values))
+
+
+def test_trim_converges_over_most_of_the_design_space(ref):
+    """The property test above passes even if trim always raises; here 40 configurations drawn
+    from the same ranges (fixed seed) must mostly trim. Achieved: 37 of 40 trim; the other 3
+    exceed a limit (wing stall angle, elevator travel), none fails to converge. Required: at
+    least 34 (85 %) trimmed and at most 2 solver failures."""
+    rng = np.random.default_rng(18)
+    trimmed, solver_failures = 0, []
+    for _ in range(40):
+        u = rng.uniform
+        sweep, dihedral, hinge_x, ac_x = u(-20, 30), u(-10, 10), u(-0.2, 0.3), u(-0.25, 0.05)
+        tail_area, airspeed, altitude, cg_x = u(0.15, 0.6), u(50, 220), u(0, 8000), u(-0.3, 0.1)
+        ac = ref.replace(**{
+            "hinge.sweep_deg": sweep, "hinge.dihedral_deg": dihedral,
+            "hinge.position": [hinge_x, 0.0, 0.0], "wing.ac": [ac_x, 0.85, 0.0],
+            "tail.area": tail_area, "wing_half.cg": [cg_x, 0.85, 0.0],
+        })  # fmt: skip
+        try:
+            r = trim(fw.FreeWing(ac), airspeed=airspeed, altitude=altitude)
+        except TrimError as exc:
+            if "limit" not in str(exc):
+                solver_failures.append(str(exc))
+            continue
+        assert r.residual < 1e-8
+        trimmed += 1
+    assert trimmed >= 34, (trimmed, solver_failures)
+    assert len(solver_failures) <= 2, solver_failures

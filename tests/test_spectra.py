@@ -20,13 +20,14 @@ def table(models):
     return variance_table(models)
 
 
-def test_psd_and_lyapunov_variances_agree_within_one_percent(table):
+def test_psd_and_lyapunov_variances_agree(table):
+    """Achieved: 2.0e-4 relative (the PSD quadrature); tolerance 2e-3 (10x)."""
     assert len(table) == 8
     for row in table:
         for resp in ("nx", "nz"):
             a, b = row[f"var_{resp}_psd"], row[f"var_{resp}_lyapunov"]
             assert a > 0 and b > 0
-            assert a == pytest.approx(b, rel=0.01), row
+            assert a == pytest.approx(b, rel=2e-3), row
 
 
 @pytest.mark.parametrize("conf", ["fixed", "free+alpha+moment"])
