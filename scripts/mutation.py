@@ -4,6 +4,7 @@
     pip install ".[mutation]"
     python scripts/mutation.py core --sample 120 --seed 18      # or: analysis, all
     python scripts/mutation.py core --sample 0                   # every mutant (hours)
+    python scripts/mutation.py listed     # the issue's hand-made mutations: which tests fail
 
 What it does, per target (``src/freewing/<target>``):
 
@@ -50,6 +51,29 @@ TESTS = {
              "tests/test_payload_transport.py"],
     "analysis": ["tests/test_flight_characteristics.py", "tests/test_spectra.py"],
 }  # fmt: skip
+
+#: The hand-made mutations of issue 18 (file, original text, mutated text, what it breaks), each
+#: run against the tests of ``LISTED_TESTS`` without -x, so every catching test is listed.
+LISTED = [
+    ("core/rhs.py", "- qd * r[0] + p * wxr1", "+ qd * r[0] + p * wxr1",
+     "payload specific force: -q_dot r_x -> +q_dot r_x (omega_dot x r)"),
+    ("aerodynamics/parameters.py", '"deps_dalpha": co.downwash_gradient,',
+     '"deps_dalpha": co.downwash_gradient * 0.995,', "downwash gradient -0.5 %"),
+    ("core/eom.py", "w_dot = wdot[2] / (1.0 - z[2])", "w_dot = wdot[2] / (1.0 + z[2])",
+     "Sherman-Morrison 1 - z -> 1 + z"),
+    ("core/aero.py", "k = qSa * ap[18] * lag * dadw", "k = -qSa * ap[18] * lag * dadw",
+     "sign of the alpha-dot (F_wdot) term"),
+    ("core/aero.py", "vt2 = w + p * ry - q * rx - wt2", "vt2 = w + p * ry + q * rx - wt2",
+     "sign of the tail pitch-rate term"),
+    ("core/aero.py", "eps = ap[18] * (alpha_w - ap[6] - lag * dadth * x[13])",
+     "eps = ap[18] * (alpha_w - ap[6] + lag * dadth * x[13])", "sign of the downwash lag"),
+    ("core/eom.py", "c[0] += q * h[2] - r * h[1]", "c[0] += q * h[2] + r * h[1]",
+     "omega x (M omega) term, first row"),
+    ("core/rhs.py", "a0 = ud + q * w - r_ * v", "a0 = ud - q * w - r_ * v",
+     "omega x V term of the specific force"),
+]  # fmt: skip
+LISTED_TESTS = ["tests/test_aero_reference.py", "tests/test_payload_transport.py",
+                "tests/test_equations.py", "tests/test_flight_characteristics.py"]
 
 #: Operators left out (regex on cosmic-ray's operator name), with the reason above.
 EXCLUDED_OPERATORS = re.compile(
@@ -159,15 +183,44 @@ def _report(target: str, session: Path, counts, seconds: float, out: Path) -> di
     return summary
 
 
+def run_listed(work_root: Path) -> list[dict]:
+    """Apply each of :data:`LISTED` alone to a fresh copy and list the tests that fail."""
+    rows = []
+    for path, before, after, what in LISTED:
+        work = _prepare("listed", work_root / "listed")
+        source = work / "src" / "freewing" / path
+        text = source.read_text()
+        if text.count(before) != 1:
+            sys.exit(f"{path}: the text to mutate is not there exactly once: {before!r}")
+        source.write_text(text.replace(before, after))
+        env = _environment("analysis", work)  # JIT on: the trim tests run as in CI
+        env["FREEWING_NUMBA_CACHE_KEY"] = ""  # mutants in kernels: key on the sources
+        t0 = time.monotonic()
+        proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                               "-rf", *LISTED_TESTS], cwd=work, env=env, capture_output=True,
+                              text=True)  # fmt: skip
+        failed = sorted({line.split()[1].split("[")[0] for line in proc.stdout.splitlines()
+                         if line.startswith("FAILED ")})  # fmt: skip
+        rows.append({"mutation": what, "file": path, "failed_tests": failed,
+                     "seconds": round(time.monotonic() - t0)})  # fmt: skip
+        print(json.dumps(rows[-1]), flush=True)
+    (work_root / "listed.json").write_text(json.dumps(rows, indent=1))
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("target", choices=["core", "analysis", "all"])
+    ap.add_argument("target", choices=["core", "analysis", "all", "listed"],
+                    help="listed: the hand-made mutations of issue 18 (LISTED)")
     ap.add_argument("--sample", type=int, default=120,
                     help="mutants per target, drawn at random (0 = all)")
     ap.add_argument("--seed", type=int, default=18)
     ap.add_argument("--timeout", type=float, default=900.0, help="s per mutant")
     ap.add_argument("--work", type=Path, default=Path("/tmp/freewing-mutation"))
     args = ap.parse_args(argv)
+    if args.target == "listed":
+        run_listed(args.work)
+        return 0
     targets = ["core", "analysis"] if args.target == "all" else [args.target]
     for target in targets:
         work = _prepare(target, args.work / target)

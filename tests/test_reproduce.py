@@ -26,6 +26,20 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
 N_STAGES = 8
 
+#: The verdict of every scored claim of "Against the paper" (freewing.report.verdicts) on the
+#: reference aircraft, pinned: a verdict that flips fails here and must be updated in the same
+#: commit that explains why. Measured with `freewing reproduce` on the reference aircraft.
+EXPECTED_VERDICTS = {
+    "short_period": "agrees", "elevator_phugoid": "agrees", "wing_mode": "agrees",
+    "hinge_phugoid": "agrees", "alpha_transient": "agrees", "alpha_settling": "disagrees",
+    "nz_quality": "agrees", "gust_wing_adjusts": "agrees", "gust_alleviation": "agrees",
+    "gust_low": "agrees", "gust_short_period": "disagrees", "gust_alpha": "agrees",
+    "gust_moment": "agrees",
+    # the trim against the paper's (sec. IV.B)
+    "trim:hinge_moment": "agrees", "trim:elevator": "agrees", "trim:thrust": "agrees",
+    "trim:wing_deflection": "agrees",
+}  # fmt: skip
+
 
 def cli(*args, timeout=600):
     """Run ``python -m freewing *args`` in a fresh process: (return code, stdout, stderr)."""
@@ -85,9 +99,10 @@ def test_results_json_equals_the_library(cold):
     assert m["settling_time_s"]["value"] == run.metrics["settling_time_s"]
     assert r["meta"]["aircraft"]["content_hash"] == ac.content_hash()
     comp = r["comparison"]
-    assert len(comp["claims"]) == 13 and len(comp["trim"]) == 4
-    assert {c["verdict"] for c in comp["claims"] + comp["trim"]} <= {"agrees", "disagrees"}
-    assert all(t["verdict"] == "agrees" for t in comp["trim"])
+    verdicts = {c["key"]: c["verdict"] for c in comp["claims"]}
+    verdicts.update({f"trim:{t['quantity']}": t["verdict"] for t in comp["trim"]})
+    assert len(verdicts) == len(comp["claims"]) + len(comp["trim"])  # keys are unique
+    assert verdicts == EXPECTED_VERDICTS
 
 
 def test_second_run_hits_the_cache_and_fresh_recomputes(cold):
