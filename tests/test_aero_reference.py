@@ -222,3 +222,19 @@ def test_reference_aircraft_parameters_map_to_the_reference():
     assert tuple(ap[idx["fin_x"]: idx["fin_z"] + 1]) == tuple(ac.fin.position)
     assert tuple(ap[idx["ac_x"]: idx["ac_z"] + 1]) == tuple(ac.wing.ac)
     assert ap[idx["S"]] == ac.wing.area and ap[idx["S_h"]] == ac.tail.area
+
+
+def test_reference_aircraft_coefficients_follow_their_sources():
+    """The coefficient entries of the parameter vector against the formulas of their cited
+    sources, evaluated here: downwash gradient 2 C_L_alpha / (pi A) of an elliptically loaded
+    wing (Etkin & Reid, sec. 2.3) unless the file gives it, induced-drag factor 1 / (pi A e)
+    (Mulder et al., ch. 4). Round-off only (achieved: 0)."""
+    ac = Aircraft.reference()
+    ap, _ = aero_parameters_of(ac)
+    idx = {k: i for i, k in enumerate(AERO_PARAMETERS)}
+    A = ac.wing.span**2 / ac.wing.area
+    deps = ac.tail.downwash_gradient
+    if deps is None:
+        deps = 2.0 * ap[idx["CLa_w"]] / (np.pi * A)
+    assert ap[idx["deps_dalpha"]] == pytest.approx(deps, rel=1e-14)
+    assert ap[idx["k_w"]] == pytest.approx(1.0 / (np.pi * A * ac.wing.oswald_factor), rel=1e-14)
