@@ -48,8 +48,9 @@ ROOT = Path(__file__).resolve().parents[1]
 #: pytest -x stops at the first failure).
 TESTS = {
     "core": ["tests/test_aero_reference.py", "tests/test_equations.py",
-             "tests/test_payload_transport.py"],
-    "analysis": ["tests/test_flight_characteristics.py", "tests/test_spectra.py"],
+             "tests/test_outputs.py", "tests/test_payload_transport.py"],
+    "analysis": ["tests/test_modes_naming.py", "tests/test_flight_characteristics.py",
+                 "tests/test_spectra.py"],
 }  # fmt: skip
 
 #: The hand-made mutations of issue 18 (file, original text, mutated text, what it breaks), each
