@@ -116,7 +116,10 @@ def _controls(tr):
 
 
 def test_jacobians_agree_with_finite_differences(pair, lins):
-    """Independent two-point central differences with a different step."""
+    """Two-point central differences with a different step (of the same right-hand side, so
+    this checks the linearization's differencing, not the model). Achieved: A and C use 0.4 %
+    of rtol 1e-4 / atol 1e-6, hence 1e-5 / 1e-7 (~25x margin); B and D (elevator, nearly
+    linear) 2.3e-7 of rtol 1e-5 / atol 1e-7, hence 1e-7 / 1e-9 (~40x)."""
     (free, tf), _ = pair
     lin, _ = lins
     x0 = tf.state
@@ -131,16 +134,16 @@ def test_jacobians_agree_with_finite_differences(pair, lins):
         e = np.zeros(14)
         e[j] = h
         col = (f(x0 + e) - f(x0 - e)) / (2 * h)
-        np.testing.assert_allclose(lin.A[:, j], col[:14], rtol=1e-4, atol=1e-6, err_msg=name)
-        np.testing.assert_allclose(lin.C[: len(OUTPUTS), j], col[14:], rtol=1e-4, atol=1e-6,
+        np.testing.assert_allclose(lin.A[:, j], col[:14], rtol=1e-5, atol=1e-7, err_msg=name)
+        np.testing.assert_allclose(lin.C[: len(OUTPUTS), j], col[14:], rtol=1e-5, atol=1e-7,
                                    err_msg=name)
     h = 1e-5
     up = fw.Inputs(elevator=u0.elevator + h, thrust=u0.thrust, hinge_moment=u0.hinge_moment)
     dn = fw.Inputs(elevator=u0.elevator - h, thrust=u0.thrust, hinge_moment=u0.hinge_moment)
     col = (f(x0, up) - f(x0, dn)) / (2 * h)
     i = INPUT_NAMES.index("elevator")
-    np.testing.assert_allclose(lin.B[:, i], col[:14], rtol=1e-5, atol=1e-7)
-    np.testing.assert_allclose(lin.D[: len(OUTPUTS), i], col[14:], rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(lin.B[:, i], col[:14], rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(lin.D[: len(OUTPUTS), i], col[14:], rtol=1e-7, atol=1e-9)
 
 
 def test_linear_model_has_named_signals_and_longitudinal_part(lins):
