@@ -109,3 +109,25 @@ def test_other_names():
 def test_find_names_the_missing_mode(first):
     with pytest.raises(KeyError, match="spiral_x"):
         find(first, "spiral_x")
+
+
+def _modal(A, states, eigenvalues, vectors):
+    """Block on ``states`` with the given real eigenvalues and eigenvectors (columns)."""
+    idx = [STATE_NAMES.index(s) for s in states]
+    S = np.asarray(vectors, float)
+    A[np.ix_(idx, idx)] = S @ np.diag(eigenvalues) @ np.linalg.inv(S)
+
+
+def test_mixed_eigenvectors_are_named_by_the_sums_of_their_measures():
+    """A zero root whose z measure (0.5) is below the sum of the others (0.4 + 0.4) but above
+    their product is neutral, not altitude; a root with pitch attitude 1 and sideslip 0.5 is
+    longitudinal (the sum of the longitudinal measures counts theta)."""
+    A = np.zeros((14, 14))
+    _modal(A, ["z", "phi", "theta"], [-5e-7, -1.0, -2.0],
+           [[0.5 * V, 0.0, 0.0], [0.4, 1.0, 0.0], [0.4, 0.0, 1.0]])  # fmt: skip
+    names = {round(m.eigenvalue_real, 6): m.name for m in modes(_system(A), airspeed=V)}
+    assert names == {-0.0: "neutral", -1.0: "spiral", -2.0: "pitch_subsidence"}, names
+    B = np.zeros((14, 14))
+    _modal(B, ["theta", "v"], [-3.0, -0.5], [[1.0, 0.0], [0.5 * V, 1.0]])
+    names = {round(m.eigenvalue_real, 6): m.name for m in modes(_system(B), airspeed=V)}
+    assert names == {-3.0: "pitch_subsidence", -0.5: "spiral"}, names
