@@ -50,7 +50,8 @@ TESTS = {
     "core": ["tests/test_aero_reference.py", "tests/test_equations.py",
              "tests/test_outputs.py", "tests/test_payload_transport.py"],
     "analysis": ["tests/test_modes_naming.py", "tests/test_trim_conditions.py",
-                 "tests/test_flight_characteristics.py", "tests/test_spectra.py"],
+                 "tests/test_spectra_conditions.py", "tests/test_flight_characteristics.py",
+                 "tests/test_spectra.py"],
 }  # fmt: skip
 
 #: The hand-made mutations of issue 18 (file, original text, mutated text, what it breaks), each

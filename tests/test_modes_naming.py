@@ -34,8 +34,10 @@ def _system(A):
 
 @pytest.fixture(scope="module")
 def first():
-    """x, y: zero columns (integrators, removed); the other 12 states in 8 modes."""
+    """x, y: zero columns (integrators, removed; x's row is not zero: x_dot = u); the other
+    12 states in 8 modes."""
     A = np.zeros((14, 14))
+    A[STATE_NAMES.index("x"), STATE_NAMES.index("u")] = 1.0
     _pair(A, "u", "q", -0.01, 0.05, 1.0)  # speed (q is not measured): phugoid
     _pair(A, "w", "p", -2.0, 3.0, 1.0)  # alpha: short period
     _pair(A, "theta_w", "s", -4.0, 12.0, 1.0)  # hinge angle only: wing mode
@@ -131,3 +133,11 @@ def test_mixed_eigenvectors_are_named_by_the_sums_of_their_measures():
     _modal(B, ["theta", "v"], [-3.0, -0.5], [[1.0, 0.0], [0.5 * V, 1.0]])
     names = {round(m.eigenvalue_real, 6): m.name for m in modes(_system(B), airspeed=V)}
     assert names == {-3.0: "pitch_subsidence", -0.5: "spiral"}, names
+
+
+def test_a_nearly_real_pair_is_not_oscillatory():
+    """Imaginary parts up to 1e-9 1/s count as real (numerical noise of a real root)."""
+    A = np.zeros((14, 14))
+    _pair(A, "w", "p", -2.0, 1e-10, 1.0)
+    ms = modes(_system(A), airspeed=V)
+    assert [m.name for m in ms] == ["pitch_subsidence"], ms  # the pair counts once
