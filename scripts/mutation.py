@@ -48,7 +48,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: pytest -x stops at the first failure).
 TESTS = {
     "core": ["tests/test_aero_reference.py", "tests/test_equations.py",
-             "tests/test_outputs.py", "tests/test_payload_transport.py"],
+             "tests/test_outputs.py", "tests/test_kernels.py", "tests/test_payload_transport.py"],
     "analysis": ["tests/test_modes_naming.py", "tests/test_trim_conditions.py",
                  "tests/test_spectra_conditions.py", "tests/test_flight_characteristics.py",
                  "tests/test_spectra.py"],
