@@ -12,7 +12,6 @@ import sympy as sp
 from freewing.equations import codegen, generated
 from freewing.equations.derivation import derive, trig_coefficients
 
-
 #: Output shape of every generated function (its last argument); a function missing here fails
 #: the test below, so a new one cannot escape the comparison.
 OUTPUT_SHAPES = {

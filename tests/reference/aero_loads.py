@@ -162,12 +162,11 @@ def air_loads(params, aero, x, ctrl, gust_downwash="instant"):
             moments.append((ne.WING_BODY[side], np.array([0.0, qS * cbar * aero["cm_ac"], 0.0])))
         alphas[side] = a_i
         lift += qS * CL
-        dadw[side] = _complex_step(
-            lambda w, side=side, ac=ac: wing_alpha(
-                wing_point_air_velocity(params, x, side, ac, wind_w, w=w)), x[9])  # fmt: skip
-        dadth[side] = _complex_step(
-            lambda tw, side=side, ac=ac: wing_alpha(
-                wing_point_air_velocity(params, x, side, ac, wind_w, theta_w=tw)), x[6])  # fmt: skip
+        def alpha_of(side=side, ac=ac, **override):
+            return wing_alpha(wing_point_air_velocity(params, x, side, ac, wind_w, **override))
+
+        dadw[side] = _complex_step(lambda w, f=alpha_of: f(w=w), x[9])
+        dadth[side] = _complex_step(lambda tw, f=alpha_of: f(theta_w=tw), x[6])
     alpha_w = 0.5 * (alphas["right"] + alphas["left"])
     if gust_downwash == "delayed":  # the gust's part of alpha_w reaches the tail with its wind
         alpha_w_dw = 0.5 * sum(
