@@ -5,6 +5,7 @@
     python scripts/mutation.py core --sample 120 --seed 18      # or: analysis, all
     python scripts/mutation.py core --sample 0                   # every mutant (hours)
     python scripts/mutation.py listed     # the issue's hand-made mutations: which tests fail
+    python scripts/mutation.py core --rerun-survivors   # the last run's survivors, current tests
 
 What it does, per target (``src/freewing/<target>``):
 
@@ -210,6 +211,36 @@ def run_listed(work_root: Path) -> list[dict]:
     return rows
 
 
+def rerun_survivors(target: str, work_root: Path) -> dict:
+    """Apply each surviving mutant of the last run of ``target`` (its <target>-report.json) to
+    a fresh copy of the current tree and run the current test subset: which survivors the tests
+    added since then kill. Writes <target>-rerun.json."""
+    report = json.loads((work_root / target / f"{target}-report.json").read_text())
+    rows = []
+    for s in report["survived"]:
+        work = _prepare(target, work_root / f"{target}-rerun")
+        env = _environment(target, work)
+        diff = s["diff"].split("\n", 1)[1] if s["diff"].startswith("---") else s["diff"]
+        patched = subprocess.run(["patch", "-p1"], cwd=work, input=diff + "\n", text=True,
+                                 capture_output=True)  # fmt: skip
+        if patched.returncode:
+            sys.exit(f"job {s['job']}: the diff does not apply: {patched.stdout}")
+        plugin = ["-p", "mutation_nojit"] if target == "core" else []
+        proc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p",
+                               "no:cacheprovider", *plugin, "-rf", *TESTS[target]], cwd=work,
+                              env=env, capture_output=True, text=True)  # fmt: skip
+        failed = [line.split()[1] for line in proc.stdout.splitlines()
+                  if line.startswith("FAILED ")]  # fmt: skip
+        rows.append({"job": s["job"], "module": s["module"], "line": s["line"],
+                     "operator": s["operator"], "killed": proc.returncode != 0,
+                     "by": failed[:1]})  # fmt: skip
+        print(json.dumps(rows[-1]), flush=True)
+    out = {"target": target, "survivors": len(rows),
+           "killed_now": sum(r["killed"] for r in rows), "rows": rows}
+    (work_root / target / f"{target}-rerun.json").write_text(json.dumps(out, indent=1))
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("target", choices=["core", "analysis", "all", "listed"],
@@ -219,7 +250,13 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=18)
     ap.add_argument("--timeout", type=float, default=900.0, help="s per mutant")
     ap.add_argument("--work", type=Path, default=Path("/tmp/freewing-mutation"))
+    ap.add_argument("--rerun-survivors", action="store_true",
+                    help="rerun the last run's survivors against the current tests")
     args = ap.parse_args(argv)
+    if args.rerun_survivors:
+        for target in ["core", "analysis"] if args.target == "all" else [args.target]:
+            print(json.dumps(rerun_survivors(target, args.work)), flush=True)
+        return 0
     if args.target == "listed":
         run_listed(args.work)
         return 0
