@@ -20,10 +20,12 @@ def table(models):
     return variance_table(models)
 
 
-def test_psd_and_lyapunov_variances_agree_within_one_percent(table, models):
-    """Every stable configuration: the two routes agree. The uncontrolled free wing of the
-    reference aircraft (thrust held) has a slow divergent speed mode, so no bounded variance:
-    its Lyapunov entries are NaN (its PSD integral is that of the transfer function)."""
+def test_psd_and_lyapunov_variances_agree(table, models):
+    """Every stable configuration: the two routes agree (achieved 1.6e-3 relative, the
+    Lyapunov route's Pade delay against the PSD integral's exact one; tolerance 5e-3). The
+    uncontrolled free wing of the reference aircraft (thrust held) has a slow divergent speed
+    mode, so no bounded variance: its Lyapunov entries are NaN (its PSD integral is that of
+    the transfer function)."""
     assert len(table) == 8
     for row in table:
         unstable = np.linalg.eigvals(models.systems[row["configuration"]].A).real.max() > 1e-6
@@ -33,7 +35,7 @@ def test_psd_and_lyapunov_variances_agree_within_one_percent(table, models):
             if unstable:
                 assert np.isnan(b), row
             else:
-                assert a == pytest.approx(b, rel=0.01), row
+                assert a == pytest.approx(b, rel=5e-3), row
     assert [r["configuration"] for r in table if np.isnan(r["var_nz_lyapunov"])] == ["free"] * 2
 
 
