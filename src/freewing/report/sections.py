@@ -134,8 +134,9 @@ def gust(r: dict, fig) -> str:
             fig("psd", f"PSDs of n_x and n_z in Dryden turbulence ({turb}) for u and w gusts, "
                        f"four configurations (paper Fig. 10). {_alpha_words(r)} "
                        f"{_damping_words(r)}") +
-            fig("transfer", f"Gust transfer-function magnitudes, tail gust delayed by "
-                            f"{num(g['tail_delay'], 3)}.") +
+            fig("transfer", f"Gust transfer-function magnitudes, tail gust (and the wing's "
+                            f"downwash) delayed by {num(g['tail_delay'], 3)}. "
+                            f"{_alpha_words(r)}") +
             table(f"Variances of n_x and n_z per gust component ({turb}), by the PSD integral "
                   "and by the Lyapunov equation.", head, rows(g["variances"]), {2, 3, 4, 5}) +
             table("The same variances divided by the fixed wing's.", head,
