@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 
 from freewing.config import Aircraft
 
-HANG = 300  # s: far above any of these calls; reaching it means a hang
+HANG = 600  # s: far above any call here, a cold Numba cache included; reaching it = a hang
 #: Examples per command (raise FREEWING_CLI_EXAMPLES for a longer search than CI's).
 EXAMPLES = int(os.environ.get("FREEWING_CLI_EXAMPLES", "3"))
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, database=None,
