@@ -87,6 +87,37 @@ def accuracy(n: int, dt_campaign: float) -> tuple[list[dict], list[str]]:
     return out, means
 
 
+def per_run_cost(n: int, dt: float) -> tuple[float, float, float]:
+    """(wall, CPU s per run of the batched rows of n level runs in this process, wall s of
+    JSBSim's 30 s at 1/120 s in the same process), each the best of 3: on a shared machine
+    the JSBSim figure (9.2 ms on an idle one, ../shared/bench/README.md) scales the others."""
+    import math as _math
+
+    import jsbsim
+
+    spec = CampaignSpec("level", runs=n, seed=3, cases=("none",), t_final=T_FINAL, dt=dt)
+    s = CampaignSetup(spec)
+    s.rows(spec.items()[:2])  # warm
+    walls, cpus, jsb = [], [], []
+    fdm = jsbsim.FGFDMExec("/work/shared/bench/jsbsim-uav250")
+    fdm.disable_output()
+    fdm.load_model("uav250")
+    fdm.set_dt(1 / 120)
+    fdm["ic/vt-fps"] = 150.0 / 0.3048
+    fdm.run_ic()
+    for _ in range(3):
+        t0, c0 = time.perf_counter(), time.process_time()
+        s.rows(spec.items())
+        walls.append((time.perf_counter() - t0) / n)
+        cpus.append((time.process_time() - c0) / n)
+        t0 = time.perf_counter()
+        for _i in range(3600):
+            fdm.run()
+        jsb.append(time.perf_counter() - t0)
+    assert _math.isfinite(min(walls))
+    return min(walls), min(cpus), min(jsb)
+
+
 def throughput(n: int, dt: float, engine, workers: int | None) -> dict:
     spec = CampaignSpec("level", runs=n, seed=1, cases=("none",), t_final=T_FINAL, dt=dt)
     with tempfile.TemporaryDirectory() as tmp:
@@ -143,11 +174,20 @@ def main(argv=None):
                     help="runs of the serial engine (default --runs)")
     ap.add_argument("--dt", type=float, default=1 / 100, help="campaign step, s")
     ap.add_argument("--accuracy-runs", type=int, default=20)
+    ap.add_argument("--cost-only", action="store_true",
+                    help="only the per-run cost beside JSBSim in this process")
     ap.add_argument("--engines", default="serial,dask1,dask2,processes2",
                     help="throughput runs: comma-separated of serial, dask1, dask2, processes2")
     args = ap.parse_args(argv)
     print(f"# {datetime.date.today()}, Python {platform.python_version()}, "
           f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
+    w, c, j = per_run_cost(50, args.dt)
+    print(f"per run, batched rows, level 60 s at 1/{1 / args.dt:.0f} s, this process: wall "
+          f"{w * 1e3:.1f} ms, CPU {c * 1e3:.1f} ms; JSBSim 30 s at 1/120 s in the same run "
+          f"{j * 1e3:.1f} ms (9.2 ms idle): idle-equivalent {w * 9.2e-3 / j * 1e3:.1f} ms per "
+          f"run, 1000 runs on 2 cores ~{500 * w * 9.2e-3 / j:.1f} s plus start-up")
+    if args.cost_only:
+        return
     b800, bdt = baseline(DEFAULT_DT), baseline(args.dt)
     print(f"baseline simulate, 1 run of {T_FINAL:g} s: 1/800 s {b800 * 1e3:.1f} ms "
           f"({T_FINAL / b800:.0f} x real time); 1/{1 / args.dt:.0f} s {bdt * 1e3:.1f} ms "

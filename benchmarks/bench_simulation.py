@@ -41,8 +41,11 @@ os.environ.setdefault("JSBSIM_DEBUG", "0")  # JSBSim reads it at import: no cons
 from machine import cpu_model  # noqa: E402
 
 from freewing.scenarios import run_scenario, setup  # noqa: E402
-from freewing.simulation import DEFAULT_DT, simulate  # noqa: E402
-from freewing.simulation import loop  # noqa: E402
+from freewing.simulation import (  # noqa: E402
+    DEFAULT_DT,
+    loop,  # noqa: E402
+    simulate,
+)
 from freewing.simulation.simulate import _buffers, _tolerances, prepare  # noqa: E402
 
 T_FINAL = 30.0
@@ -146,24 +149,26 @@ print(eom.SAFE_KERNELS, a, b)
 """
 
 
-def safe_kernel_cost(reps):
+def safe_kernel_cost(reps, rounds=3):
     """Best times (s) of run_scenario defaults (alpha+nz) and of RK4 at 1/800 s (96000 model
     evaluations) in fresh interpreters, with the intrinsics and with FREEWING_SAFE_KERNELS=1
-    (its own empty Numba cache, so that the fallback kernels are compiled)."""
+    (its own Numba cache, so that the fallback kernels are compiled), the two alternated
+    ``rounds`` times (on a shared machine the load changes between runs)."""
     import subprocess
     import tempfile
 
-    out = {}
+    out = {False: [math.inf, math.inf], True: [math.inf, math.inf]}
     with tempfile.TemporaryDirectory() as cache:
-        for safe in (False, True):
-            env = dict(os.environ)
-            if safe:
-                env.update(FREEWING_SAFE_KERNELS="1", NUMBA_CACHE_DIR=cache)
-            res = subprocess.run([sys.executable, "-c", _SAFE_CODE, str(reps)], env=env,
-                                 capture_output=True, text=True, check=True)  # fmt: skip
-            flag, a, b = res.stdout.split()
-            assert flag == str(safe)
-            out[safe] = (float(a), float(b))
+        for _ in range(rounds):
+            for safe in (False, True):
+                env = dict(os.environ)
+                if safe:
+                    env.update(FREEWING_SAFE_KERNELS="1", NUMBA_CACHE_DIR=cache)
+                res = subprocess.run([sys.executable, "-c", _SAFE_CODE, str(reps)], env=env,
+                                     capture_output=True, text=True, check=True)  # fmt: skip
+                flag, a, b = res.stdout.split()
+                assert flag == str(safe)
+                out[safe] = [min(out[safe][0], float(a)), min(out[safe][1], float(b))]
     return out
 
 

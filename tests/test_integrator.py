@@ -2,7 +2,6 @@
 reference at the default rtol, convergence with rtol, the exactly integrated servo, step
 budgets and end reasons (issue 12: no hang, no internal exception)."""
 
-import math
 
 import numpy as np
 import pytest
@@ -13,7 +12,7 @@ from freewing.analysis.trim import trim
 from freewing.cli import main
 from freewing.control import AlphaController, with_wing_damping
 from freewing.scenarios import CASES, run_scenario, setup
-from freewing.simulation import DEFAULT_DT, EndConditions, simulate
+from freewing.simulation import DEFAULT_DT, simulate
 from freewing.simulation.loop import _airspeed_below, _cubic_lag, _lag
 
 AC = fw.Aircraft.reference()

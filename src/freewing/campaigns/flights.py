@@ -44,14 +44,13 @@ from scipy.optimize import root
 
 from ..analysis.study import free_and_fixed
 from ..analysis.trim import TrimError, trim_state
-from ..core.rhs import OUTPUTS
 from ..control import with_wing_damping
-from ..environment.turbulence import Dryden
+from ..core.rhs import OUTPUTS
+from ..environment.turbulence import Dryden, dryden_sample_core
 from ..errors import FreewingError
 from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
 from ..scenarios.reduced_g import ReducedG, setup
-from ..environment.turbulence import dryden_sample_core
 from ..simulation import loop, simulate
 from ..simulation.simulate import dryden_ned, make_result, prepare, rk4_reason
 from .spec import CampaignSpec, Item, code_version

@@ -4,8 +4,14 @@ gusts and end conditions."""
 
 from .events import REASONS, EndConditions
 from .result import CONTROL_NAMES, SimulationResult
-from .simulate import (DEFAULT_DT, DEFAULT_OUTPUT_DT, DEFAULT_RTOL, METHODS, default_max_steps,
-                       simulate)
+from .simulate import (
+                       DEFAULT_DT,
+                       DEFAULT_OUTPUT_DT,
+                       DEFAULT_RTOL,
+                       METHODS,
+                       default_max_steps,
+                       simulate,
+)
 
 __all__ = ["CONTROL_NAMES", "DEFAULT_DT", "DEFAULT_OUTPUT_DT", "DEFAULT_RTOL", "METHODS",
            "REASONS", "EndConditions", "SimulationResult", "default_max_steps", "simulate"]

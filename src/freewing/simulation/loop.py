@@ -21,8 +21,15 @@ import numpy as np
 from numba import njit
 
 from ..control.controllers import P as _CP
-from ..control.kernels import A_ON, E_RATE, S_TAU, apply_controls, controller_rates
-from ..control.kernels import servo_command, servo_command_rate
+from ..control.kernels import (
+    A_ON,
+    E_RATE,
+    S_TAU,
+    apply_controls,
+    controller_rates,
+    servo_command,
+    servo_command_rate,
+)
 from ..core.aero import N_DIAG
 from ..core.rhs import N_OUT, free_wing_outputs
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
