@@ -87,8 +87,10 @@ def _gust(d: dict) -> dict:
 
 def build(meta: dict, data: dict) -> dict:
     """The results tree (without the comparison, added by
-    :func:`freewing.report.verdicts.compare`) from ``data``: stage name -> stage data."""
-    return {
+    :func:`freewing.report.verdicts.compare`) from ``data``: stage name -> stage data. The
+    mission part is there when its stage ran (a reading runs only the stages its claims
+    need)."""
+    tree = {
         "meta": meta,
         "trim": {k: quantities(v) for k, v in data["trim"].items()},
         "modes": {k: [quantities(m) for m in v] for k, v in data["modes"].items()},
@@ -106,5 +108,7 @@ def build(meta: dict, data: dict) -> dict:
                            "seed": q(data["gust-encounter"]["seed"], "-"),
                            "cases": {c: quantities(m)
                                      for c, m in data["gust-encounter"]["cases"].items()}},
-        "mission": data["mission"],  # already leaves (freewing.scenarios.mission_report)
     }  # fmt: skip
+    if "mission" in data:
+        tree["mission"] = data["mission"]  # already leaves (freewing.scenarios.mission_report)
+    return tree
