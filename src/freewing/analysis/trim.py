@@ -167,6 +167,9 @@ def trim(
             f"= {load_factor} did not converge: max |omega_dot| = {res:.3g} "
             f"({' '.join(sol.message.split())}){why}"
         )
+    stall = _stall(model, x, u, vals["gamma"], load_factor)  # the first limit to name
+    if stall:
+        raise TrimError(stall)
     _check_limits(model, x, u, vals)
     return TrimResult(
         airspeed=float(airspeed), altitude=float(altitude), alpha=float(vals["alpha"]),

@@ -97,6 +97,11 @@ class Fin(ConfigModel):
     dynamic_pressure_ratio: Annotated[Real, Field(gt=0.0, le=1.5)] = 1.0
 
 
+#: Largest fineness ratio length/diameter of the body accepted (a slender body; beyond it the
+#: Munk factor k2 - k1 is 1 to round-off and the diameter is no longer physical).
+MAX_FINENESS = 1000.0
+
+
 class Body(ConfigModel):
     """Fuselage as an aerodynamic body (drag and moments; referred to wing area and mac, about
     the fuselage cg). length [m], diameter [m] (maximum, for the Munk moment estimate);
@@ -110,6 +115,17 @@ class Body(ConfigModel):
     cm0: Real = 0.0
     cm_alpha: Real | None = None
     cm_q: Real = 0.0
+
+    @model_validator(mode="after")
+    def _slender(self):
+        # the Munk estimate is that of a prolate spheroid of fineness length/diameter > 1
+        # (freewing.aerodynamics.estimation.prolate_spheroid_k2_minus_k1)
+        f = self.length / self.diameter
+        if not 1.0 < f <= MAX_FINENESS:
+            raise ValueError(f"length / diameter = {f:.4g} must be in (1, {MAX_FINENESS:g}] "
+                             f"(a slender body; length {self.length:g} m, diameter "
+                             f"{self.diameter:g} m)")
+        return self
 
 
 class Propulsion(ConfigModel):
