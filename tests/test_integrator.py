@@ -148,9 +148,11 @@ def test_violent_hinge_step_ends_quickly_with_a_reason():
 
 
 def test_dive_out_of_the_atmosphere_ends_the_step_response():
-    """Issue 12: `step --amplitude 0.02` dives out of the ISA kernel's range: the run ends
-    with reason atmosphere instead of a ValueError; --altitude moves the trim."""
-    resp = step_responses(AC, "elevator", amplitude=0.02, t_final=30.0)
+    """Issue 12: `step --amplitude 0.02` dived out of the ISA kernel's range (on the earlier
+    reference aircraft, from sea level): the run ends with reason atmosphere instead of a
+    ValueError. The reference aircraft of issue 10 pulls out of that dive within 30 s, so the
+    dive starts 100 m above the ISA kernel's floor (-2000 m); --altitude moves the trim."""
+    resp = step_responses(AC, "elevator", amplitude=0.02, t_final=30.0, altitude=-1900.0)
     assert "atmosphere" in {r.end_reason for r in resp.values()}
     for r in resp.values():
         assert all(np.all(np.isfinite(v)) for v in r.nonlinear.values())

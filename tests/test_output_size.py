@@ -15,7 +15,10 @@ def run():
     model = fw.FreeWing(fw.Aircraft.reference())
     tr = fw.trim(model)
     field = fw.Dryden(length_scale=300.0, sigma=1.0, airspeed=150.0)
-    return fw.simulate(model, tr.state, 3.0, inputs=tr.inputs, gust=field, seed=3)
+    # fixed-step RK4 at 1/800 s: every step is a sample (the error-controlled default samples
+    # at 100 Hz, which the kept rate of 50 Hz only halves)
+    return fw.simulate(model, tr.state, 3.0, inputs=tr.inputs, gust=field, seed=3, method="rk4",
+                       dt=1.0 / 800.0)
 
 
 def test_sampled_keeps_every_kth_sample_and_the_ends(run):

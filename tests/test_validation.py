@@ -327,7 +327,7 @@ def test_dask_dashboard_is_off():
 def test_interrupt_prints_the_promised_line(monkeypatch, capsys):
     """Failure 12: step and trim exited 130 on SIGINT without the "interrupted" line (and a
     Ctrl-C during a library's import came out as an ImportError, exit 1)."""
-    import freewing.analysis.trim as trim_mod
+    import freewing as trim_mod  # the CLI calls fw.trim
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt

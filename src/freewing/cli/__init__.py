@@ -37,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     if common.STRICT:
         args.remove("--strict")
     try:
-        code = app(args=args, standalone_mode=False, prog_name="freewing")
+        code = _run(args)
     except FreewingError as exc:
         if debug:
             raise
@@ -63,6 +63,22 @@ def main(argv: list[str] | None = None) -> int:
     if code == 130:  # typer turns KeyboardInterrupt into exit code 130, silently
         print("interrupted: nothing half-written was left behind", file=sys.stderr)
     return int(code or 0)
+
+
+def _run(args: list[str]):
+    """Run the app; on any failure remove the ``--out`` folders it created and left empty."""
+    from . import common
+
+    common.CREATED.clear()
+    try:
+        code = app(args=args, standalone_mode=False, prog_name="freewing")
+    except BaseException:
+        common.remove_unused_folders()
+        raise
+    if code:
+        common.remove_unused_folders()
+    common.CREATED.clear()
+    return code
 
 
 def _interrupted(exc: BaseException) -> bool:

@@ -44,6 +44,22 @@ TRIM_UNITS = {"airspeed": "m/s", "altitude": "m", "alpha": "rad", "gamma": "rad"
               "residual": "m/s^2 or rad/s^2 (max |d omega/dt|)"}  # fmt: skip
 
 
+#: Folders this process created for an ``--out`` (innermost first): removed again if still
+#: empty when the command fails (:func:`remove_unused_folders`), so a refused command leaves
+#: nothing behind.
+CREATED: list[Path] = []
+
+
+def remove_unused_folders() -> None:
+    """Remove the folders of :data:`CREATED` that are still empty (innermost first)."""
+    while CREATED:
+        folder = CREATED.pop(0)
+        try:
+            folder.rmdir()  # only if empty
+        except OSError:
+            pass
+
+
 def writable_folder(out: Path | None) -> Path | None:
     """The rule of every ``--out``: create the folder (with its parents) and check that a file
     can be written in it, before any work. Raises FreewingError (exit 2) naming the folder and
@@ -54,7 +70,9 @@ def writable_folder(out: Path | None) -> Path | None:
     if out.exists() and not out.is_dir():
         raise FreewingError(f"--out {out}: exists and is not a folder")
     try:
+        missing = [p for p in (out, *out.parents) if not p.exists()]
         out.mkdir(parents=True, exist_ok=True)
+        CREATED.extend(missing)  # innermost first
         fd, probe = tempfile.mkstemp(dir=out, prefix=".freewing-probe-")
         os.close(fd)
         os.unlink(probe)
