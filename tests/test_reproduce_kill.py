@@ -79,33 +79,68 @@ def consistent(out: Path) -> str:
     return name
 
 
+def writing_started(out: Path, since_ns: int, before: set) -> bool:
+    """True once the run writes: a new staging folder beside ``out``, or a new or temporary
+    file in it (a non-atomic writer)."""
+    if any(".staging-" in p.name for p in set(out.parent.iterdir()) - before):
+        return True
+    for sub in ("figures", "data"):
+        for p in (out / sub).iterdir():
+            try:
+                if p.name.endswith(".tmp") or p.stat().st_mtime_ns > since_ns:
+                    return True
+            except FileNotFoundError:
+                return True
+    return False
+
+
+def start(b_file: Path, out: Path):
+    """Start reproduce of B over ``out``; (process, monotonic time writing began or None)."""
+    since, before = time.time_ns(), set(out.parent.iterdir())
+    proc = subprocess.Popen([sys.executable, "-m", "freewing", "reproduce", "--config",
+                             str(b_file), "--out", str(out)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)  # fmt: skip
+    while proc.poll() is None:
+        if writing_started(out, since, before):
+            return proc, time.monotonic()
+        time.sleep(0.002)
+    return proc, None
+
+
 def test_kill_9_leaves_one_complete_run(template, tmp_path):
+    """Kills at random moments of the writing phase (found by watching the folder) and of the
+    run before it."""
     src, b_file = template
     rng = random.Random(int(os.environ.get("FREEWING_KILL_SEED", "9")))
-    seen = []
     out = tmp_path / "out"
     shutil.copytree(src, out, copy_function=os.link)  # files are never changed in place
     assert consistent(out) != "aircraft B"
     t0 = time.monotonic()
-    p = cli("reproduce", "--config", b_file, "--out", out)
-    full = time.monotonic() - t0
-    assert p.returncode == 0, p.stderr
-    assert "8 of 8 stages from the cache" in p.stdout
+    proc, began = start(b_file, out)
+    proc.wait(timeout=900)
+    end = time.monotonic()
+    assert proc.returncode == 0 and began is not None
     assert consistent(out) == "aircraft B"
-    for _ in range(8):
+    writing, full = end - began, end - t0
+    seen = []
+    for i in range(10):
         shutil.rmtree(out)
         shutil.copytree(src, out, copy_function=os.link)
-        proc = subprocess.Popen([sys.executable, "-m", "freewing", "reproduce", "--config",
-                                 str(b_file), "--out", str(out)], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL)  # fmt: skip
-        # the later part of a run is the writing phase: sample it more densely
-        time.sleep(full * (0.3 + 0.8 * rng.random()))
+        if i < 7:  # in the writing phase
+            proc, began = start(b_file, out)
+            time.sleep(rng.uniform(0.0, 1.2 * writing))
+        else:  # anywhere
+            proc = subprocess.Popen([sys.executable, "-m", "freewing", "reproduce", "--config",
+                                     str(b_file), "--out", str(out)],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            time.sleep(rng.uniform(0.0, full))
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=60)
         seen.append(consistent(out))
     assert set(seen) <= {"aircraft B", Aircraft.reference().name}
     p = cli("reproduce", "--config", b_file, "--out", out)  # cleans up after the killed runs
     assert p.returncode == 0, p.stderr
+    assert "8 of 8 stages from the cache" in p.stdout
     assert consistent(out) == "aircraft B"
     assert not [q for q in tmp_path.iterdir() if q.name != "out"]
     assert not list(out.rglob("*.tmp"))
