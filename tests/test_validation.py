@@ -97,9 +97,9 @@ def test_trim_envelope_and_named_constraint():
         trim(model, airspeed=1e-9)
     with pytest.raises(TrimError, match="alpha must be finite"):
         trim(model, alpha=math.nan)
-    with pytest.raises(TrimError, match="exceeds its limit") as exc:
+    with pytest.raises(TrimError, match="stall") as exc:  # the constraint, with its numbers
         trim(model, load_factor=100.0)
-    assert "did not converge" in str(exc.value) and "\n" not in str(exc.value)
+    assert "limits.wing_alpha_deg" in str(exc.value) and "\n" not in str(exc.value)
 
 
 def test_envelope_bounds():
