@@ -19,12 +19,13 @@ from freewing.cli import main
 #: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
 #: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
 FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
-           "transfer")  # fmt: skip
+           "transfer", "settling", "torque_lift", "payload")  # fmt: skip
 DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
-        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-N_STAGES = 8
+        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
+        "settling.csv", "payload_psd.csv")  # fmt: skip
+N_STAGES = 11
 
 
 def cli(*args, timeout=600):
@@ -85,7 +86,7 @@ def test_results_json_equals_the_library(cold):
     assert m["settling_time_s"]["value"] == run.metrics["settling_time_s"]
     assert r["meta"]["aircraft"]["content_hash"] == ac.content_hash()
     comp = r["comparison"]
-    assert len(comp["claims"]) == 13 and len(comp["trim"]) == 4
+    assert len(comp["claims"]) == 16 and len(comp["trim"]) == 4
     assert {c["verdict"] for c in comp["claims"] + comp["trim"]} <= {"agrees", "disagrees"}
     assert all(t["verdict"] == "agrees" for t in comp["trim"])
 

@@ -147,7 +147,10 @@ def trim(
                hinge_moment=vals["hinge_moment"])  # fmt: skip
     xdot = model.derivatives(x, u)
     res = float(np.max(np.abs(xdot[7:14])))
-    if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not sol.success:
+    # MINPACK may report "not making good progress" at a point that already solves the
+    # equations to rounding; such a point is a trim
+    converged = sol.success or res <= tol
+    if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not converged:
         raise TrimError(
             f"trim at V = {airspeed} m/s, h = {altitude} m, gamma = {vals['gamma']} rad, n = "
             f"{load_factor} did not converge: max |omega_dot| = {res:.3g} ({sol.message.strip()})"

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from html import escape
 
-from . import sections
+from . import concept_sections, sections
 from .markup import Figures, num, table, verdict
 from .paper import SOURCE
 
@@ -75,12 +75,12 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
     fig = Figures(figures)
     body = [_against(results), sections.modes(results, fig), sections.steps(results, fig),
             sections.trajectories(results, fig), sections.encounter(results, fig),
-            sections.gust(results, fig)]
+            sections.gust(results, fig), concept_sections.section(results, fig)]
     listing = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)
     nav = " ".join(f'<a href="#{i}">{t}</a>' for i, t in (
         ("paper", "Against the paper"), ("modes", "Trim and modes"), ("steps", "Steps"),
         ("trajectories", "Trajectories"), ("encounter", "Turbulence"), ("gust", "Gust PSDs"),
-        ("files", "Files")))
+        ("concept", "Settling, torque, payload"), ("files", "Files")))
     ac = m["aircraft"]
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>freewing '
             f"reproduce: {escape(ac['name'])}</title><style>{_CSS}</style></head>"

@@ -93,3 +93,17 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("gust_moment", "The hinge-moment (n_z) controller reduces the gust sensitivity "
           "further.", "sec. IV.C, Fig. 10"),
 )  # fmt: skip
+
+#: The free-wing concept's own claims, scored by :mod:`freewing.report.concept_verdicts` on the
+#: stages of :mod:`freewing.report.concept_stages`.
+CONCEPT_CLAIMS: tuple[Claim, ...] = (
+    Claim("settling", "Without any controller the free wing settles by itself to the g "
+          "set-point that the hinge moment selects (zero-g and 0.38 g arcs).",
+          "sec. I, sec. IV.B, Figs. 7a, 8a"),
+    Claim("torque_lift", "A constant hinge moment gives a more or less constant wing lift, and "
+          "thus the desired specific acceleration, whatever the airspeed.", "sec. IV.B"),
+    Claim("payload_interaction", "The mechanical wing-fuselage interaction need not spoil the "
+          "payload's acceleration: with the wing's damping artificially increased (x20) the "
+          "wing mode adds no resonance to the payload's n_z.", "sec. I (issue 2), sec. IV.A"),
+)  # fmt: skip
+CLAIMS = CLAIMS + CONCEPT_CLAIMS

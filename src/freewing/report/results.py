@@ -86,6 +86,8 @@ def _gust(d: dict) -> dict:
 def build(meta: dict, data: dict) -> dict:
     """The results tree (without the comparison, added by
     :func:`freewing.report.verdicts.compare`) from ``data``: stage name -> stage data."""
+    from .concept_stages import results_tree
+
     return {
         "meta": meta,
         "trim": {k: quantities(v) for k, v in data["trim"].items()},
@@ -104,4 +106,5 @@ def build(meta: dict, data: dict) -> dict:
                            "seed": q(data["gust-encounter"]["seed"], "-"),
                            "cases": {c: quantities(m)
                                      for c, m in data["gust-encounter"]["cases"].items()}},
+        **results_tree(data),
     }  # fmt: skip

@@ -206,7 +206,9 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, length, sigma) -> Sta
 
 
 def stages() -> list[Stage]:
-    """The stages in the order they run."""
+    """The stages in the order they run (:mod:`freewing.report.concept_stages` last)."""
+    from .concept_stages import concept_stages
+
     flight = {"airspeed": _c("airspeed"), "altitude": _c("altitude")}
     step = {"t_final": _c("step_duration"), **flight}
     k = _c("damping_factor")
@@ -230,4 +232,4 @@ def stages() -> list[Stage]:
         Stage("spectra", "gust PSDs and variances (Fig. 10)",
               {"damping_factor": k, "length": _c("gust_length"), "sigma": _c("gust_sigma"),
                **flight}, _spectra),
-    ]  # fmt: skip
+    ] + concept_stages()  # fmt: skip

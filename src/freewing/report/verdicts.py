@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 
+from .concept_verdicts import CRITERIA as CONCEPT_CRITERIA
 from .paper import CLAIMS, CONDITIONS, TRIM, TRIM_TOLERANCE
 
 PHUGOID_VISIBLE = 0.25
@@ -217,6 +218,7 @@ _CRITERIA = {
     "gust_short_period": _gust_short_period, "gust_alpha": _gust_alpha,
     "gust_moment": _gust_moment,
 }  # fmt: skip
+_CRITERIA.update(CONCEPT_CRITERIA)
 
 
 def _verdict(ok: bool) -> str:

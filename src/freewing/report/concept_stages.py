@@ -1,0 +1,190 @@
+"""Stages of ``freewing reproduce`` for the free-wing concept's three claims, appended to those
+of :mod:`freewing.report.stages` and cached the same way:
+
+- ``settling``: the uncontrolled free wing and its fixed-wing twin in the zero-g and partial-g
+  arcs (paper sec. IV.B, :mod:`freewing.scenarios.settling`);
+- ``torque-lift``: steady n_z at constant hinge moment over the airspeed range, against the
+  quasi-static hinge balance and the fixed wing at constant elevator
+  (:mod:`freewing.analysis.torque_lift`);
+- ``payload``: the payload's n_z spectrum in the arcs with and without the wing mode, and
+  along the fuselage (:mod:`freewing.analysis.payload_spectrum`).
+
+:func:`results_tree` turns their data into the ``settling``, ``torque_lift`` and ``payload``
+parts of results.json (every number with its unit).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .paper import CONDITIONS
+from .results import q, quantities
+from .stages import TRAJECTORY_DURATION, Stage, StageResult, _rendered
+
+#: Keys of each settling run's metrics kept in the results.
+SETTLING_METRICS = ("settling_time_s", "quasi_steady_time_s", "tolerance_g", "late_start_s",
+                    "residual_late_g", "rms_deviation_late_g", "peak_deviation_late_g",
+                    "window_end_s", "window_end_reason", "min_airspeed")  # fmt: skip
+FREE_ONLY = ("predicted_residual_late_g", "rms_n_z_minus_predicted_late_g")
+#: Every n-th sample of the settling runs goes into data/settling.csv.
+CSV_EVERY = 8
+#: Band (g) about the set-point within which n_z counts as settled: the default tolerance of
+#: :func:`freewing.scenarios.reduced_g_metrics`, the band of the report's trajectory claims.
+BAND = 0.01
+#: Payload positions of the figure and the tables: this many points along the fuselage.
+N_POSITIONS = 81
+
+
+def _settling(aircraft, arcs, t_final, damping_factor, tolerance) -> StageResult:
+    import pandas as pd
+
+    from ..scenarios.settling import settling_runs
+    from .concept_figures import settling_figure
+
+    data, series, cols = {}, {}, {}
+    for name, g in arcs:
+        runs = settling_runs(aircraft, name, g, t_final, damping_factor, tolerance=tolerance)
+        free, fixed = runs["free"], runs["fixed"]
+        data[name] = {"g_level": g, "theta0": free.metrics["theta0"],
+                      "preset_elevator": fixed.metrics["preset_elevator"],
+                      "cases": {c: {k: r.metrics[k] for k in SETTLING_METRICS + (
+                          FREE_ONLY if c == "free" else ())} for c, r in runs.items()}}
+        n = min(len(free.time), len(fixed.time))
+        series[name] = {"g_level": g, "time": free.time[:n], "free": free["n_z"][:n],
+                        "fixed": fixed["n_z"][:n], "predicted": free.predicted_n[:n]}
+        cols.update({f"{name}_{k}": series[name][k][::CSV_EVERY]
+                     for k in ("free", "fixed", "predicted")})  # fmt: skip
+        cols.setdefault("time", series[name]["time"][::CSV_EVERY])
+    n = min(len(v) for v in cols.values())
+    csv = pd.DataFrame({k: v[:n] for k, v in cols.items()}).to_csv(
+        index=False, float_format="%.10g").encode()
+    return StageResult(data, _rendered({"settling": settling_figure(series, tolerance)}),
+                       {"settling.csv": csv})
+
+
+def _torque_lift(aircraft, airspeeds, g_levels, reference_airspeed, altitude,
+                 tolerance) -> StageResult:
+    import pandas as pd
+
+    from ..analysis.torque_lift import torque_lift_sweep
+    from .concept_figures import torque_lift_figure
+
+    d = torque_lift_sweep(aircraft, airspeeds, g_levels, reference_airspeed, altitude).as_dict()
+    cols = {"airspeed": d["airspeeds"]}
+    for i, g in enumerate(d["g_levels"]):
+        for k in ("n_free", "n_balance", "n_fixed"):
+            cols[f"{k}_{g:g}g"] = d[k][i]
+    csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
+    return StageResult(d, _rendered({"torque_lift": torque_lift_figure(d, tolerance)}),
+                       {"torque_lift.csv": csv})
+
+
+def _payload(aircraft, arcs, airspeed, altitude, damping_factor, length, sigma) -> StageResult:
+    import pandas as pd
+
+    from ..analysis.payload_spectrum import CONFIGURATIONS, arc_models
+    from .concept_figures import payload_figure
+
+    half = aircraft.body.length / 2.0
+    x = np.linspace(-half, half, N_POSITIONS)
+    omega = np.logspace(0.0, 2.5, 600)
+    data, fig_arcs, cols = {"fuselage_half_length": half, "arcs": {}}, {}, {"omega": omega}
+    for name, g, gamma in arcs:
+        am = arc_models(aircraft, g, gamma, airspeed, altitude, damping_factor, length, sigma)
+        lo, hi = am.band("wing")
+        confs = {}
+        for c in CONFIGURATIONS:
+            best = {b: am.best_position(c, b) for b in ("all", "wing")}
+            inside = {b: float(np.clip(v, -half, half)) for b, v in best.items()}
+            confs[c] = {
+                "var_all": float(am.variance(c, 0.0)), "var_wing": float(am.variance(c, 0.0,
+                                                                                     "wing")),
+                "best_position_all": best["all"], "best_position_wing": best["wing"],
+                "best_in_fuselage_all": inside["all"], "best_in_fuselage_wing": inside["wing"],
+                "var_all_at_best": float(am.variance(c, inside["all"])),
+                "var_wing_at_best": float(am.variance(c, inside["wing"], "wing")),
+            }  # fmt: skip
+        psd = {c: am.psd(c, 0.0, omega) for c in CONFIGURATIONS}
+        fig_arcs[name] = {"omega": omega, "psd": psd, "wing_band": (lo, hi),
+                          "rms_all": {c: np.sqrt(am.variance(c, x)) for c in CONFIGURATIONS},
+                          "rms_wing": {c: np.sqrt(am.variance(c, x, "wing"))
+                                       for c in CONFIGURATIONS}}  # fmt: skip
+        cols.update({f"S_nz_{name}_{c}": v for c, v in psd.items()})
+        data["arcs"][name] = {"g_level": g, "gamma": gamma, "wing_band": (lo, hi),
+                              "wing_frequency": am.wing_frequency, "configurations": confs,
+                              "band_all": am.band("all")}  # fmt: skip
+    csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
+    return StageResult(data, _rendered({"payload": payload_figure(fig_arcs, x)}),
+                       {"payload_psd.csv": csv})
+
+
+def concept_stages() -> list[Stage]:
+    """The three stages of the module docstring, at the paper's conditions."""
+    from ..analysis.torque_lift import AIRSPEEDS, G_LEVELS
+    from ..scenarios.reduced_g import entry_pitch
+
+    c = {k: v.value for k, v in CONDITIONS.items()}
+    g2 = c["partial_g_level"]
+    k = c["damping_factor"]
+    return [
+        Stage("settling", "automatic settling, free vs fixed wing (sec. IV.B)",
+              {"arcs": (("zero-g", 0.0), ("partial-g", g2)), "t_final": TRAJECTORY_DURATION,
+               "damping_factor": k, "tolerance": BAND}, _settling),
+        Stage("torque-lift", "constant hinge moment over airspeed (sec. IV.B)",
+              {"airspeeds": AIRSPEEDS, "g_levels": G_LEVELS,
+               "reference_airspeed": c["airspeed"], "altitude": c["altitude"],
+               "tolerance": BAND}, _torque_lift),
+        Stage("payload", "payload acceleration spectrum, wing mode (sec. I)",
+              {"arcs": (("zero-g", 0.0, entry_pitch(0.0)), ("partial-g", g2, entry_pitch(g2))),
+               "airspeed": c["airspeed"], "altitude": c["altitude"], "damping_factor": k,
+               "length": c["gust_length"], "sigma": c["gust_sigma"]}, _payload),
+    ]  # fmt: skip
+
+
+def _tree_payload(d: dict) -> dict:
+    out = {"fuselage_half_length": q(d["fuselage_half_length"], "m"), "arcs": {}}
+    for name, a in d["arcs"].items():
+        confs = {}
+        for c, v in a["configurations"].items():
+            confs[c] = {k: q(x, "g^2" if k.startswith("var") else "m") for k, x in v.items()}
+        out["arcs"][name] = {
+            "g_level": q(a["g_level"], "g"), "gamma": q(a["gamma"], "rad"),
+            "wing_band": {"from": q(a["wing_band"][0], "rad/s"),
+                          "to": q(a["wing_band"][1], "rad/s")},
+            "band_all": {"from": q(a["band_all"][0], "rad/s"),
+                         "to": q(a["band_all"][1], "rad/s")},
+            "wing_frequency": {k: q(v, "rad/s") for k, v in a["wing_frequency"].items()},
+            "configurations": confs,
+        }  # fmt: skip
+    return out
+
+
+def _tree_torque(d: dict) -> dict:
+    def per_g(values, unit):
+        return {f"{g:g}": [q(v, unit) for v in row] if isinstance(row, list) else q(row, unit)
+                for g, row in zip(d["g_levels"], values, strict=True)}
+
+    return {
+        "airspeeds": [q(v, "m/s") for v in d["airspeeds"]], "m0": q(d["m0"], "N m"),
+        "reference_airspeed": q(d["reference_airspeed"], "m/s"),
+        "moment_per_g": q(d["moment_per_g"], "N m/g"),
+        "lift_moment_per_g": q(d["lift_moment_per_g"], "N m/g"),
+        "wing_weight_moment_per_g": q(d["wing_weight_moment_per_g"], "N m/g"),
+        "hinge_moment": per_g(d["hinge_moments"], "N m"),
+        "elevator_fixed": per_g(d["elevators"], "rad"),
+        "n_free": per_g(d["n_free"], "g"), "n_balance": per_g(d["n_balance"], "g"),
+        "n_fixed": per_g(d["n_fixed"], "g"),
+        "slope_free": per_g(d["slopes"]["free"], "g/(m/s)"),
+        "slope_balance": per_g(d["slopes"]["balance"], "g/(m/s)"),
+        "slope_fixed": per_g(d["slopes"]["fixed"], "g/(m/s)"),
+    }  # fmt: skip
+
+
+def results_tree(data: dict) -> dict:
+    """{"settling", "torque_lift", "payload"} of results.json from the stages' data."""
+    settling = {name: {"g_level": q(s["g_level"], "g"), "theta0": q(s["theta0"], "rad"),
+                       "preset_elevator": q(s["preset_elevator"], "rad"),
+                       "cases": {c: quantities(m) for c, m in s["cases"].items()}}
+                for name, s in data["settling"].items()}  # fmt: skip
+    return {"settling": settling, "torque_lift": _tree_torque(data["torque-lift"]),
+            "payload": _tree_payload(data["payload"])}

@@ -1,0 +1,115 @@
+"""Verdicts on the free-wing concept's three claims (:data:`freewing.report.paper.CONCEPT_CLAIMS`),
+each a function of the results tree (the ``settling``, ``torque_lift``, ``payload`` parts of
+:func:`freewing.report.concept_stages.results_tree`, and the trajectories), so that it can be
+evaluated for any aircraft. Each returns (holds, criterion, measured) as the criteria of
+:mod:`freewing.report.verdicts`.
+
+Thresholds the paper's words leave open:
+
+- "settling to the desired g set-point": n_z within the band of the report's trajectory claims
+  (+-``tolerance_g`` of the set-point, from then to the end of the usable window), the same
+  test as claim "alpha_settling" but for the uncontrolled free wing;
+- "a constant torque input will generate a more or less constant wing lift, and thus the
+  desired specific acceleration": steady n_z at constant hinge moment within the same band of
+  M/M0 over the whole airspeed range of the arcs (80-180 m/s) at every set-point;
+- the wing-fuselage interaction (sec. I, issue 2) with the wing's damping "artificially
+  increased" (sec. IV.A): the free wing's (x20) payload n_z variance in the wing-mode band at the
+  paper's accelerometer position (the fuselage cg, sec. IV.A) is no larger than the locked-wing
+  twin's, i.e. the wing mode adds no resonance, in every arc.
+"""
+
+from __future__ import annotations
+
+
+def _v(leaf):
+    return None if leaf is None else leaf["value"]
+
+
+def _fmt(x, unit: str = "", digits: int = 3, sign: bool = False) -> str:
+    if x is None:
+        return "never"
+    return (f"{x:+.{digits}g}" if sign else f"{x:.{digits}g}") + (f" {unit}" if unit else "")
+
+
+def _tolerance(r) -> float:
+    return _v(next(iter(r["settling"].values()))["cases"]["free"]["tolerance_g"])
+
+
+def settling(r):
+    """The uncontrolled free wing settles within the band in every arc."""
+    s = r["settling"]
+    tol = _tolerance(r)
+    ok = all(_v(a["cases"]["free"]["settling_time_s"]) is not None for a in s.values())
+    parts = []
+    for a in s.values():
+        f, x = a["cases"]["free"], a["cases"]["fixed"]
+        parts.append(
+            f"{_v(a['g_level']):g} g: free wing settles {_fmt(_v(f['settling_time_s']), 's')}, "
+            f"to {_fmt(_v(f['residual_late_g']), 'g', sign=True)} from "
+            f"{_v(f['late_start_s']):g} s (hinge balance predicts "
+            f"{_fmt(_v(f['predicted_residual_late_g']), 'g', sign=True)}), RMS "
+            f"{_fmt(_v(f['rms_deviation_late_g']), 'g')}; fixed wing (elevator preset) settles "
+            f"{_fmt(_v(x['settling_time_s']), 's')}, to "
+            f"{_fmt(_v(x['residual_late_g']), 'g', sign=True)}")
+    return (ok, f"uncontrolled free wing: n_z within ±{tol:g} g of the set-point from then on "
+                "(settling time), both arcs; never = disagrees", "; ".join(parts))  # fmt: skip
+
+
+def torque_lift(r):
+    """Steady n_z at constant M within the band of M/M0 over the airspeeds, every set-point."""
+    t = r["torque_lift"]
+    tol = _tolerance(r)
+    V = [_v(v) for v in t["airspeeds"]]
+
+    def worst(key, g):
+        return max(abs(_v(n) - float(g)) for n in t[key][g])
+
+    dev = {g: worst("n_free", g) for g in t["n_free"]}
+    gap = max(abs(_v(a) - _v(b)) for g in t["n_free"]
+              for a, b in zip(t["n_free"][g], t["n_balance"][g], strict=True))  # fmt: skip
+    slopes = "; ".join(f"{g} g: {_v(t['slope_free'][g]):.2g} vs {_v(t['slope_fixed'][g]):.2g}"
+                       for g in t["n_free"])  # fmt: skip
+    arcs = "; ".join(f"{_v(a['g_level']):g} g: RMS {_fmt(_v(a['cases']['free']['rms_deviation_late_g']), 'g')}"
+                     for a in r["settling"].values())  # fmt: skip
+    measured = (
+        "max |n_z − M/M0| over " + f"{min(V):g}–{max(V):g} m/s: "
+        + ", ".join(f"{g} g {d:.3g}" for g, d in dev.items())
+        + f" (hinge balance within {gap:.1g}); dn_z/dV at {_v(t['reference_airspeed']):g} m/s, "
+        f"constant M vs fixed wing at constant elevator (g per m/s): {slopes}; uncontrolled "
+        f"arcs, n_z − M/M0 from 5 s: {arcs}; hinge moment per g "
+        f"{_v(t['moment_per_g']):.4g} N m = lift term {_v(t['lift_moment_per_g']):.4g} − "
+        f"wing-weight term {_v(t['wing_weight_moment_per_g']):.4g} (M0 "
+        f"{_v(t['m0']):.4g} N m)")
+    return (all(d <= tol for d in dev.values()),
+            f"steady flight at constant hinge moment M = g M0 (fuselage α = 0): |n_z − M/M0| ≤ "
+            f"{tol:g} g over {min(V):g}–{max(V):g} m/s at every set-point", measured)
+
+
+def payload(r):
+    """With x20 damping the free wing's wing-band n_z variance at the cg <= the locked twin's."""
+    p = r["payload"]["arcs"]
+    ok = True
+    parts = []
+    for a in p.values():
+        c = a["configurations"]
+        f, lk, un = (_v(c[k]["var_wing"]) for k in ("free", "locked", "free-undamped"))
+        ok = ok and f <= lk
+        parts.append(
+            f"{_v(a['g_level']):g} g arc: wing band {_v(a['wing_band']['from']):.3g}–"
+            f"{_v(a['wing_band']['to']):.3g} rad/s, σ² free ×20 / locked {f / lk:.2f}, no "
+            f"extra damping / locked {un / lk:.3g}; RMS n_z 1–1000 rad/s free "
+            f"{_v(c['free']['var_all']) ** 0.5:.3g} g, locked "
+            f"{_v(c['locked']['var_all']) ** 0.5:.3g} g; least along the fuselage at x = "
+            f"{_v(c['free']['best_in_fuselage_all']):+.2f} m (wing band: "
+            f"{_v(c['free']['best_in_fuselage_wing']):+.2f} m)")
+    traj = r.get("trajectories", {})
+    wi = [f"{n}: peak {_fmt(_v(t['cases']['alpha+nz'].get('wing_interaction_peak_g')), 'g')}"
+          for n, t in traj.items() if "alpha+nz" in t.get("cases", {})]
+    measured = "; ".join(parts) + ("; wing motion's part of n_z in the trajectories (α + n_z "
+                                   "control): " + ", ".join(wi) if wi else "")
+    return (ok, "Dryden u + w gusts at each arc entry: σ²(n_z) at the fuselage cg in the "
+                "wing-mode band, free wing ×20 hinge damping ≤ locked-wing twin, every arc",
+            measured)  # fmt: skip
+
+
+CRITERIA = {"settling": settling, "torque_lift": torque_lift, "payload_interaction": payload}
