@@ -79,9 +79,9 @@ class HingeBalance:
 
     mass, wing_mass (both halves), lift_arm d_ac and weight_arm d_cg (m, behind the hinge in
     wing axes), ac_height z_ac (m, wing axes), cos_dihedral; x_ac, x_tail, x_body: fuselage x
-    (m) of the wing ac, the tail and the fuselage cg relative to the aircraft cg; area S, mac, and the coefficients
-    wing_lift_slope (1/rad), zero_lift_angle (rad), wing_cd0, induced_drag_factor, cm_ac,
-    body_cd0, cm0, cm_alpha (1/rad), cm_q; g (m/s^2).
+    (m) of the wing ac, the tail and the fuselage cg relative to the aircraft cg; area S, mac,
+    and the coefficients wing_lift_slope (1/rad), zero_lift_angle (rad), wing_cd0,
+    induced_drag_factor, cm_ac, body_cd0, cm0, cm_alpha (1/rad), cm_q; g (m/s^2).
     """
 
     mass: float

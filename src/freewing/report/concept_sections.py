@@ -21,10 +21,11 @@ def _settling(r: dict, fig) -> str:
             for name, a in s.items() for c, m in a["cases"].items()]  # fmt: skip
     first = next(iter(s.values()))
     tol = num(first["cases"]["free"]["tolerance_g"])
+    presets = ", ".join(num(a["preset_elevator"]) for a in s.values())
     return (fig("settling", f"Injected untrimmed as in the trajectories (thrust cancelling drag, "
                             f"×20 hinge damping), no controller: the free wing with M = g M0 "
                             f"and the fixed-wing twin with its elevator preset for the "
-                            f"set-point ({', '.join(num(a['preset_elevator']) for a in s.values())}); "
+                            f"set-point ({presets}); "
                             f"grey: ±{tol}; dashed: the n_z the quasi-static hinge balance "
                             "predicts from the free wing's own airspeed, α and q.")
             + table(f"Settling without controllers (residual: mean n_z − set-point from "

@@ -70,6 +70,7 @@ def _torque_lift(aircraft, airspeeds, g_levels, reference_airspeed, altitude,
     from .concept_figures import torque_lift_figure
 
     d = torque_lift_sweep(aircraft, airspeeds, g_levels, reference_airspeed, altitude).as_dict()
+    d["tolerance"] = tolerance
     cols = {"airspeed": d["airspeeds"]}
     for i, g in enumerate(d["g_levels"]):
         for k in ("n_free", "n_balance", "n_fixed"):
@@ -166,6 +167,7 @@ def _tree_torque(d: dict) -> dict:
 
     return {
         "airspeeds": [q(v, "m/s") for v in d["airspeeds"]], "m0": q(d["m0"], "N m"),
+        "tolerance": q(d["tolerance"], "g"),
         "reference_airspeed": q(d["reference_airspeed"], "m/s"),
         "moment_per_g": q(d["moment_per_g"], "N m/g"),
         "lift_moment_per_g": q(d["lift_moment_per_g"], "N m/g"),

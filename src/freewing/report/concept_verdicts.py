@@ -58,7 +58,7 @@ def settling(r):
 def torque_lift(r):
     """Steady n_z at constant M within the band of M/M0 over the airspeeds, every set-point."""
     t = r["torque_lift"]
-    tol = _tolerance(r)
+    tol = _v(t["tolerance"])
     V = [_v(v) for v in t["airspeeds"]]
 
     def worst(key, g):
@@ -69,7 +69,8 @@ def torque_lift(r):
               for a, b in zip(t["n_free"][g], t["n_balance"][g], strict=True))  # fmt: skip
     slopes = "; ".join(f"{g} g: {_v(t['slope_free'][g]):.2g} vs {_v(t['slope_fixed'][g]):.2g}"
                        for g in t["n_free"])  # fmt: skip
-    arcs = "; ".join(f"{_v(a['g_level']):g} g: RMS {_fmt(_v(a['cases']['free']['rms_deviation_late_g']), 'g')}"
+    arcs = "; ".join(f"{_v(a['g_level']):g} g: RMS "
+                     f"{_fmt(_v(a['cases']['free']['rms_deviation_late_g']), 'g')}"
                      for a in r["settling"].values())  # fmt: skip
     measured = (
         "max |n_z − M/M0| over " + f"{min(V):g}–{max(V):g} m/s: "
