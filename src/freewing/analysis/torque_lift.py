@@ -155,7 +155,7 @@ class HingeBalance:
         The equations are linear in L but for the wing's angle of attack and drag and for q,
         which are iterated to ``tol`` (relative change of n)."""
         M, V, h, a = (np.asarray(v, float) for v in (hinge_moment, airspeed, altitude, alpha))
-        rho = isa(np.clip(h, -5000.0, 80000.0))[0]
+        rho = isa(h)[0]
         qS = 0.5 * rho * V**2 * self.area
         ca, sa = np.cos(a), np.sin(a)
         c, d_ac, z_ac = self.cos_dihedral, self.lift_arm, self.ac_height
