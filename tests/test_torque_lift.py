@@ -5,6 +5,7 @@ the speed dependence."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import freewing as fw
@@ -92,3 +93,32 @@ def test_steady_load_factor_rejects_an_ambiguous_request():
         steady_load_factor(free, 150.0, hinge_moment=1.0, elevator=0.0)
     with pytest.raises(ValueError, match="elevator for a locked wing"):
         steady_load_factor(free, 150.0, elevator=0.0)
+
+
+def test_trim_accepts_a_root_that_minpack_calls_slow_progress(monkeypatch):
+    """MINPACK reports "not making good progress" at points that already solve the trim to
+    rounding (it happened in this sweep at 90 m/s); such a point is a trim, a real failure
+    still raises."""
+    import scipy.optimize
+
+    from freewing.analysis import trim as trim_mod
+
+    def slow(*args, **kwargs):
+        sol = scipy.optimize.root(*args, **kwargs)
+        sol.success = False
+        sol.message = "The iteration is not making good progress"
+        return sol
+
+    free = FreeWing(REF)
+    monkeypatch.setattr(trim_mod, "root", slow)
+    tr = trim_mod.trim(free, airspeed=150.0)
+    assert tr.residual < 1e-9
+
+    def stuck(fun, x0, **kwargs):  # stops at its first guess, which solves nothing
+        sol = slow(fun, x0, **kwargs)
+        sol.x = np.asarray(x0, float)
+        return sol
+
+    monkeypatch.setattr(trim_mod, "root", stuck)
+    with pytest.raises(trim_mod.TrimError, match="did not converge"):
+        trim_mod.trim(free, airspeed=150.0)
