@@ -19,13 +19,17 @@ from freewing.cli import main
 #: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
 #: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
 FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
-           "transfer")  # fmt: skip
+           "transfer", "settling", "torque_lift", "payload")  # fmt: skip
 DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
-        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-#: 8 stages and one cached outcome per reading (freewing.report.readings.READINGS)
-N_STAGES = 8 + 4
+        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
+        "settling.csv", "payload_psd.csv")  # fmt: skip
+#: 8 stages, the 3 of the free-wing concept (freewing.report.concept_stages) and one cached
+#: outcome per reading (freewing.report.readings.READINGS)
+N_STAGES = 8 + 3 + 4
+#: 14 claims of freewing.report.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
+N_CLAIMS = 14 + 3
 
 
 def cli(*args, timeout=600):
@@ -93,7 +97,7 @@ def test_results_json_equals_the_library(cold):
     assert m["settling_time_s"]["value"] == run.metrics["settling_time_s"]
     assert r["meta"]["aircraft"]["content_hash"] == ac.content_hash()
     comp = r["comparison"]
-    assert len(comp["claims"]) == 14 and len(comp["trim"]) == 4
+    assert len(comp["claims"]) == N_CLAIMS and len(comp["trim"]) == 4
     rob = r["robustness"]
     assert [x["key"] for x in rob["readings"]] == ["sweep", "m0", "alpha", "hinge_damping"]
     assert set(rob["baseline"]["claims"]) == {c["key"] for c in comp["claims"]}

@@ -154,10 +154,11 @@ def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool =
     results["model"] = model_of(aircraft)
     results["paper"] = _paper()
     results["comparison"] = compare(results)
+    done = {st.name: (st.params, outputs[st.name].data) for st in stages()}
     readings = run_readings(aircraft, {}, results, results["comparison"]["claims"],
                             lambda ac: StageCache(out / ".cache", {**cache.base, "aircraft":
                                                                    ac.content_hash()}, fresh),
-                            listener)  # fmt: skip
+                            listener, stage_data=done)  # fmt: skip
     results["robustness"] = readings.table
     outputs["readings"] = StageResult({}, readings.figures)
     records.extend(readings.timings)

@@ -456,3 +456,8 @@ def compare(results: dict) -> dict:
     claims = claim_rows(results)
     return {"conditions": condition_rows(results), "trim": trim_rows(results),
             "modes": mode_rows(results, claims), "claims": claims}
+
+
+# The free-wing concept's claims (settling, torque_lift, payload_interaction) register their
+# criteria here, so that CRITERIA covers every claim of paper.CLAIMS once this module is loaded.
+from . import concept_verdicts  # noqa: E402, F401
