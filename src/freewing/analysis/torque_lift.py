@@ -31,7 +31,10 @@ lift, and thus the desired specific acceleration". Two independent answers:
    along x_f taken at theta_w = 0 (an error of order theta_w^2 in the arms), the wing cg's z
    offset times n_x neglected, the wing's angle of attack and local airspeed without the
    pitch-rate part (q x / V), vertical offsets of thrust and drag from the cg neglected, pitch
-   acceleration zero (quasi-static).
+   acceleration zero (quasi-static). The optional quasi-steady thin-airfoil wing damping
+   (``aerodynamic_model.wing_pitch_damping = "thin-airfoil"``) is not in the balance: its
+   pitch-rate moment about the hinge on a curved path (q = (n - 1) g / V) shifts the steady n
+   of the reference aircraft by up to 0.04 g at 0 g, which only the nonlinear model shows.
    Sources: statics of the free wing about its hinge as in the paper sec. IV.B and Fig. 3;
    rigid-body moment balance, e.g. Etkin & Reid, *Dynamics of Flight*, sec. 2.3.
 
