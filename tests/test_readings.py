@@ -89,3 +89,21 @@ def test_every_claim_has_a_registered_criterion_reading_known_stages():
     assert {c.key for c in paper.CLAIMS} == set(verdicts.CRITERIA)
     for c in verdicts.CRITERIA.values():
         assert c.needs and set(c.needs) <= names, c.key
+
+
+def test_a_reading_reuses_only_a_stage_of_the_same_aircraft_and_parameters(monkeypatch):
+    """A numbers-only stage takes the baseline's data when its parameters equal the baseline
+    stage's (``figures`` aside), and runs when any other parameter differs."""
+    from freewing.report import results
+    from freewing.report.stages import stages
+
+    monkeypatch.setattr(results, "build", lambda meta, data: {"data": data})
+    ac = fw.Aircraft.reference()
+    v = Variant(ac, {"damping_factor": 20.0, "alpha_measurement": "inertial"})
+    full = {s.name: s.params for s in stages(v.options, figures=True)}
+    assert all(p["figures"] for p in full.values())
+    reuse = {"modes": (full["modes"], "baseline modes"),
+             "trim": ({**full["trim"], "airspeed": 151.0}, "stale trim")}
+    tree = evaluate(v, {}, stage_names=["trim", "modes"], reuse=reuse)
+    assert tree["data"]["modes"] == "baseline modes"
+    assert tree["data"]["trim"]["free"]["airspeed"] == pytest.approx(150.0)

@@ -19,14 +19,19 @@ from freewing.cli import main
 #: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
 #: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
 FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
-           "transfer")  # fmt: skip
+           "transfer", "settling", "torque_lift", "payload")  # fmt: skip
 DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
-        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-#: 9 stages and one cached outcome per reading (freewing.report.readings.READINGS)
-N_STAGES = 9 + 4
-#: PNG-only figures of the "whole parabola" section (freewing.scenarios.mission_report).
+        *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
+        "settling.csv", "payload_psd.csv")  # fmt: skip
+#: 9 stages (the mission's last), the 3 of the free-wing concept
+#: (freewing.report.concept_stages) and one cached outcome per reading
+#: (freewing.report.readings.READINGS)
+N_STAGES = 9 + 3 + 4
+#: 14 claims of freewing.report.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
+N_CLAIMS = 14 + 3
+#: PNG-only figures of the "whole parabola" section (freewing.report.stages, mission).
 MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 
 #: The verdict of every scored claim of "Against the paper" (freewing.report.verdicts) on the
@@ -111,7 +116,7 @@ def test_results_json_equals_the_library(cold):
     assert m["settling_time_s"]["value"] == run.metrics["settling_time_s"]
     assert r["meta"]["aircraft"]["content_hash"] == ac.content_hash()
     comp = r["comparison"]
-    assert len(comp["claims"]) == len(EXPECTED_VERDICTS) - 4 and len(comp["trim"]) == 4
+    assert len(comp["claims"]) == N_CLAIMS and len(comp["trim"]) == 4
     rob = r["robustness"]
     assert [x["key"] for x in rob["readings"]] == ["sweep", "m0", "alpha", "hinge_damping"]
     assert set(rob["baseline"]["claims"]) == {c["key"] for c in comp["claims"]}

@@ -153,7 +153,10 @@ def trim(
                hinge_moment=vals["hinge_moment"])  # fmt: skip
     xdot = model.derivatives(x, u)
     res = float(np.max(np.abs(xdot[7:14])))
-    if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not sol.success:
+    # MINPACK may report "not making good progress" at a point that already solves the
+    # equations to rounding; such a point is a trim
+    converged = sol.success or res <= tol
+    if not np.all(np.isfinite(xdot)) or res > tol * max(g, 1.0) * 1e3 or not converged:
         stall = _stall(model, x, u, vals["gamma"], load_factor)
         if stall:
             raise TrimError(stall)

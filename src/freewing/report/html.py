@@ -12,7 +12,7 @@ from html import escape
 
 from ..simulation.result import KEPT_RATE
 from ..simulation.simulate import DEFAULT_DT
-from . import sections
+from . import concept_sections, sections
 from .markup import NOISE_FLOOR, Figures, num, table, verdict
 from .paper import SOURCE
 
@@ -82,12 +82,14 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
     body = [_against(results), sections.robustness(results, fig),
             sections.modes(results, fig), sections.steps(results, fig),
             sections.trajectories(results, fig), sections.encounter(results, fig),
-            sections.gust(results, fig), sections.mission(results, fig)]
+            sections.gust(results, fig), concept_sections.section(results, fig),
+            sections.mission(results, fig)]
     listing = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)
     nav = " ".join(f'<a href="#{i}">{t}</a>' for i, t in (
         ("paper", "Against the paper"), ("modes", "Trim and modes"), ("steps", "Steps"),
         ("trajectories", "Trajectories"), ("encounter", "Turbulence"), ("gust", "Gust PSDs"),
-        ("mission", "Whole parabola"), ("files", "Files")))
+        ("concept", "Settling, torque, payload"), ("mission", "Whole parabola"),
+        ("files", "Files")))
     ac = m["aircraft"]
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>freewing '
             f"reproduce: {escape(ac['name'])}</title><style>{_CSS}</style></head>"

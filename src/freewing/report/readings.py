@@ -153,15 +153,34 @@ def needed_stages(criteria=None) -> list[str]:
     return [s.name for s in stages() if s.name in need]
 
 
-def evaluate(variant: Variant, meta: dict, stage_names=None) -> dict:
+def _same_work(a: dict, b: dict) -> bool:
+    """True if two stage parameter sets differ at most in ``figures``."""
+    def drop(p):
+        return {k: v for k, v in p.items() if k != "figures"}
+
+    return drop(a) == drop(b)
+
+
+def evaluate(variant: Variant, meta: dict, stage_names=None, reuse: dict | None = None) -> dict:
     """The results tree (:mod:`freewing.report.results`) of ``variant`` from the stages that
-    the criteria need, numbers only, with its ``model``."""
+    the criteria need, numbers only, with its ``model``. ``reuse``: {stage name: (params,
+    data)} already computed for the variant's aircraft; a stage whose parameters equal those
+    (``figures`` aside: a stage's numbers do not depend on it) takes that data instead of
+    running again."""
     from . import results as results_mod
     from .stages import model_of, stages
 
     names = needed_stages() if stage_names is None else stage_names
-    data = {st.name: st.compute(variant.aircraft, **st.params).data
-            for st in stages(variant.options, figures=False) if st.name in names}
+    reuse = reuse or {}
+    data = {}
+    for st in stages(variant.options, figures=False):
+        if st.name not in names:
+            continue
+        done = reuse.get(st.name)
+        if done is not None and _same_work(done[0], st.params):
+            data[st.name] = done[1]
+        else:
+            data[st.name] = st.compute(variant.aircraft, **st.params).data
     tree = results_mod.build(meta, data)
     tree["model"] = model_of(variant.aircraft, variant.options)
     return tree
@@ -188,12 +207,16 @@ def _target(baseline: dict) -> dict:
     return {k: baseline["trim"]["free"][k]["value"] for k in TRIM_KEYS}
 
 
-def run_reading(reading: Reading, base: Variant, baseline: dict) -> dict:
+def run_reading(reading: Reading, base: Variant, baseline: dict,
+                stage_data: dict | None = None) -> dict:
     """One reading changed from ``base`` (whose results tree is ``baseline``): its words, the
     variant's model and every claim's judgement, and the names of the claims whose verdict
-    changes."""
+    changes. ``stage_data``: {stage name: (params, data)} of the baseline's stages, reused
+    where the reading leaves the aircraft and a stage's parameters as they are (e.g. the
+    trim, modes and steady sweeps under the alpha reading)."""
     variant, said, alt = reading.make(base, _target(baseline))
-    tree = evaluate(variant, baseline["meta"])
+    same = variant.aircraft.content_hash() == base.aircraft.content_hash()
+    tree = evaluate(variant, baseline["meta"], reuse=stage_data if same else None)
     judged = judge_all(tree)
     base_judged = judge_all(baseline)
     changed = [k for k in judged if judged[k]["verdict"] != base_judged[k]["verdict"]]
@@ -267,12 +290,14 @@ class ReadingsOutcome:
 
 def run_readings(aircraft, options: dict, baseline: dict, claims: list[dict],
                  cache_for: Callable | None = None, listener=None,
-                 readings: dict | None = None) -> ReadingsOutcome:
+                 readings: dict | None = None,
+                 stage_data: dict | None = None) -> ReadingsOutcome:
     """Change each reading of ``readings`` (default :data:`READINGS`) from the baseline
     (``aircraft``, stage ``options``; its results tree ``baseline`` and claim rows ``claims``,
     :func:`freewing.report.verdicts.claim_rows`) and tabulate every claim's verdict.
     ``cache_for(aircraft) -> StageCache`` caches each reading's outcome (None: no cache);
-    ``listener`` gets start/finish per reading (:class:`freewing.report.reproduce.Listener`)."""
+    ``listener`` gets start/finish per reading (:class:`freewing.report.reproduce.Listener`);
+    ``stage_data``: {stage name: (params, data)} of the baseline's stages (:func:`run_reading`)."""
     from .reproduce import StageRecord
     from .stages import _options, _rendered, model_of
 
@@ -287,7 +312,7 @@ def run_readings(aircraft, options: dict, baseline: dict, claims: list[dict],
         t0 = time.perf_counter()
 
         def compute(reading=reading):
-            res = run_reading(reading, base, baseline)
+            res = run_reading(reading, base, baseline, stage_data)
             figs = {}
             if res["changed"]:
                 figs = _rendered({f"reading_{reading.key}": comparison_figure(res, base_judged)})

@@ -90,6 +90,8 @@ def build(meta: dict, data: dict) -> dict:
     :func:`freewing.report.verdicts.compare`) from ``data``: stage name -> stage data. The
     mission part is there when its stage ran (a reading runs only the stages its claims
     need)."""
+    from .concept_stages import results_tree
+
     tree = {
         "meta": meta,
         "trim": {k: quantities(v) for k, v in data["trim"].items()},
@@ -108,6 +110,7 @@ def build(meta: dict, data: dict) -> dict:
                            "seed": q(data["gust-encounter"]["seed"], "-"),
                            "cases": {c: quantities(m)
                                      for c, m in data["gust-encounter"]["cases"].items()}},
+        **results_tree(data),
     }  # fmt: skip
     if "mission" in data:
         tree["mission"] = data["mission"]  # already leaves (freewing.scenarios.mission_report)

@@ -6,8 +6,9 @@ trim (free and fixed wing), modes (free vs fixed), the elevator and the hinge-mo
 (Figs. 4, 5), the zero-g and the 0.38 g trajectory with the three control cases (Figs. 7, 8,
 :mod:`freewing.scenarios`), the flight through one turbulence field (Fig. 9,
 :mod:`freewing.scenarios.turbulence`) and the gust spectra and variances (Fig. 10,
-:mod:`freewing.analysis.spectra`). A stage's ``compute(aircraft, **params)`` returns a
-:class:`StageResult`; its ``params`` are part of its cache key.
+:mod:`freewing.analysis.spectra`), then the free-wing concept's three (settling, constant
+torque, payload: :mod:`freewing.report.concept_stages`). A stage's ``compute(aircraft,
+**params)`` returns a :class:`StageResult`; its ``params`` are part of its cache key.
 
 :func:`stages` takes the model options that are not part of the aircraft (:data:`OPTIONS`: the
 hinge damping factor, what the alpha controller measures) and ``figures``: False computes only
@@ -309,7 +310,10 @@ def _mission(aircraft, figures=True, **params) -> StageResult:
 
 def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
     """The stages in the order they run, with the model ``options`` (:data:`OPTIONS`; None:
-    the paper's) and ``figures`` (False: numbers only)."""
+    the paper's) and ``figures`` (False: numbers only); the free-wing concept's stages
+    (:func:`freewing.report.concept_stages.concept_stages`) last."""
+    from .concept_stages import concept_stages
+
     o = _options(options)
     flight = {"airspeed": _c("airspeed"), "altitude": _c("altitude")}
     step = {"t_final": _c("step_duration"), **flight}
@@ -338,4 +342,4 @@ def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
                "weather_runs": 6, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
     ]  # fmt: skip
     return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
-            for s in out]
+            for s in out] + concept_stages(options, figures)
