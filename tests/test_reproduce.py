@@ -39,10 +39,19 @@ MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 #: commit that explains why. Measured with `freewing reproduce` on the reference aircraft.
 EXPECTED_VERDICTS = {
     "short_period": "agrees", "elevator_phugoid": "agrees", "wing_mode": "agrees",
-    "hinge_phugoid": "agrees", "alpha_transient": "agrees", "alpha_settling": "disagrees",
-    "nz_quality": "agrees", "gust_wing_adjusts": "agrees", "gust_alleviation": "agrees",
-    "gust_low": "agrees", "gust_short_period": "disagrees", "gust_alpha": "agrees",
-    "gust_moment": "agrees",
+    "hinge_phugoid": "agrees", "alpha_transient": "agrees",
+    # issue 10: with the paper's aircraft (no body C_m0) alpha control alone settles to
+    # +-0.01 g, so the n_z controller adds no settling quality (nz_quality flips to disagrees)
+    "alpha_settling": "agrees", "nz_quality": "disagrees",
+    "gust_wing_adjusts": "agrees", "gust_alleviation": "agrees", "gust_low": "agrees",
+    # issue 10: judged on 0.8-1.25 x the free wing's short period (Lambda = 0): free > fixed
+    "gust_short_period": "agrees", "gust_alpha": "agrees",
+    # the n_z loop raises sigma^2_nz 1.08-1.30 x over alpha control alone (every reading)
+    "gust_moment": "disagrees", "gust_high": "agrees",
+    # issue 17: the uncontrolled free wing never settles within +-0.01 g (the elevator held at
+    # its 1-g value loads the tail); constant torque -> constant n_z within 0.0011 g; the wing
+    # band's variance free x20 / locked = 1.03 (> 1, a near tie)
+    "settling": "disagrees", "torque_lift": "agrees", "payload_interaction": "disagrees",
     # the trim against the paper's (sec. IV.B)
     "trim:hinge_moment": "agrees", "trim:elevator": "agrees", "trim:thrust": "agrees",
     "trim:wing_deflection": "agrees",
