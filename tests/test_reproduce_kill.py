@@ -58,6 +58,18 @@ def template(tmp_path_factory):
                          for n, fm in value.figures.items()}  # fmt: skip
         value.files = {n: blob + MARK for n, blob in value.files.items()}
         entries[st.name] = (st.params, value)
+    # the readings' cached outcomes (freewing.report.readings.run_readings), figures marked
+    from freewing.report.readings import READINGS
+    from freewing.report.stages import _options, model_of
+
+    a = Aircraft.reference()
+    for key in READINGS:
+        name = f"reading-{key}"
+        hit, value = a_cache.load(name, {"options": model_of(a, _options({})), "reading": key})
+        assert hit, name
+        value["figures"] = {n: {f: blob + MARK for f, blob in fm.items()}
+                            for n, fm in value["figures"].items()}  # fmt: skip
+        entries[name] = ({"options": model_of(b, _options({})), "reading": key}, value)
     b_cache = StageCache(out / ".cache", {**a_base, "aircraft": b.content_hash()})
     for name, (params, value) in entries.items():
         b_cache.store(name, params, value)

@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..errors import ConfigError
+
 
 def lift_slope_datcom(
     aspect_ratio: float, sweep_half_chord: float, mach: float = 0.0,
@@ -92,7 +94,18 @@ def resolve(aircraft) -> AeroCoefficients:
         if given is not None:
             return float(given)
         estimated.append(name)
-        return float(estimate())
+        try:
+            value = float(estimate())
+        except (ArithmeticError, ValueError) as exc:  # e.g. a dimension of 1e-300 m
+            raise ConfigError(f"{aircraft.name}: the estimate of {name} from the aircraft's "
+                              f"geometry failed ({exc}); a dimension or coefficient it uses is "
+                              "outside the physical range, or give the coefficient "
+                              "explicitly") from None  # fmt: skip
+        if not math.isfinite(value):
+            raise ConfigError(f"{aircraft.name}: the estimate of {name} from the aircraft's "
+                              f"geometry is {value}; a dimension or coefficient it uses is "
+                              "outside the physical range")  # fmt: skip
+        return value
 
     a_w = pick(
         "wing_lift_slope", wing.lift_slope,

@@ -49,7 +49,8 @@ class Wing(ConfigModel):
     oswald_factor: Annotated[Real, Field(gt=0.0, le=1.5)] = 0.8
     cm_ac: Real = 0.0
     lift_slope: Positive | None = None
-    section_lift_slope: Positive = 2.0 * math.pi
+    # thin-airfoil theory gives 2 pi; measured sections 5.5-7 1/rad (Abbott & von Doenhoff)
+    section_lift_slope: Annotated[Real, Field(gt=1.0, le=10.0)] = 2.0 * math.pi
     design_mach: Annotated[Real, Field(ge=0.0, lt=0.9)] = 0.0
 
     @property
