@@ -26,7 +26,7 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
 #: 9 stages and one cached outcome per reading (freewing.report.readings.READINGS)
 N_STAGES = 9 + 4
-#: PNG-only figures of the "whole parabola" section (freewing.scenarios.mission_report).
+#: PNG-only figures of the "whole parabola" section (freewing.report.mission_stage).
 MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 
 #: The verdict of every scored claim of "Against the paper" (freewing.report.verdicts) on the

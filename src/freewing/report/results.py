@@ -110,5 +110,5 @@ def build(meta: dict, data: dict) -> dict:
                                      for c, m in data["gust-encounter"]["cases"].items()}},
     }  # fmt: skip
     if "mission" in data:
-        tree["mission"] = data["mission"]  # already leaves (freewing.scenarios.mission_report)
+        tree["mission"] = data["mission"]  # already leaves (freewing.report.mission_stage)
     return tree

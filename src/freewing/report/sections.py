@@ -199,7 +199,7 @@ def robustness(r: dict, fig) -> str:
             table("Verdict and headline number of every claim under the baseline and under "
                   "each reading changed alone (bold: the verdict changes).", head, rows) + figs)
 def mission(r: dict, fig) -> str:
-    """Beyond the paper: the whole parabola (:mod:`freewing.scenarios.mission_report`) --
+    """Beyond the paper: the whole parabola (:mod:`freewing.report.mission_stage`) --
     phases, payload metrics per control case, target levels, the plan, weather availability,
     and the published anchors beside them."""
     m = r["mission"]

@@ -300,9 +300,9 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, le
 
 def _mission(aircraft, figures=True, **params) -> StageResult:
     """Beyond the paper: whole missions, planning and weather availability
-    (:func:`freewing.scenarios.mission_report.mission_study`; always with its figures: no
+    (:func:`freewing.report.mission_stage.mission_study`; always with its figures: no
     claim reads it, so the readings never run it)."""
-    from ..scenarios.mission_report import mission_study
+    from .mission_stage import mission_study
 
     return StageResult(*mission_study(aircraft, **params))
 

@@ -55,10 +55,10 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
                   weather_sigmas=(0.05, 0.25, 1.0), threshold_s: float = 10.0):
     """(data, figures, files) of the report section (module docstring)."""
     from ..campaigns.weather import WEATHER_DT, WeatherSpec, run_weather
-    from .mission import CONTROLS, MissionSpec
-    from .mission_figures import plot_mission, plot_plan
-    from .mission_flight import fly
-    from .mission_plan import plan
+    from ..scenarios.mission import CONTROLS, MissionSpec
+    from ..scenarios.mission_figures import plot_mission, plot_plan
+    from ..scenarios.mission_flight import fly
+    from ..scenarios.mission_plan import plan
 
     base = MissionSpec(aircraft=aircraft, output_dt=0.01)
     runs = {c: fly(base.replace(control=c)) for c in CONTROLS}
