@@ -156,9 +156,10 @@ def test_metrics_reproduce_from_the_result(missions):
 
 
 def test_elevator_nz_loop_poles():
-    """The fixed-wing twin's loop (K_P 0.03, K_I 0.15, K_q 0.3) closed around the linearised
-    locked-wing twin: the short period at about -11 +- 7.9j 1/s, every pole in the left half
-    plane but the neutral flight-path mode."""
+    """The fixed-wing twin's loop (K_P 0.03, K_I 0.10, K_q 0.25) closed around the linearised
+    locked-wing twin: the short period at about -9.3 +- 6.7j 1/s (zeta 0.81), the integral
+    pole real near -2.8 1/s, every pole in the left half plane but the neutral flight-path
+    mode."""
     import control
 
     from freewing.analysis.linearize import linearize, longitudinal
@@ -177,7 +178,10 @@ def test_elevator_nz_loop_poles():
     poles = np.linalg.eigvals(cl.A)
     sp = poles[np.abs(poles.imag) > 1.0]
     assert len(sp) == 2
-    assert np.abs(sp.real + 11.0).max() < 0.5 and np.abs(np.abs(sp.imag) - 7.9).max() < 0.5
+    assert np.abs(sp.real + 9.3).max() < 0.5 and np.abs(np.abs(sp.imag) - 6.7).max() < 0.5
+    assert -sp[0].real / abs(sp[0]) == pytest.approx(0.81, abs=0.02)
+    integral = poles[(np.abs(poles.imag) < 1e-9) & (np.abs(poles + 2.8) < 0.3)]
+    assert len(integral) == 1
     rest = poles[np.abs(poles) > 1e-6]
     assert np.all(rest.real < 0.0)
 

@@ -13,19 +13,25 @@ which the "elevator angle per g" follows, Etkin & Reid, *Dynamics of Flight*, se
 Positive elevator is trailing edge down and pitches the nose down, so more n_z needs less
 elevator: the minus sign. The pitch-rate term K_q q (q in rad/s from a rate gyro) is the pitch
 damper every load-factor autopilot has inside its n_z loop (a pure n_z PI through the elevator
-leaves the short period of the reference twin at zeta ~ 0.2; Stevens & Lewis, *Aircraft
+leaves the short period of the reference twin at zeta ~ 0.03; Stevens & Lewis, *Aircraft
 Control and Simulation*, sec. 4.5, the normal-acceleration autopilot). The elevator servo is
 the first-order lag of ``servo_tau`` with the deflection and rate limits of
 :class:`~freewing.control.AlphaController`, and the integrator has the same conditional
 anti-windup (it stops while the command is beyond a deflection limit in the direction the
 error drives it).
 
-Default gains K_P = 0.03 rad/g, K_I = 0.15 rad/(g s), K_q = 0.3 s: for the reference
-aircraft's locked-wing twin at 150 m/s (elevator per g -0.025 rad/g from trims at 1 and 2 g)
-the linearised closed loop has its short period at -11.0 +- 7.9j 1/s (zeta 0.81; uncontrolled
--2.9 +- 8.0j, zeta 0.35), the integral pole at -2.9 1/s, and a neutral flight-path mode (an
-n_z hold leaves gamma free); tests/test_mission.py checks these poles of
+Default gains K_P = 0.03 rad/g, K_I = 0.10 rad/(g s), K_q = 0.25 s, placed on the
+linearised closed loop of the reference aircraft's locked-wing twin at 150 m/s, sea level
+(elevator per g -0.0058 rad/g from trims at 1 and 2 g; uncontrolled short period
+-3.0 +- 3.0j 1/s, zeta 0.71): K_P kept, K_q chosen for a short-period damping ratio of 0.81 and
+K_I for an integral pole near -2.9 1/s. The closed loop has its short period at
+-9.3 +- 6.7j 1/s (zeta 0.81), the integral pole at -2.8 1/s, and a neutral flight-path mode
+(an n_z hold leaves gamma free); tests/test_mission.py checks these poles of
 :meth:`NzElevatorController.state_space` closed around :func:`freewing.analysis.linearize`.
+(These targets were first met by K_I = 0.15, K_q = 0.3 on the earlier reference aircraft,
+short period -2.9 +- 8.0j, elevator per g -0.025 rad/g; on the present one those gains merge
+the integral pole and the short period into -5.3 +- 3.3j and overshoot a 2 g pull-up by
+0.11 g.)
 """
 
 from __future__ import annotations
@@ -57,8 +63,8 @@ class NzElevatorController:
     """
 
     kp: float = 0.03
-    ki: float = 0.15
-    kq: float = 0.3
+    ki: float = 0.10
+    kq: float = 0.25
     servo_tau: float = 0.005
     sensor_tau: float = 0.02
     elevator_limits: tuple[float, float] | None = None
