@@ -75,11 +75,14 @@ def test_every_phase_is_flown_and_ended_by_a_named_reason(missions):
 
 def test_limits_that_end_phases_are_named():
     """A floor under the start and a steep exit angle end the arc by the floor; a low airspeed
-    limit ends the pull-up early, each named."""
-    res = fly(floor=1450.0, altitude=1500.0, gamma_exit_deg=85.0)
+    limit ends the pull-up early, each named. The floor case starts at 80 m/s: from the
+    default 100 m/s the arc climbs 1650 m and its steep dive would pass the envelope's
+    Mach 0.6 before the floor, so "Mach limit near" ends it first (physics, not a fault)."""
+    res = fly(floor=1450.0, altitude=1500.0, gamma_exit_deg=85.0, airspeed=80.0)
     arc = next(p for p in res.phases if p["phase"] == "arc")
     assert arc["ended_by"] == "altitude floor near"
     assert res.completed and res.metrics["min_altitude_m"] >= 1450.0
+    assert res.metrics["peak_mach"] < 0.6
     ac = MissionSpec().aircraft.replace(**{"envelope.max_airspeed": 150.0})
     spec = MissionSpec(aircraft=ac, gamma_entry_deg=20.0)
     res = fly(spec)
