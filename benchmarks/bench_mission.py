@@ -47,7 +47,8 @@ def baseline(dt: float, reps: int = 5) -> tuple[float, float, int]:
     times, cpu = [], []
     for _ in range(reps + 1):
         t0, c0 = time.perf_counter(), time.process_time()
-        r = simulate(sc.model, sc.x0, 40.0, dt=dt, controllers=ctrl, inputs=sc.inputs, end=end)
+        r = simulate(sc.model, sc.x0, 40.0, dt=dt, controllers=ctrl, inputs=sc.inputs, end=end,
+                     method="rk4")
         times.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     return statistics.median(times[1:]), statistics.median(cpu[1:]), len(r.time)

@@ -75,11 +75,14 @@ def test_every_phase_is_flown_and_ended_by_a_named_reason(missions):
 
 def test_limits_that_end_phases_are_named():
     """A floor under the start and a steep exit angle end the arc by the floor; a low airspeed
-    limit ends the pull-up early, each named."""
-    res = fly(floor=1450.0, altitude=1500.0, gamma_exit_deg=85.0)
+    limit ends the pull-up early, each named. The floor case starts at 80 m/s: from the
+    default 100 m/s the arc climbs 1650 m and its steep dive would pass the envelope's
+    Mach 0.6 before the floor, so "Mach limit near" ends it first (physics, not a fault)."""
+    res = fly(floor=1450.0, altitude=1500.0, gamma_exit_deg=85.0, airspeed=80.0)
     arc = next(p for p in res.phases if p["phase"] == "arc")
     assert arc["ended_by"] == "altitude floor near"
     assert res.completed and res.metrics["min_altitude_m"] >= 1450.0
+    assert res.metrics["peak_mach"] < 0.6
     ac = MissionSpec().aircraft.replace(**{"envelope.max_airspeed": 150.0})
     spec = MissionSpec(aircraft=ac, gamma_entry_deg=20.0)
     res = fly(spec)
@@ -127,10 +130,22 @@ def test_reachable_entry_names_its_limit():
 
 
 def test_target_levels_and_free_wing_quality(missions):
-    """The free wing with both loops holds 0 g within 0.01 g over the whole arc; the named
-    Moon and Mars levels are flown at their level."""
-    m = missions["alpha+nz"].metrics
-    assert m["arc_peak_nz_g"] < 0.01
+    """The free wing with both loops holds 0 g within 0.01 g over the arc once its entry
+    transient (< 0.25 s) is over; the named Moon and Mars levels are flown at their level.
+
+    The entry transient is the injection ramp's tracking error, which the arc inherits: the
+    paper's hinge-moment PI (Table 2 gains) lags the set-point ramp, on the issue-10 reference
+    aircraft by about 0.015-0.02 g at the default 1 g/s jerk; it grows with the ramp rate, and
+    at 0.5 g/s the whole arc, entry included, stays within 0.01 g."""
+    res = missions["alpha+nz"]
+    m = res.metrics
+    start = next(p for p in res.phases if p["phase"] == "arc")["start_s"]
+    settled = (res["phase"] == PHASES.index("arc")) & (res.time >= start + 0.25)
+    assert m["entry_transient_s"] < 0.25
+    assert np.abs(res["n_z"][settled]).max() < 0.01
+    gentle = fly(jerk=0.5).metrics
+    assert gentle["arc_peak_nz_g"] < 0.01
+    assert gentle["entry_peak_deviation_g"] < m["entry_peak_deviation_g"]
     assert m["duration_nz_10mg_s"] > 0.9 * m["arc_duration_s"]
     assert m["duration_nz_10mg_s"] <= m["duration_nz_50mg_s"]
     assert m["duration_vec_10mg_s"] <= m["duration_nz_10mg_s"] + 1e-9
@@ -156,9 +171,10 @@ def test_metrics_reproduce_from_the_result(missions):
 
 
 def test_elevator_nz_loop_poles():
-    """The fixed-wing twin's loop (K_P 0.03, K_I 0.15, K_q 0.3) closed around the linearised
-    locked-wing twin: the short period at about -11 +- 7.9j 1/s, every pole in the left half
-    plane but the neutral flight-path mode."""
+    """The fixed-wing twin's loop (K_P 0.03, K_I 0.10, K_q 0.25) closed around the linearised
+    locked-wing twin: the short period at about -9.3 +- 6.7j 1/s (zeta 0.81), the integral
+    pole real near -2.8 1/s, every pole in the left half plane but the neutral flight-path
+    mode."""
     import control
 
     from freewing.analysis.linearize import linearize, longitudinal
@@ -177,7 +193,10 @@ def test_elevator_nz_loop_poles():
     poles = np.linalg.eigvals(cl.A)
     sp = poles[np.abs(poles.imag) > 1.0]
     assert len(sp) == 2
-    assert np.abs(sp.real + 11.0).max() < 0.5 and np.abs(np.abs(sp.imag) - 7.9).max() < 0.5
+    assert np.abs(sp.real + 9.3).max() < 0.5 and np.abs(np.abs(sp.imag) - 6.7).max() < 0.5
+    assert -sp[0].real / abs(sp[0]) == pytest.approx(0.81, abs=0.02)
+    integral = poles[(np.abs(poles.imag) < 1e-9) & (np.abs(poles + 2.8) < 0.3)]
+    assert len(integral) == 1
     rest = poles[np.abs(poles) > 1e-6]
     assert np.all(rest.real < 0.0)
 

@@ -31,7 +31,7 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
 N_STAGES = 9 + 3 + 4
 #: 14 claims of freewing.report.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
 N_CLAIMS = 14 + 3
-#: PNG-only figures of the "whole parabola" section (freewing.report.stages, mission).
+#: PNG-only figures of the "whole parabola" section (freewing.report.mission_stage).
 MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 
 #: The verdict of every scored claim of "Against the paper" (freewing.report.verdicts) on the

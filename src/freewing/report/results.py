@@ -113,5 +113,5 @@ def build(meta: dict, data: dict) -> dict:
         **results_tree(data),
     }  # fmt: skip
     if "mission" in data:
-        tree["mission"] = data["mission"]  # already leaves (freewing.scenarios.mission_report)
+        tree["mission"] = data["mission"]  # already leaves (freewing.report.mission_stage)
     return tree
