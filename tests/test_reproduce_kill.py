@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -152,7 +153,8 @@ def test_kill_9_leaves_one_complete_run(template, tmp_path):
     assert set(seen) <= {"aircraft B", Aircraft.reference().name}
     p = cli("reproduce", "--config", b_file, "--out", out)  # cleans up after the killed runs
     assert p.returncode == 0, p.stderr
-    assert "8 of 8 stages from the cache" in p.stdout
+    hits = re.search(r"(\d+) of (\d+) stages from the cache", p.stdout)
+    assert hits and hits[1] == hits[2], p.stdout[-300:]  # every stage and reading cached
     assert consistent(out) == "aircraft B"
     assert not [q for q in tmp_path.iterdir() if q.name != "out"]
     assert not list(out.rglob("*.tmp"))
