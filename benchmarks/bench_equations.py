@@ -251,6 +251,13 @@ def main(argv=None):
         lambda k: _loop_free_wing_rhs(k, X, ctrl, *a.rhs_args(), model.damping,
                                       model.aerodynamics, model.locked, 0, xdot, diag),
         n, rep)  # fmt: skip
+    # lateral-directional terms: the states already have sideslip and rates; with aileron and
+    # rudder deflected the two aileron strips are evaluated as well
+    ctrl_lat = np.concatenate([ctrl, [0.02, 0.01]])
+    t_lat, c_lat = best_ns_per_call(
+        lambda k: _loop_free_wing_rhs(k, X, ctrl_lat, *a.rhs_args(), model.damping,
+                                      model.aerodynamics, model.locked, 0, xdot, diag),
+        n, rep)  # fmt: skip
     outputs = np.empty(rhs.N_OUT)
     t_out, c_out = best_ns_per_call(
         lambda k: _loop_free_wing_outputs(k, X, ctrl, *a.rhs_args(), model.damping,
@@ -264,6 +271,8 @@ def main(argv=None):
         f"CPU {c_sd:.0f} ns; target <= 1000 ns; lambdify {t_base / t_sd * 1e3:.0f}x slower")
     row("free_wing_rhs (full model, aerodynamics), compiled loop", f"{t_rhs:.0f}", "ns",
         f"CPU {c_rhs:.0f} ns; target <= 1000 ns")
+    row("free_wing_rhs with aileron and rudder deflected, compiled loop", f"{t_lat:.0f}", "ns",
+        f"CPU {c_lat:.0f} ns; target <= 1000 ns; {t_lat / t_rhs:.2f}x the row above")
     row("free_wing_outputs (rhs + outputs: the simulation loop's call)", f"{t_out:.0f}", "ns",
         f"CPU {c_out:.0f} ns")
     row("baseline: sympy.lambdify + numpy.linalg.solve (mechanics)", f"{t_base:.1f}", "us",

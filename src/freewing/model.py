@@ -30,6 +30,10 @@ class Inputs:
     velocity of a point is its inertial velocity minus the wind.
     gust_tail: the wind at tailplane and fin; None = the same as ``gust`` (set it to model the
     travel time of a frozen gust field from wing to tail).
+    aileron: rad, positive right trailing edge up and left down (rolls right, C_l_delta_a > 0).
+    rudder: rad, positive trailing edge left (side force to +y, nose left, C_n_delta_r < 0;
+    Etkin & Reid's convention). Limits: ``aircraft.limits.aileron_deg`` / ``rudder_deg``,
+    checked by :meth:`FreeWing.evaluate`.
     """
 
     elevator: float = 0.0
@@ -37,11 +41,15 @@ class Inputs:
     hinge_moment: float = 0.0
     gust: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
     gust_tail: tuple[float, float, float] | None = None
+    aileron: float = 0.0
+    rudder: float = 0.0
 
     def as_array(self) -> np.ndarray:
-        """(elevator, thrust, hinge_moment, wing gust u, v, w, tail gust u, v, w) as float64."""
+        """(elevator, thrust, hinge_moment, wing gust u, v, w, tail gust u, v, w, aileron,
+        rudder) as float64."""
         tail = self.gust if self.gust_tail is None else self.gust_tail
-        return np.array([self.elevator, self.thrust, self.hinge_moment, *self.gust, *tail], float)
+        return np.array([self.elevator, self.thrust, self.hinge_moment, *self.gust, *tail,
+                         self.aileron, self.rudder], float)  # fmt: skip
 
 
 class ModelArrays:
@@ -164,6 +172,7 @@ class FreeWing:
         from .core import rhs
 
         x = self.state(x)
+        check_lateral_limits(self.aircraft, inputs)
         xdot = np.empty(14)
         out = np.empty(rhs.N_OUT)
         diag = np.zeros(len(_diagnostics()))
@@ -178,6 +187,7 @@ class FreeWing:
         from .core import rhs
 
         x = self.state(x)
+        check_lateral_limits(self.aircraft, inputs)
         diag = np.zeros(len(_diagnostics()))
         rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
                           self.aerodynamics, self.locked, int(self.thrust_cancels_drag),
@@ -199,6 +209,19 @@ class FreeWing:
         x = self.state(x)
         a = self.arrays
         return float(eom.energy(x, a.MC, a.FC, a.total_mass, a.g))
+
+
+def check_lateral_limits(aircraft, inputs: Inputs) -> None:
+    """ValueError naming the field if ``inputs.aileron`` or ``inputs.rudder`` (rad) is not
+    finite or outside ``aircraft.limits.aileron_deg`` / ``rudder_deg``."""
+    for name in ("aileron", "rudder"):
+        value = float(getattr(inputs, name))
+        lo, hi = getattr(aircraft.limits, f"{name}_deg")
+        if not (np.isfinite(value) and np.radians(lo) <= value <= np.radians(hi)):
+            raise ValueError(
+                f"Inputs.{name} = {value!r} rad ({np.degrees(value):.3g} deg) is outside "
+                f"limits.{name}_deg = [{lo:g}, {hi:g}] deg of aircraft {aircraft.name!r}"
+            )
 
 
 def _controls(inputs: Inputs) -> np.ndarray:

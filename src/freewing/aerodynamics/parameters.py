@@ -17,6 +17,16 @@ AERO_PARAMETERS: tuple[str, ...] = (
     "cd0_b", "cm0_b", "cma_b", "cmq_b",
     "thrust_x", "thrust_y", "thrust_z",
 )  # fmt: skip
+#: Lateral-directional parameters (:mod:`freewing.aerodynamics.lateral`), appended after the
+#: symmetric ones: span b, aileron Delta C_L of one half per rad, aileron Delta C_m per rad
+#: (ref. half area and mac), the flapped strip's arm from the half's ac along the hinge line,
+#: rudder effectiveness, fin sidewash factor, body C_Y_beta and C_n_beta, the sweep and
+#: wing-body parts of C_l_beta.
+LATERAL_PARAMETERS: tuple[str, ...] = (
+    "b", "aileron_lift", "aileron_cm", "aileron_arm", "tau_r", "fin_sidewash", "cyb_b",
+    "cnb_b", "clb_sweep", "clb_body",
+)  # fmt: skip
+AERO_PARAMETERS = AERO_PARAMETERS + LATERAL_PARAMETERS
 
 AERO_INDEX = {name: i for i, name in enumerate(AERO_PARAMETERS)}
 
@@ -52,4 +62,20 @@ def aero_parameters_of(aircraft) -> tuple[np.ndarray, AeroCoefficients]:
         "thrust_x": aircraft.propulsion.position[0], "thrust_y": aircraft.propulsion.position[1],
         "thrust_z": aircraft.propulsion.position[2],
     }  # fmt: skip
+    values.update(_lateral_values(aircraft, co))
     return np.array([values[k] for k in AERO_PARAMETERS], dtype=np.float64), co
+
+
+def _lateral_values(aircraft, co: AeroCoefficients) -> dict:
+    """The :data:`LATERAL_PARAMETERS` of an aircraft (estimates unless overridden)."""
+    from .lateral import resolve_lateral
+
+    lat = resolve_lateral(aircraft, co.wing_lift_slope)
+    return {
+        "b": aircraft.wing.span, "aileron_lift": lat.aileron_lift,
+        "aileron_cm": lat.aileron_cm_delta * lat.aileron_span_fraction,
+        "aileron_arm": lat.aileron_arm, "tau_r": lat.rudder_effectiveness,
+        "fin_sidewash": lat.fin_sidewash_factor, "cyb_b": lat.body_cy_beta,
+        "cnb_b": lat.body_cn_beta, "clb_sweep": lat.wing_cl_beta_sweep,
+        "clb_body": lat.wing_cl_beta_body,
+    }  # fmt: skip

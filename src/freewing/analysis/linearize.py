@@ -21,7 +21,7 @@ from .trim import TrimResult
 #: at the tail only (the tail-only channels let callers delay the tail's gust).
 INPUT_NAMES: tuple[str, ...] = (
     "elevator", "thrust", "hinge_moment", "u_gust", "v_gust", "w_gust",
-    "u_gust_tail", "v_gust_tail", "w_gust_tail",
+    "u_gust_tail", "v_gust_tail", "w_gust_tail", "aileron", "rudder",
 )  # fmt: skip
 
 #: Longitudinal states, outputs and inputs (symmetric flight).
@@ -37,12 +37,12 @@ LONGITUDINAL_INPUTS = ("elevator", "thrust", "hinge_moment", "u_gust", "w_gust",
                        "u_gust_tail", "w_gust_tail")  # fmt: skip
 
 _STATE_SCALE = np.array([10.0, 10.0, 10.0, 0.1, 0.1, 0.1, 0.1, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1])
-_INPUT_SCALE = np.array([0.01, 100.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+_INPUT_SCALE = np.array([0.01, 100.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.01, 0.01])
 
 
 def _inputs_from(u: np.ndarray) -> Inputs:
     return Inputs(elevator=u[0], thrust=u[1], hinge_moment=u[2], gust=tuple(u[3:6]),
-                  gust_tail=tuple(u[3:6] + u[6:9]))  # fmt: skip
+                  gust_tail=tuple(u[3:6] + u[6:9]), aileron=u[9], rudder=u[10])  # fmt: skip
 
 
 def _evaluate(model: FreeWing, x: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -66,7 +66,8 @@ def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
     """Linear model about ``trim``: x' = A x + B u, y = C x + D u (deviations from trim).
 
     States: :data:`freewing.STATE_NAMES` (the locked-wing model drops theta_w and s).
-    Inputs: :data:`INPUT_NAMES` (rad, N, N m, m/s). Outputs: :data:`LINEAR_OUTPUTS`
+    Inputs: :data:`INPUT_NAMES` (rad, N, N m, m/s; aileron and rudder rad).
+    Outputs: :data:`LINEAR_OUTPUTS`
     (n_x, n_y, n_z in g at the model's payload point, angles rad, airspeed m/s, altitude m).
     The trim must belong to the same kind of model (free or locked).
     """
@@ -75,7 +76,8 @@ def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
         raise ValueError(f"linearize: the trim is of a {kind} model, the model is not")
     x0 = model.state(trim.state)
     u0 = np.array([trim.inputs.elevator, trim.inputs.thrust, trim.inputs.hinge_moment,
-                   *trim.inputs.gust, 0.0, 0.0, 0.0])  # fmt: skip
+                   *trim.inputs.gust, 0.0, 0.0, 0.0, trim.inputs.aileron,
+                   trim.inputs.rudder])  # fmt: skip
     keep = [i for i in range(14) if not (model.locked and STATE_NAMES[i] in ("theta_w", "s"))]
 
     def fx(xr):

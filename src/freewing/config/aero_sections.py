@@ -134,3 +134,58 @@ class Limits(ConfigModel):
     fuselage_alpha_deg: Interval = (-20.0, 20.0)
     hinge_moment: Positive = 1000.0
     elevator_rate_deg_s: Positive = 60.0
+    # lateral-directional controls (freewing.aerodynamics.lateral): aileron_deg, rudder_deg
+    aileron_deg: Interval = (-20.0, 20.0)
+    rudder_deg: Interval = (-25.0, 25.0)
+
+
+# --- lateral-directional aerodynamics (freewing.aerodynamics.lateral) --------------------------
+
+Fraction = Annotated[Real, Field(gt=0.0, lt=1.0)]
+
+
+def _span_interval(v: tuple[float, ...]) -> tuple[float, ...]:
+    if len(v) != 2 or not 0.0 <= v[0] < v[1] <= 1.0:
+        raise ValueError("must be [inner, outer] fractions of the half span, "
+                         "0 <= inner < outer <= 1")
+    return v
+
+
+class Lateral(ConfigModel):
+    """Lateral-directional controls and coefficients (all optional; see
+    :mod:`freewing.aerodynamics.lateral` for the estimates and their sources).
+
+    Geometry: aileron_chord_ratio (aileron chord / wing chord), aileron_span ([inner, outer]
+    fractions of the half span, from the hinge point), rudder_chord_ratio (rudder chord / fin
+    chord). Coefficients, None = estimated from geometry (a value here overrides the estimate):
+    aileron_effectiveness (d alpha / d delta_a of the flapped strip), aileron_cm_delta [1/rad]
+    (section pitching moment about the ac per rad of flap), rudder_effectiveness
+    (d beta_fin / d delta_r), fin_sidewash_factor (1 + d sigma / d beta), body_cy_beta [1/rad]
+    (ref. wing area), body_cn_beta [1/rad] (ref. wing area and span, about the fuselage cg),
+    wing_cl_beta_sweep (Delta C_l_beta per unit wing C_L, per rad: the sweep part of the
+    dihedral effect), wing_cl_beta_body [1/rad] (wing-body vertical-position part).
+    """
+
+    aileron_chord_ratio: Fraction = 0.25
+    aileron_span: Annotated[tuple[Real, ...], AfterValidator(_span_interval)] = (0.55, 0.95)
+    rudder_chord_ratio: Fraction = 0.3
+    aileron_effectiveness: Annotated[Real, Field(gt=0.0, le=1.0)] | None = None
+    aileron_cm_delta: Real | None = None
+    rudder_effectiveness: Annotated[Real, Field(gt=0.0, le=1.0)] | None = None
+    fin_sidewash_factor: Positive | None = None
+    body_cy_beta: Real | None = None
+    body_cn_beta: Real | None = None
+    wing_cl_beta_sweep: Real | None = None
+    wing_cl_beta_body: Real | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_names(cls, data):
+        if isinstance(data, dict):
+            unknown = sorted(set(data) - set(cls.model_fields))
+            if unknown:
+                raise ValueError(
+                    f"unknown coefficient or key {', '.join(map(repr, unknown))}; known: "
+                    f"{', '.join(cls.model_fields)}"
+                )
+        return data

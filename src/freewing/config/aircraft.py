@@ -27,7 +27,7 @@ import numpy as np
 import tomli_w
 from pydantic import AfterValidator, Field, ValidationError
 
-from freewing.config.aero_sections import Body, Fin, Limits, Propulsion, Tail, Wing
+from freewing.config.aero_sections import Body, Fin, Lateral, Limits, Propulsion, Tail, Wing
 from freewing.config.base import (
     ConfigModel,
     HingeAngleDeg,
@@ -107,6 +107,7 @@ class Aircraft(ConfigModel):
     body: Body | None = None
     propulsion: Propulsion = Propulsion()
     limits: Limits = Limits()
+    lateral: Lateral = Lateral()
 
     def require_aerodynamics(self, source: str = "aircraft") -> None:
         """Raise ConfigError naming the missing sections the aerodynamic model needs."""

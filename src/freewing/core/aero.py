@@ -24,7 +24,13 @@ Loads, all as generalized forces by virtual work (partial velocities from the ge
 - fuselage: drag of body, tailplane and fin (C_D0, wing reference area) along the air velocity
   at the fuselage cg, pitching moment C_m0 + C_m_alpha alpha + C_m_q q cbar/(2V) about the
   fuselage cg (the paper refers derivatives to the fuselage cg);
-- thrust along x_f through the thrust point.
+- thrust along x_f through the thrust point;
+- lateral-directional terms (:mod:`freewing.aerodynamics.lateral`, which says what is resolved
+  and what estimated): the fin's sidewash factor and rudder, the body side force and Munk
+  yawing moment, the sweep and wing-body parts of the dihedral effect, and an aileron on each
+  wing half (its lift and section-moment change on that half's body, so each half's hinge
+  moment changes; antisymmetric deflections give equal and opposite hinge moments that the
+  linkage of the halves cancels). All vanish in symmetric flight.
 
 Wind (gust) velocities are in geodetic (NED) axes; the air velocity of a point is its inertial
 velocity minus the wind. The wing sees ``gust_wing``, tailplane and fin ``gust_tail`` (equal
@@ -37,6 +43,7 @@ import math
 
 from numba import njit
 
+from ..aerodynamics.parameters import AERO_INDEX as _AI
 from ..environment.atmosphere import isa_density_core
 from .eom import at_theta_w, borrow, stack_empty, state_trig
 
@@ -48,7 +55,14 @@ _inline = njit(cache=True, inline="always")
 DIAGNOSTICS: tuple[str, ...] = (
     "alpha", "airspeed", "alpha_wing_right", "alpha_wing_left", "dynamic_pressure",
     "downwash", "alpha_tail", "tail_lift", "wing_lift", "density", "beta", "thrust",
+    "aileron_hinge_moment_right", "aileron_hinge_moment_left",
 )  # fmt: skip
+#: Indices of the lateral-directional parameters (:mod:`freewing.aerodynamics.lateral`) in the
+#: aerodynamic-parameter vector, and of aileron and rudder in ctrl (read only if ctrl has them).
+_B, _DA_CL, _DA_CM, _DA_ARM, _TAU_R, _SIDEWASH, _CYB_B, _CNB_B, _CLB_SWEEP, _CLB_BODY = (
+    _AI[k] for k in ("b", "aileron_lift", "aileron_cm", "aileron_arm", "tau_r", "fin_sidewash",
+                     "cyb_b", "cnb_b", "clb_sweep", "clb_body"))  # fmt: skip
+CTRL_AILERON, CTRL_RUDDER = 9, 10
 N_DIAG = len(DIAGNOSTICS)
 
 
@@ -148,12 +162,62 @@ def _wing_half(x, basis, JC, RC, wind, ap, rho, F):
     return alpha, dadw, dadth, qS * CL
 
 
+@_inline
+def _aileron_half(x, basis, JC, RC, wind, ap, rho, flap, arm, F):
+    """Loads of one half's aileron, deflected ``flap`` rad (trailing edge down positive): the
+    lift change Delta C_L = ap[aileron_lift] flap of the half (and the induced-drag change it
+    causes) at the flapped strip's spanwise centre, ``arm`` m along the half's y axis from its
+    ac, and the section pitching moment Delta C_m = ap[aileron_cm] flap on the wing body [Strip,
+    Glauert in :mod:`freewing.aerodynamics.lateral`]. The ac's air velocity and directions are
+    those of :func:`_wing_half`. Adds the generalized forces to F; returns the hinge-moment part
+    (F[6] increment, N m)."""
+    J = stack_empty(3, 7)
+    R = stack_empty(3, 3)  # wing -> fuselage axes
+    va = stack_empty(1, 3)[0]
+    for i in range(3):
+        for j in range(3):
+            R[i, j] = at_theta_w(RC, i, j, basis)[0]
+    for i in range(3):
+        v = 0.0
+        for j in range(7):
+            J[i, j] = at_theta_w(JC, i, j, basis)[0]
+            v += J[i, j] * x[7 + j]
+        va[i] = v - (R[0, i] * wind[0] + R[1, i] * wind[1] + R[2, i] * wind[2])
+    v0, v1, v2 = va[0], va[1], va[2]
+    vh2 = v0 * v0 + v1 * v1
+    V2 = vh2 + v2 * v2
+    V = math.sqrt(V2)
+    vh = math.sqrt(vh2)
+    CL = ap[5] * (math.atan2(v2, vh) - ap[6])
+    dCL = ap[_DA_CL] * flap
+    dCD = ap[8] * (2.0 * CL + dCL) * dCL
+    qS = 0.5 * rho * V2 * 0.5 * ap[0]
+    k = qS / V
+    f_h = k * (dCL * v2 / vh - dCD)  # as in _wing_half
+    f0 = f_h * v0
+    f1 = f_h * v1
+    f2 = -k * (dCL * vh + dCD * v2)
+    hinge = 0.0
+    for j in range(7):
+        dF = J[0, j] * f0 + J[1, j] * f1 + J[2, j] * f2
+        F[j] += dF
+        if j == 6:
+            hinge += dF
+    # moment about the ac of the force at the strip (arm along y_w) and the flap's C_m, wing axes
+    m0, m1, m2 = arm * f2, qS * ap[1] * ap[_DA_CM] * flap, -arm * f0
+    for i in range(3):
+        F[3 + i] += R[i, 0] * m0 + R[i, 1] * m1 + R[i, 2] * m2
+    F[6] += m1
+    return hinge + m1
+
+
 @_jit
 def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     """Add the aerodynamic generalized forces to F (7,) and their w_dot part to F_wdot (7,).
 
     x: state (14,); ctrl: (elevator rad, thrust N, hinge moment N m, wing gust u, v, w, tail
-    gust u, v, w) with gusts in m/s, NED axes; JRC/JLC (5,3,7): partial velocities of the right/
+    gust u, v, w[, aileron rad, rudder rad]) with gusts in m/s, NED axes (a 9-vector means no
+    aileron and rudder deflection); JRC/JLC (5,3,7): partial velocities of the right/
     left wing ac; RRC/RLC (5,3,3): wing rotations; ap: aerodynamic parameters
     (:data:`freewing.aerodynamics.parameters.AERO_PARAMETERS`); diag (N_DIAG,): diagnostics.
     """
@@ -211,9 +275,28 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     vf2 = w + p * ry - q * rx - wt2
     Vf2 = vf0 * vf0 + vf1 * vf1 + vf2 * vf2
     beta_f = math.asin(vf1 / math.sqrt(Vf2))
+    # lateral: the sidewash factor (1 + d sigma/d beta) on the fin's local sideslip; rudder
+    # trailing edge left (positive) is a negative fin angle (side force to +y)
+    n_ctrl = ctrl.shape[0]
+    d_r = ctrl[CTRL_RUDDER] if n_ctrl > CTRL_RUDDER else 0.0
+    beta_f = ap[_SIDEWASH] * beta_f - ap[_TAU_R] * d_r
     Y = 0.5 * rho * Vf2 * ap[25] * ap[20] * ap[24] * beta_f
     s_f, c_f = _direction(vf1, vf0)  # side-force direction (sin beta_xy, -cos beta_xy, 0)
     _add_fuselage_point_force(rx, ry, rz, Y * s_f, -Y * c_f, 0.0, F)
+
+    # lateral-directional terms of freewing.aerodynamics.lateral: body side force and Munk
+    # yawing moment, the estimated (sweep, wing-body) parts of the dihedral effect, ailerons
+    beta = math.asin(va1 / V)
+    qSb = qbar * S * ap[_B]
+    CL_w = (res_r[3] + res_l[3]) / (qbar * S)
+    F[1] += qbar * S * ap[_CYB_B] * beta
+    F[3] += qSb * (ap[_CLB_SWEEP] * CL_w + ap[_CLB_BODY]) * beta
+    F[5] += qSb * ap[_CNB_B] * beta
+    d_a = ctrl[CTRL_AILERON] if n_ctrl > CTRL_AILERON else 0.0
+    hinge_r = hinge_l = 0.0
+    if d_a != 0.0:  # positive: right trailing edge up, left down (rolls right)
+        hinge_r = _aileron_half(x, basis, JRC, RRC, wind_w, ap, rho, -d_a, ap[_DA_ARM], F)
+        hinge_l = _aileron_half(x, basis, JLC, RLC, wind_w, ap, rho, d_a, -ap[_DA_ARM], F)
 
     diag[0] = alpha
     diag[1] = V
@@ -225,4 +308,6 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     diag[7] = L_t
     diag[8] = res_r[3] + res_l[3]
     diag[9] = rho
-    diag[10] = math.asin(va1 / V)
+    diag[10] = beta
+    diag[12] = hinge_r
+    diag[13] = hinge_l

@@ -30,6 +30,8 @@ ALPHA_INERTIAL = _CP["alpha_inertial"]
 
 _jit = njit(cache=True)
 N_AUG = 18
+#: Length of the applied-control vector (:meth:`freewing.model.Inputs.as_array`).
+N_CTRL = 11
 N_MARGINS = 6
 NONFINITE, ATMOSPHERE = 1, 3  # reason codes (:data:`freewing.simulation.events.REASONS`)
 
@@ -73,8 +75,8 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
     MC, GC, JRC, JLC, RRC, RLC, ap = plant
     z = y[14:N_AUG]
     m_cmd = apply_controls(z, u_open, cp, ctrl)
-    for i in range(3, 9):
-        ctrl[i] = u_open[i]
+    for i in range(3, ctrl.shape[0]):  # winds, then held aileron and rudder if given
+        ctrl[i] = u_open[i] if i < u_open.shape[0] else 0.0
     gust_at(gust, gdt, t, ctrl, 3)
     gust_at(gust, gdt, t - delay, ctrl, 6)
     free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
@@ -132,10 +134,10 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
     y = y0.copy()
     K = np.empty((4, N_AUG))  # the RK4 stages
     tmp = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
-    scratch = np.empty(9)
+    scratch = np.empty(N_CTRL)
     sd = np.zeros(N_DIAG)
     so = np.empty(N_OUT)
     m = np.empty(N_MARGINS)
@@ -172,7 +174,7 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
 def evaluate_samples(T, Y, cfg, D, C, Out):
     """D, C, Out (as in :func:`rk4_run`) at given samples (T, Y), e.g. of the adaptive path."""
     dy = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
     for k in range(T.shape[0]):
@@ -188,7 +190,7 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
 def margins_at(t, y, cfg, ev, m):
     """The end margins (:func:`end_margins`) at (t, y); for the adaptive path's events."""
     dy = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
     augmented_rhs(t, y, cfg, dy, ctrl, diag, out)

@@ -181,7 +181,7 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol):
 
     def rhs(t, y):
         dy = np.empty(loop.N_AUG)
-        loop.augmented_rhs(t, y, cfg, dy, np.empty(9), np.zeros(N_DIAG),
+        loop.augmented_rhs(t, y, cfg, dy, np.empty(loop.N_CTRL), np.zeros(N_DIAG),
                            np.empty(len(OUTPUTS)))
         return dy
 
