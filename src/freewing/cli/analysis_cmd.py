@@ -71,17 +71,26 @@ def modes(
     if json_out:
         print_json({k: [m.as_dict(MODE_KEYS) for m in v] for k, v in result.items()})
         return
+    from ..analysis.lateral_modes import free_and_fixed_approximations
+
+    approx = free_and_fixed_approximations(load_aircraft(config), airspeed, altitude)
     out = console()
     for kind, ms in result.items():
         t = Table(title=f"{kind} wing")
-        for col in ("mode", "eigenvalue [1/s]", "ζ", "ω0 [rad/s]", "period [s]", "T½ [s]"):
+        for col in ("mode", "eigenvalue [1/s]", "ζ", "ω0 [rad/s]", "period [s]", "T½ [s]",
+                    "textbook approx. [1/s]"):
             t.add_column(col, justify="right")
         for m in ms:
+            a = approx[kind].get(m.name)
             t.add_row(m.name, f"{m.eigenvalue_real:.4g} ± {m.eigenvalue_imag:.4g}j",
                       f"{m.damping:.3g}", f"{m.natural_frequency:.4g}",
                       "-" if m.period is None else f"{m.period:.4g}",
-                      "-" if m.time_to_half is None else f"{m.time_to_half:.4g}")  # fmt: skip
+                      "-" if m.time_to_half is None else f"{m.time_to_half:.4g}",
+                      "-" if a is None else f"{a.real:.4g} ± {a.imag:.4g}j")  # fmt: skip
         out.print(t)
+    out.print("Textbook approximations of the lateral modes (Etkin & Reid, Cook): roll L_p, "
+              "spiral -E/D, dutch roll from the sideslip-yaw pair (freewing.analysis."
+              "lateral_modes).")
 
 
 class StepInput(StrEnum):

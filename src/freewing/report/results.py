@@ -19,6 +19,7 @@ UNITS = {
     "residual": "m/s^2 or rad/s^2 (max |d omega/dt|)",
     "eigenvalue_real": "1/s", "eigenvalue_imag": "rad/s", "damping": "-",
     "natural_frequency": "rad/s", "period": "s", "time_to_half": "s",
+    "approximation_real": "1/s", "approximation_imag": "rad/s",
     "theta": "rad", "q": "rad/s", "n_z": "g", "n_x": "g", "theta_w": "rad", "s": "rad/s",
     "g_level": "g", "theta0": "rad", "hinge_damping": "N m s/rad", "min_airspeed": "m/s",
     "t_final": "s", "delay": "s", "damping_factor": "-", "length": "m", "sigma": "m/s",

@@ -15,6 +15,15 @@ _METRICS = ("settling_time_s", "quasi_steady_time_s", "rms_deviation_g", "rms_de
 _VARIANCES = ("var_nx_psd", "var_nx_lyapunov", "var_nz_psd", "var_nz_lyapunov")
 
 
+def _approximation(m: dict) -> str:
+    """The lateral mode's textbook approximation (Etkin & Reid, Cook; freewing.analysis.
+    lateral_modes), "-" for the others and for results written before it existed."""
+    re_, im = m.get("approximation_real", {}), m.get("approximation_imag", {})
+    if not re_ or re_.get("value") is None:
+        return "-"
+    return f"{re_['value']:.4g} ± {im['value']:.4g}j 1/s"
+
+
 def modes(r: dict, fig) -> str:
     """Trim of both wings, the mode tables and the eigenvalue figure."""
     V = num(r["trim"]["free"]["airspeed"])
@@ -26,10 +35,11 @@ def modes(r: dict, fig) -> str:
     for kind, ms in r["modes"].items():
         out += table(
             f"Modes of the {kind} wing linearized about its trim, fastest first.",
-            ["mode", "eigenvalue", *_MODE_KEYS, "dominant"],
+            ["mode", "eigenvalue", *_MODE_KEYS, "dominant", "textbook approximation"],
             [[escape(m["name"]), f"{m['eigenvalue_real']['value']:.4g} ± "
               f"{m['eigenvalue_imag']['value']:.4g}j 1/s", *(num(m[k]) for k in _MODE_KEYS),
-              escape(", ".join(m["dominant"]))] for m in ms], {1, 2, 3, 4, 5})  # fmt: skip
+              escape(", ".join(m["dominant"])), _approximation(m)] for m in ms],
+            {1, 2, 3, 4, 5})  # fmt: skip
     return out + fig("modes", f"Eigenvalues of the free and the fixed wing linearized at {V}; "
                               "b) zooms on the slow modes.")  # fmt: skip
 

@@ -86,7 +86,11 @@ def _modes(aircraft, airspeed, altitude) -> StageResult:
     from .figures import modes_figure
 
     m = free_and_fixed_modes(aircraft, airspeed, altitude)
-    return StageResult({k: [mode.as_dict() for mode in v] for k, v in m.items()},
+    from ..analysis.lateral_modes import approximation_fields, free_and_fixed_approximations
+
+    approx = free_and_fixed_approximations(aircraft, airspeed, altitude)
+    return StageResult({k: [approximation_fields(mode.as_dict(), approx[k]) for mode in v]
+                        for k, v in m.items()},
                        _rendered({"modes": modes_figure(m)}))  # fmt: skip
 
 
