@@ -75,11 +75,12 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
     fig = Figures(figures)
     body = [_against(results), sections.modes(results, fig), sections.steps(results, fig),
             sections.trajectories(results, fig), sections.encounter(results, fig),
-            sections.gust(results, fig)]
+            sections.gust(results, fig), sections.three_axis(results, fig)]
     listing = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)
     nav = " ".join(f'<a href="#{i}">{t}</a>' for i, t in (
         ("paper", "Against the paper"), ("modes", "Trim and modes"), ("steps", "Steps"),
         ("trajectories", "Trajectories"), ("encounter", "Turbulence"), ("gust", "Gust PSDs"),
+        *((("three-axis", "Three-axis"),) if "three_axis" in results else ()),
         ("files", "Files")))
     ac = m["aircraft"]
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>freewing '

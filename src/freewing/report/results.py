@@ -84,6 +84,27 @@ def _gust(d: dict) -> dict:
     }  # fmt: skip
 
 
+#: Units of the three-axis quality measures (:data:`freewing.scenarios.three_axis.QUALITY`).
+_QUALITY_UNITS = {"std_n_x_g": "g", "std_n_y_g": "g", "std_n_z_g": "g", "std_p_rad_s": "rad/s",
+                  "std_r_rad_s": "rad/s", "std_phi_rad": "rad", "rms_error_g": "g",
+                  "max_error_g": "g"}  # fmt: skip
+_LATERAL_UNITS = {"n_y": "g", "p": "rad/s", "r": "rad/s", "phi": "rad"}
+
+
+def _three_axis(d: dict) -> dict:
+    """Three-axis encounter: per case and measure the mean over the realisations and its 95 %
+    confidence interval (low, high), and the linear-theory standard deviations."""
+    return {
+        "t_final": q(d["t_final"], "s"), "seeds": q(list(d["seeds"]), "-"),
+        "cases": {c: {k: {"mean": q(ci["mean"], _QUALITY_UNITS[k]),
+                          "low": q(ci["low"], _QUALITY_UNITS[k]),
+                          "high": q(ci["high"], _QUALITY_UNITS[k]), "n": q(ci["n"], "-")}
+                      for k, ci in m.items()} for c, m in d["cases"].items()},
+        "linear_std": {c: {k: q(v, _LATERAL_UNITS[k]) for k, v in m.items()}
+                       for c, m in d["linear_std"].items()},
+    }  # fmt: skip
+
+
 def build(meta: dict, data: dict) -> dict:
     """The results tree (without the comparison, added by
     :func:`freewing.report.verdicts.compare`) from ``data``: stage name -> stage data."""
@@ -105,4 +126,5 @@ def build(meta: dict, data: dict) -> dict:
                            "seed": q(data["gust-encounter"]["seed"], "-"),
                            "cases": {c: quantities(m)
                                      for c, m in data["gust-encounter"]["cases"].items()}},
+        **({"three_axis": _three_axis(data["three-axis"])} if "three-axis" in data else {}),
     }  # fmt: skip

@@ -129,3 +129,31 @@ def gust(r: dict, fig) -> str:
                   rows(g["ratio_to_fixed"]), {2, 3, 4, 5}) +
             table("n_z variance by frequency band (PSD integrated over the band).", band_head,
                   band_rows, set(range(1, len(band_head)))))  # fmt: skip
+
+
+def three_axis(r: dict, fig) -> str:
+    """Three-axis turbulence (u, v, w together): lateral PSDs and the three-axis quality with
+    95 % confidence intervals over the realisations; "" for results without it."""
+    t = r.get("three_axis")
+    if t is None:
+        return ""
+    cases = t["cases"]
+    keys = list(next(iter(cases.values())))
+
+    def cell(ci):
+        return f"{num(ci['mean'])} [{num(ci['low'], 3)}, {num(ci['high'], 3)}]"
+
+    n = len(t["seeds"]["value"])
+    lin = t["linear_std"]["fixed"]
+    return ('<h2 id="three-axis">Three-axis turbulence</h2>' +
+            fig("lateral_psd", "PSDs of n_y, p, r and φ: linear theory for the side gust (the "
+                "same for free and fixed wing: the hinge motion is symmetric) beside the "
+                "simulated flights through u, v and w together (Welch, first realisation).") +
+            table(f"Three-axis quality over {n} realisations of {num(t['t_final'])} each: mean "
+                  "and 95 % confidence interval of the mean (Student t); error = |n − n_trim| "
+                  "of the payload's specific force (n_x, n_y, n_z).",
+                  ["quantity", *cases], [[k, *(cell(cases[c][k]) for c in cases)]
+                                         for k in keys], set(range(1, len(cases) + 1))) +
+            table("Standard deviations from linear theory (side gust only).",
+                  ["", *lin], [["linear", *(num(v) for v in lin.values())]],
+                  set(range(1, len(lin) + 1))))  # fmt: skip

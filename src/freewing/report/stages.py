@@ -35,6 +35,10 @@ METRICS = ("scenario", "case", "theta0", "hinge_damping", "g_level", "tolerance_
            "wing_interaction_rms_late_g")  # fmt: skip
 #: Frequency grid of the PSD figure and CSV (rad/s).
 PSD_GRID = (-3.0, 2.5, 2000)
+#: Realisations and flight time of the three-axis turbulence encounter
+#: (:mod:`freewing.scenarios.three_axis`).
+THREE_AXIS_SEEDS = tuple(range(1, 9))
+THREE_AXIS_DURATION = 60.0
 
 
 @dataclass
@@ -209,6 +213,26 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, length, sigma) -> Sta
     return StageResult(data, figs, {"psd.csv": csv})
 
 
+def _three_axis(aircraft, t_final, seeds, sigma, length, airspeed, damping_factor
+                ) -> StageResult:
+    import pandas as pd
+
+    from ..scenarios import three_axis as ta
+
+    enc = ta.three_axis_encounter(aircraft, t_final, seeds, sigma, length, airspeed,
+                                  damping_factor)  # fmt: skip
+    lin = ta.lateral_gust_psd(aircraft, np.logspace(-3, 3, 3000), sigma, length, airspeed,
+                              damping_factor)  # fmt: skip
+    cols = {"omega": lin["omega"], **{f"S_{k}_vgust_{c}": lin[c][k]
+                                      for c in ("free", "fixed") for k in ta.LATERAL_OUTPUTS}}
+    data = {"t_final": t_final, "seeds": list(seeds), "sigma": sigma, "length": length,
+            "cases": {c: v["quality"] for c, v in enc["cases"].items()},
+            "linear_std": ta.linear_std(lin)}  # fmt: skip
+    csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
+    return StageResult(data, _rendered({"lateral_psd": ta.lateral_psd_figure(lin, enc)}),
+                       {"lateral_psd.csv": csv})
+
+
 def stages() -> list[Stage]:
     """The stages in the order they run."""
     flight = {"airspeed": _c("airspeed"), "altitude": _c("altitude")}
@@ -234,4 +258,8 @@ def stages() -> list[Stage]:
         Stage("spectra", "gust PSDs and variances (Fig. 10)",
               {"damping_factor": k, "length": _c("gust_length"), "sigma": _c("gust_sigma"),
                **flight}, _spectra),
+        Stage("three-axis", "three-axis turbulence, lateral PSDs and quality",
+              {"t_final": THREE_AXIS_DURATION, "seeds": THREE_AXIS_SEEDS,
+               "sigma": _c("gust_sigma"), "length": _c("gust_length"),
+               "airspeed": _c("airspeed"), "damping_factor": k}, _three_axis),
     ]  # fmt: skip

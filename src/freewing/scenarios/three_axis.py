@@ -157,9 +157,16 @@ def simulated_psd(run, name: str, segment_s: float = 20.0) -> tuple[np.ndarray, 
 
 def plot_lateral_psd(linear: dict, encounter: dict, path: str | Path,
                      formats=("png", "svg")) -> list[Path]:
+    """:func:`lateral_psd_figure` saved to ``path`` (suffixes added per format)."""
+    from ..report.figures import save
+
+    return save(lateral_psd_figure(linear, encounter), path, formats)
+
+
+def lateral_psd_figure(linear: dict, encounter: dict):
     """2 x 2 figure: PSDs of n_y, p, r, phi, linear (side gust only; free = fixed) beside the
     simulated encounters (all three components; Welch, first seed) of each case."""
-    from ..report.figures import plt, save
+    from ..report.figures import plt
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
     units = {"n_y": "g²·s/rad", "p": "(rad/s)²·s/rad", "r": "(rad/s)²·s/rad", "phi": "rad²·s/rad"}
@@ -178,6 +185,16 @@ def plot_lateral_psd(linear: dict, encounter: dict, path: str | Path,
         ax.set_xlabel("ω [rad/s]")
         ax.grid(alpha=0.3, which="both")
     axes[0, 0].legend(fontsize=7, loc="lower left")
-    fig.suptitle("Lateral response to three-axis Dryden turbulence (L = 300 m, σ = 1 m/s)")
+    c = encounter["conditions"]
+    fig.suptitle(f"Lateral response to three-axis Dryden turbulence (L = {c['length']:g} m, "
+                 f"σ = {c['sigma']:g} m/s)")
     fig.tight_layout()
-    return save(fig, path, formats)
+    return fig
+
+
+def linear_std(linear: dict) -> dict[str, dict[str, float]]:
+    """{config: {output: standard deviation}}: the square roots of the linear PSDs' integrals
+    over :func:`lateral_gust_psd`'s grid (trapezoidal)."""
+    w = linear["omega"]
+    return {c: {k: float(np.sqrt(np.trapezoid(linear[c][k], w))) for k in LATERAL_OUTPUTS}
+            for c in ("free", "fixed")}
