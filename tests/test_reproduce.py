@@ -19,12 +19,12 @@ from freewing.cli import main
 #: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
 #: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
 FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
-           "transfer")  # fmt: skip
-DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
+           "transfer", "lateral_psd")  # fmt: skip
+DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv", "lateral_psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-N_STAGES = 8
+N_STAGES = 9
 
 
 def cli(*args, timeout=600):
