@@ -153,6 +153,10 @@ def test_fin_and_body_derivatives_match_their_formulas(reference):
     no_body = stability_derivatives(bare, t_fixed.state, t_fixed.inputs)
     assert with_body["C_Y_beta"] - no_body["C_Y_beta"] == pytest.approx(lc.body_cy_beta, rel=1e-5)
     assert with_body["C_n_beta"] - no_body["C_n_beta"] == pytest.approx(lc.body_cn_beta, rel=1e-5)
+    d = fixed.diagnostics(t_fixed.state, t_fixed.inputs)
+    cl_wing = d["wing_lift"] / (d["dynamic_pressure"] * ac.wing.area)
+    assert with_body["C_l_beta"] - no_body["C_l_beta"] == pytest.approx(
+        lc.wing_cl_beta_sweep * cl_wing + lc.wing_cl_beta_body, rel=1e-4)
     S, b = ac.wing.area, ac.wing.span
     cy_dr = co.fin_lift_slope * ac.fin.dynamic_pressure_ratio * ac.fin.area / S \
         * lc.rudder_effectiveness  # the rudder's angle is not subject to sidewash
