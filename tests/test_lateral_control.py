@@ -122,3 +122,18 @@ def test_bad_controller_arguments():
     with pytest.raises(ValueError, match="repeated"):
         simulate_lateral(free, t_free.state, 1.0, t_free.inputs,
                          (WingsLevelController(), WingsLevelController()))
+
+
+def test_simulate_flies_held_aileron_and_rudder_and_checks_their_limits():
+    """freewing.simulate passes held aileron and rudder to the model (the same flight as the
+    lateral closed loop with its loops off) and rejects them outside the limits."""
+    import dataclasses
+
+    _, (fixed, t_fixed) = free_and_fixed(Aircraft.reference(), 150.0)
+    u = dataclasses.replace(t_fixed.inputs, aileron=0.001, rudder=-0.002)
+    a = simulate(fixed, t_fixed.state, 1.0, dt=0.002, inputs=u)
+    b = simulate_lateral(fixed, t_fixed.state, 1.0, u, (), dt=0.002)
+    assert a.states[-1, 10] > 0.005  # rolling right
+    np.testing.assert_allclose(a.states[:, :14], b.states[:, :14], rtol=1e-9, atol=1e-9)
+    with pytest.raises(ValueError, match=r"Inputs\.rudder"):
+        simulate(fixed, t_fixed.state, 1.0, inputs=dataclasses.replace(u, rudder=1.0))

@@ -30,7 +30,7 @@ from ..core.aero import N_DIAG
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
 from ..environment.turbulence import Dryden
-from ..model import FreeWing, Inputs
+from ..model import FreeWing, Inputs, check_lateral_limits
 from . import loop
 from .events import REASONS, EndConditions, describe
 from .result import CONTROL_NAMES, SimulationResult
@@ -86,6 +86,7 @@ def simulate(
                          f"{ISA_CORE_MAX_ALTITUDE:g} m, got {x0.tolist()}")  # fmt: skip
     alpha, nz = _split(controllers)
     u_open = (inputs or Inputs()).as_array()
+    check_lateral_limits(model.aircraft, inputs or Inputs())
     records, gdt = _gust_record(gust, seed, dt if gust_dt is None else gust_dt, t_final, x0)
     if tail_delay is None:
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]] if model.aerodynamics else 0.0
@@ -164,7 +165,8 @@ def _controller_state0(model, x0, alpha, nz, u_open, records):
         if nz.sensor0 is None:
             wind = u_open[3:9] + (np.tile(records[0], 2) if len(records) else 0.0)
             held = Inputs(elevator=u_open[0], thrust=u_open[1], hinge_moment=u_open[2],
-                          gust=tuple(wind[:3]), gust_tail=tuple(wind[3:]))  # fmt: skip
+                          gust=tuple(wind[:3]), gust_tail=tuple(wind[3:]), aileron=u_open[9],
+                          rudder=u_open[10])  # fmt: skip
             z0[2] = model.evaluate(x0, held)[1]["n_z"]
         else:
             z0[2] = nz.sensor0
