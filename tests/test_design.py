@@ -3,6 +3,7 @@ objective against the spectra module, optimisation and its nonlinear verificatio
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -156,12 +157,20 @@ def test_sensitivities_are_central_differences(base):
 
 
 def test_lateral_switch_and_the_slightly_unstable_spiral(base):
-    """The reference spiral doubles in ~330 s: accepted by the MIL-F-8785C 20 s criterion,
-    rejected if 400 s are required; without --lateral it does not count."""
-    assert Evaluator(Study(lateral=True)).evaluate(base)["feasible"]
-    strict = Evaluator(Study(lateral=True, min_spiral_doubling=400.0)).evaluate(base)
+    """With the lateral terms of freewing.aerodynamics.lateral the reference spiral is stable
+    (accepted even if 400 s are required). The same aircraft without them (sidewash factor 1, no
+    body side force or Munk yaw moment, no sweep dihedral term: the model before them) has a
+    spiral doubling in ~330 s: accepted by the MIL-F-8785C 20 s criterion, rejected if 400 s are
+    required; without --lateral it does not count."""
+    ok = Evaluator(Study(lateral=True, min_spiral_doubling=400.0)).evaluate(base)
+    assert ok["feasible"] and ok["spiral_eigenvalue"] < 0.0
+    bare = dataclasses.replace(base, aircraft=base.aircraft.replace(**{
+        "lateral.fin_sidewash_factor": 1.0, "lateral.body_cy_beta": 0.0,
+        "lateral.body_cn_beta": 0.0, "lateral.wing_cl_beta_sweep": 0.0}))  # fmt: skip
+    assert Evaluator(Study(lateral=True)).evaluate(bare)["feasible"]
+    strict = Evaluator(Study(lateral=True, min_spiral_doubling=400.0)).evaluate(bare)
     assert strict["status"] == "lateral" and "spiral" in strict["reason"]
-    assert Evaluator(Study(min_spiral_doubling=400.0)).evaluate(base)["feasible"]
+    assert Evaluator(Study(min_spiral_doubling=400.0)).evaluate(bare)["feasible"]
     assert strict["spiral_eigenvalue"] == pytest.approx(math.log(2) / 330, rel=0.05)
 
 

@@ -180,7 +180,9 @@ def _aileron_half(x, basis, JC, RC, wind, ap, rho, flap, arm, F):
     for i in range(3):
         v = 0.0
         for j in range(7):
-            J[i, j] = at_theta_w(JC, i, j, basis)[0]
+            # the translation columns are the rotation itself (a rigid body's point moves with
+            # the fuselage's u, v, w): J[:, :3] = R^T
+            J[i, j] = R[j, i] if j < 3 else at_theta_w(JC, i, j, basis)[0]
             v += J[i, j] * x[7 + j]
         va[i] = v - (R[0, i] * wind[0] + R[1, i] * wind[1] + R[2, i] * wind[2])
     v0, v1, v2 = va[0], va[1], va[2]
