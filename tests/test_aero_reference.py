@@ -98,6 +98,15 @@ def ap_vector(a):
         # slopes off (their own tests: tests/test_aero_options.py); their data then unused
         "thin_airfoil": 0.0, "prandtl_glauert": 0.0,
         **{f"pg_{s}_{k}": 1.0 for s in "whv" for k in ("a2", "t2", "den")},
+        # the lateral-directional estimates of issue 15 (freewing.aerodynamics.lateral) at
+        # their neutral values: sidewash factor 1, no body side force or Munk yaw moment, no
+        # sweep or wing-body dihedral terms; the aileron and rudder entries are not read with
+        # a 9-vector ctrl (no deflection). So the reference stays the model it writes out; the
+        # lateral terms have their own checks (tests/test_lateral.py: Newton-Euler with the
+        # aileron loads, closed forms of the C_l_beta terms, symmetric flight bit-identical).
+        "b": 2.0 * a["ac"][1], "aileron_lift": 1.0, "aileron_cm": -0.5, "aileron_arm": 0.5,
+        "tau_r": 0.5, "fin_sidewash": 1.0, "cyb_b": 0.0, "cnb_b": 0.0, "clb_sweep": 0.0,
+        "clb_body": 0.0,
     }  # fmt: skip
     return np.array([values[k] for k in AERO_PARAMETERS])
 

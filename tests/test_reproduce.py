@@ -19,13 +19,13 @@ from freewing.cli import main
 #: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
 #: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
 FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
-           "transfer")  # fmt: skip
-DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
+           "transfer", "lateral_psd")  # fmt: skip
+DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv", "lateral_psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")))  # fmt: skip
-#: 9 stages and one cached outcome per reading (freewing.report.readings.READINGS)
-N_STAGES = 9 + 4
+#: 10 stages and one cached outcome per reading (freewing.report.readings.READINGS)
+N_STAGES = 10 + 4
 #: PNG-only figures of the "whole parabola" section (freewing.scenarios.mission_report).
 MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 

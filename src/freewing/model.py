@@ -22,6 +22,10 @@ STATE_NAMES: tuple[str, ...] = (
 )  # fmt: skip
 
 
+#: The scalar fields of :class:`Inputs` (rad or N or N m), in the order of its array.
+_SCALAR_INPUTS = ("elevator", "thrust", "hinge_moment", "aileron", "rudder")
+
+
 @dataclass(frozen=True)
 class Inputs:
     """Control and disturbance inputs.
@@ -33,6 +37,10 @@ class Inputs:
     velocity of a point is its inertial velocity minus the wind.
     gust_tail: the wind at tailplane and fin; None = the same as ``gust`` (set it to model the
     travel time of a frozen gust field from wing to tail).
+    aileron: rad, positive right trailing edge up and left down (rolls right, C_l_delta_a > 0).
+    rudder: rad, positive trailing edge left (side force to +y, nose left, C_n_delta_r < 0;
+    Etkin & Reid's convention). Limits: ``aircraft.limits.aileron_deg`` / ``rudder_deg``,
+    checked by :meth:`FreeWing.evaluate`.
     """
 
     elevator: float = 0.0
@@ -40,20 +48,23 @@ class Inputs:
     hinge_moment: float = 0.0
     gust: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
     gust_tail: tuple[float, float, float] | None = None
+    aileron: float = 0.0
+    rudder: float = 0.0
 
     def __post_init__(self):
         """Finite scalars and 3-vectors (ConfigError otherwise): the compiled kernels read
         exactly three gust components and trust every number."""
         put = object.__setattr__
         try:  # the common case, fast (trim and linearisation build many Inputs)
-            scalars = [float(self.elevator), float(self.thrust), float(self.hinge_moment)]
+            scalars = [float(self.elevator), float(self.thrust), float(self.hinge_moment),
+                       float(self.aileron), float(self.rudder)]
             gust = [float(v) for v in self.gust]
             tail = None if self.gust_tail is None else [float(v) for v in self.gust_tail]
             if len(gust) == 3 and (tail is None or len(tail) == 3) and math.isfinite(
                     sum(scalars) + sum(gust) + sum(tail or ())) and not any(
                     isinstance(v, bool) for v in (self.elevator, self.thrust,
-                                                  self.hinge_moment)):
-                for name, v in zip(("elevator", "thrust", "hinge_moment"), scalars, strict=True):
+                                                  self.hinge_moment, self.aileron, self.rudder)):
+                for name, v in zip(_SCALAR_INPUTS, scalars, strict=True):
                     put(self, name, v)
                 put(self, "gust", tuple(gust))
                 put(self, "gust_tail", None if tail is None else tuple(tail))
@@ -62,7 +73,7 @@ class Inputs:
             pass
         from .validation import number, vector
 
-        for name in ("elevator", "thrust", "hinge_moment"):
+        for name in _SCALAR_INPUTS:
             put(self, name, number(f"Inputs.{name}", getattr(self, name)))
         put(self, "gust", tuple(vector("Inputs.gust (u, v, w) m/s", self.gust, (3,)).tolist()))
         if self.gust_tail is not None:
@@ -70,9 +81,11 @@ class Inputs:
                                                 self.gust_tail, (3,)).tolist()))
 
     def as_array(self) -> np.ndarray:
-        """(elevator, thrust, hinge_moment, wing gust u, v, w, tail gust u, v, w) as float64."""
+        """(elevator, thrust, hinge_moment, wing gust u, v, w, tail gust u, v, w, aileron,
+        rudder) as float64."""
         tail = self.gust if self.gust_tail is None else self.gust_tail
-        return np.array([self.elevator, self.thrust, self.hinge_moment, *self.gust, *tail], float)
+        return np.array([self.elevator, self.thrust, self.hinge_moment, *self.gust, *tail,
+                         self.aileron, self.rudder], float)  # fmt: skip
 
 
 class ModelArrays:
@@ -202,6 +215,7 @@ class FreeWing:
         from .core import rhs
 
         x = self.state(x)
+        check_lateral_limits(self.aircraft, inputs)
         xdot = np.empty(14)
         out = np.empty(rhs.N_OUT)
         diag = np.zeros(len(_diagnostics()))
@@ -218,6 +232,7 @@ class FreeWing:
         from .core import rhs
 
         x = self.state(x)
+        check_lateral_limits(self.aircraft, inputs)
         diag = np.zeros(len(_diagnostics()))
         with _airspeed_needed(x, inputs):
             rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
@@ -253,6 +268,19 @@ def _airspeed_needed(x: np.ndarray, inputs: Inputs):
             f"state (u, v, w) = {tuple(x[7:10].tolist())} m/s, wind {inputs.gust} m/s gives "
             "zero somewhere; use FreeWing(..., aerodynamics=False) for the mechanics alone"
         ) from None
+
+
+def check_lateral_limits(aircraft, inputs: Inputs) -> None:
+    """ConfigError (a ValueError) naming the field if ``inputs.aileron`` or ``inputs.rudder``
+    (rad) is not finite or outside ``aircraft.limits.aileron_deg`` / ``rudder_deg``."""
+    for name in ("aileron", "rudder"):
+        value = float(getattr(inputs, name))
+        lo, hi = getattr(aircraft.limits, f"{name}_deg")
+        if not (np.isfinite(value) and np.radians(lo) <= value <= np.radians(hi)):
+            raise ConfigError(
+                f"Inputs.{name} = {value!r} rad ({np.degrees(value):.3g} deg) is outside "
+                f"limits.{name}_deg = [{lo:g}, {hi:g}] deg of aircraft {aircraft.name!r}"
+            )
 
 
 def _controls(inputs: Inputs) -> np.ndarray:

@@ -31,6 +31,7 @@ from freewing.config.aero_sections import (
     AerodynamicModel,
     Body,
     Fin,
+    Lateral,
     Limits,
     Propulsion,
     Tail,
@@ -132,6 +133,7 @@ class Aircraft(ConfigModel):
     limits: Limits = Limits()
     aerodynamic_model: AerodynamicModel = AerodynamicModel()
     envelope: Envelope = Envelope()
+    lateral: Lateral = Lateral()
 
     def require_aerodynamics(self, source: str = "aircraft") -> None:
         """Raise ConfigError naming the missing sections the aerodynamic model needs."""

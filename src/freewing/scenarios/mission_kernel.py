@@ -34,9 +34,11 @@ from numba import njit
 from ..control.controllers import P as _CP
 from ..control.kernels import apply_controls, controller_rates
 from ..control.nz_elevator import elevator_command, rates
-from ..core.aero import N_DIAG
+from ..core.aero import CTRL_AILERON, CTRL_RUDDER, N_DIAG
 from ..core.rhs import N_OUT, free_wing_outputs
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE, isa_core
+
+N_CTRL = CTRL_RUDDER + 1  # the applied-control vector of freewing.model.Inputs.as_array
 
 _jit = njit(cache=True)
 
@@ -116,8 +118,8 @@ def _gust_at(gust, gdt, t, ctrl, k0):
 @_jit
 def mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, ramp, thrust,
                 law, gust, gdt, delay, u_open, r3, dy, ctrl, diag, out):
-    """dy (19,) of the closed loop at t; fills ctrl (9,), diag, out (u_open (3,), r3 (3,):
-    scratch). Returns 0, or the end reason code of a state outside the atmosphere range (2) or
+    """dy (19,) of the closed loop at t; fills ctrl (N_CTRL,; aileron and rudder held at 0),
+    diag, out (u_open (3,), r3 (3,): scratch). Returns 0, or the end reason code of a state outside the atmosphere range (2) or
     not finite (1)."""
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
@@ -138,6 +140,7 @@ def mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, r
         m_cmd = apply_controls(y[14:18], u_open, cp, ctrl)
     _gust_at(gust, gdt, t, ctrl, 3)
     _gust_at(gust, gdt, t - delay, ctrl, 6)
+    ctrl[CTRL_AILERON] = ctrl[CTRL_RUDDER] = 0.0  # the mission flies no lateral controls
     free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
                       law, payload, g, dy[:14], diag, out)
     if fixed:
@@ -238,10 +241,10 @@ def mission_run(y0, dt, stride, plant, damping, aero_on, locked, payload, g, cp0
     y = y0.copy()
     K = np.empty((4, N_AUG))
     tmp = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
-    sctrl = np.empty(9)
+    sctrl = np.empty(N_CTRL)
     sdiag = np.zeros(N_DIAG)
     sout = np.empty(N_OUT)
     u_open = np.zeros(3)

@@ -43,7 +43,7 @@ from ..core.aero import N_DIAG
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
 from ..environment.turbulence import Dryden
-from ..model import FreeWing, Inputs
+from ..model import FreeWing, Inputs, check_lateral_limits
 from ..validation import check_simulation
 from . import loop
 from .events import REASONS, EndConditions, describe
@@ -172,6 +172,7 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
     check_simulation(model, x0, t_final, dt)  # step budget, aerodynamic envelope at x0
     alpha, nz = _split(controllers)
     u_open = (inputs or Inputs()).as_array()
+    check_lateral_limits(model.aircraft, inputs or Inputs())
     records, gdt = _gust_record(gust, seed, gust_dt, t_final, x0)
     if tail_delay is None:
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]] if model.aerodynamics else 0.0
@@ -274,7 +275,8 @@ def _controller_state0(model, x0, alpha, nz, u_open, records):
         if nz.sensor0 is None:
             wind = u_open[3:9] + (np.tile(records[0], 2) if len(records) else 0.0)
             held = Inputs(elevator=u_open[0], thrust=u_open[1], hinge_moment=u_open[2],
-                          gust=tuple(wind[:3]), gust_tail=tuple(wind[3:]))  # fmt: skip
+                          gust=tuple(wind[:3]), gust_tail=tuple(wind[3:]), aileron=u_open[9],
+                          rudder=u_open[10])  # fmt: skip
             z0[2] = model.evaluate(x0, held)[1]["n_z"]
         else:
             z0[2] = nz.sensor0
@@ -285,7 +287,7 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
     """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly) or
     after max_steps steps (12 evaluations each; a terminal event on the count)."""
     m = np.empty(loop.N_MARGINS)
-    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(loop.N_AUG), np.empty(9),
+    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(loop.N_AUG), np.empty(loop.N_CTRL),
                               np.zeros(N_DIAG), np.empty(len(OUTPUTS)))  # fmt: skip
     if code != 0:  # not evaluable at all (the caller reports it)
         return np.zeros(0), np.zeros((0, loop.N_AUG)), code
@@ -299,7 +301,7 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
     def rhs(t, y):
         count[0] += 1
         dy = np.empty(loop.N_AUG)
-        loop.augmented_rhs(t, y, cfg, dy, np.empty(9), np.zeros(N_DIAG),
+        loop.augmented_rhs(t, y, cfg, dy, np.empty(loop.N_CTRL), np.zeros(N_DIAG),
                            np.empty(len(OUTPUTS)))
         return dy
 
