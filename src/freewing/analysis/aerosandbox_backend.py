@@ -147,9 +147,9 @@ def comparison(aircraft, airspeed: float = 150.0, altitude: float = 0.0,
     with freewing's value (whole aircraft; and without the body, to set beside the vortex
     lattice, which has none), AeroBuildup's and VLM's, their relative differences
     |asb - freewing| / |freewing| and whether each exceeds ``tolerance``."""
+    from ..model import FreeWing
     from .derivatives import stability_derivatives
     from .study import free_and_fixed
-    from ..model import FreeWing
 
     _, (fixed, trim) = free_and_fixed(aircraft, airspeed, altitude=altitude)
     theta_w, elevator = float(trim.state[6]), float(trim.inputs.elevator)

@@ -119,8 +119,8 @@ def _gust_at(gust, gdt, t, ctrl, k0):
 def mission_rhs(t, y, plant, damping, aero_on, locked, payload, g, cp, fw, sp, ramp, thrust,
                 law, gust, gdt, delay, u_open, r3, dy, ctrl, diag, out):
     """dy (19,) of the closed loop at t; fills ctrl (N_CTRL,; aileron and rudder held at 0),
-    diag, out (u_open (3,), r3 (3,): scratch). Returns 0, or the end reason code of a state outside the atmosphere range (2) or
-    not finite (1)."""
+    diag, out (u_open (3,), r3 (3,): scratch). Returns 0, or the end reason code of a state
+    outside the atmosphere range (2) or not finite (1)."""
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
         return 2 if math.isfinite(alt) else 1
