@@ -19,16 +19,16 @@ from freewing.cli import main
 #: Figures written as PNG and SVG; Fig. 9's (gust_encounter) comes from
 #: freewing.scenarios.turbulence.plot_gust_encounter, as PNG only.
 FIGURES = ("modes", "step_elevator", "step_hinge_moment", "zero-g", "partial-g", "psd",
-           "transfer", "settling", "torque_lift", "payload")  # fmt: skip
-DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv",
+           "transfer", "settling", "torque_lift", "payload", "lateral_psd")  # fmt: skip
+DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv", "lateral_psd.csv",
         *(f"{s}-{c}.parquet" for s in ("zero-g", "partial-g") for c in ("none", "alpha",
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
         "settling.csv", "payload_psd.csv")  # fmt: skip
-#: 9 stages (the mission's last), the 3 of the free-wing concept
+#: 10 stages (three-axis, then the mission last), the 3 of the free-wing concept
 #: (freewing.report.concept_stages) and one cached outcome per reading
 #: (freewing.report.readings.READINGS)
-N_STAGES = 9 + 3 + 4
+N_STAGES = 10 + 3 + 4
 #: 14 claims of freewing.report.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
 N_CLAIMS = 14 + 3
 #: PNG-only figures of the "whole parabola" section (freewing.report.mission_stage).

@@ -65,6 +65,10 @@ def _halve_or_double(m) -> str:
     return f"{m.time_to_half:.4g}" if m.time_to_half > 0 else f"×2 {-m.time_to_half:.4g}"
 
 
+def _complex(re: float, im: float) -> str:
+    return f"{re:.4g}" if im == 0.0 else f"{re:.4g} ± {abs(im):.4g}j"
+
+
 def _mode_json(m) -> dict:
     d = m.as_dict()
     t = d.pop("time_to_half")
@@ -116,6 +120,21 @@ def modes(
     con.print(f"P: period; T½: time to half amplitude; ×2: an unstable mode's time to "
               f"double; –: not oscillatory (P) or neutral (T½). Not shown: modes with |λ| < "
               f"{ZERO_EIG:g} 1/s (neutral: {', '.join(neutral) or 'none'}).")  # fmt: skip
+    from ..analysis.lateral_modes import free_and_fixed_approximations
+
+    approx = free_and_fixed_approximations(load_aircraft(config), airspeed, altitude)
+    t = table("lateral modes beside their textbook approximations")
+    for col in ("wing", "mode", "model λ [1/s]", "textbook λ [1/s]"):
+        t.add_column(col, justify="left" if col in ("wing", "mode") else "right")
+    for kind, ms in result.items():
+        for m in ms:
+            a = approx[kind].get(m.name)
+            if a is not None:
+                t.add_row(kind, m.label, _complex(m.eigenvalue_real, m.eigenvalue_imag),
+                          _complex(a.real, a.imag))
+    con.print(t)
+    con.print("Textbook approximations (Etkin & Reid, Cook): roll L_p, spiral -E/D, dutch roll "
+              "from the sideslip-yaw pair (freewing.analysis.lateral_modes).")
     for p in written:
         con.print(f"wrote {p}", soft_wrap=True)
 

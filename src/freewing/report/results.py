@@ -19,6 +19,7 @@ UNITS = {
     "residual": "m/s^2 or rad/s^2 (max |d omega/dt|)",
     "eigenvalue_real": "1/s", "eigenvalue_imag": "rad/s", "damping": "-",
     "natural_frequency": "rad/s", "period": "s", "time_to_half": "s",
+    "approximation_real": "1/s", "approximation_imag": "rad/s",
     "theta": "rad", "q": "rad/s", "n_z": "g", "n_x": "g", "theta_w": "rad", "s": "rad/s",
     "g_level": "g", "theta0": "rad", "hinge_damping": "N m s/rad", "min_airspeed": "m/s",
     "load_factor": "-",
@@ -85,6 +86,27 @@ def _gust(d: dict) -> dict:
     }  # fmt: skip
 
 
+#: Units of the three-axis quality measures (:data:`freewing.scenarios.three_axis.QUALITY`).
+_QUALITY_UNITS = {"std_n_x_g": "g", "std_n_y_g": "g", "std_n_z_g": "g", "std_p_rad_s": "rad/s",
+                  "std_r_rad_s": "rad/s", "std_phi_rad": "rad", "rms_error_g": "g",
+                  "max_error_g": "g"}  # fmt: skip
+_LATERAL_UNITS = {"n_y": "g", "p": "rad/s", "r": "rad/s", "phi": "rad"}
+
+
+def _three_axis(d: dict) -> dict:
+    """Three-axis encounter: per case and measure the mean over the realisations and its 95 %
+    confidence interval (low, high), and the linear-theory standard deviations."""
+    return {
+        "t_final": q(d["t_final"], "s"), "seeds": q(list(d["seeds"]), "-"),
+        "cases": {c: {k: {"mean": q(ci["mean"], _QUALITY_UNITS[k]),
+                          "low": q(ci["low"], _QUALITY_UNITS[k]),
+                          "high": q(ci["high"], _QUALITY_UNITS[k]), "n": q(ci["n"], "-")}
+                      for k, ci in m.items()} for c, m in d["cases"].items()},
+        "linear_std": {c: {k: q(v, _LATERAL_UNITS[k]) for k, v in m.items()}
+                       for c, m in d["linear_std"].items()},
+    }  # fmt: skip
+
+
 def build(meta: dict, data: dict) -> dict:
     """The results tree (without the comparison, added by
     :func:`freewing.report.verdicts.compare`) from ``data``: stage name -> stage data. The
@@ -111,6 +133,7 @@ def build(meta: dict, data: dict) -> dict:
                            "cases": {c: quantities(m)
                                      for c, m in data["gust-encounter"]["cases"].items()}},
         **results_tree(data),
+        **({"three_axis": _three_axis(data["three-axis"])} if "three-axis" in data else {}),
     }  # fmt: skip
     if "mission" in data:
         tree["mission"] = data["mission"]  # already leaves (freewing.report.mission_stage)

@@ -38,6 +38,16 @@ _WINGS = {"free": "free wing", "fixed": "fixed wing", "free+alpha": "free wing +
 _VARIANCES = ("var_nx_psd", "var_nx_lyapunov", "var_nz_psd", "var_nz_lyapunov")
 
 
+def _approximation(m: dict) -> str:
+    """The lateral mode's textbook approximation (Etkin & Reid, Cook; freewing.analysis.
+    lateral_modes) in 1/s, an en dash for the others and for results written before it
+    existed."""
+    re_, im = m.get("approximation_real") or {}, m.get("approximation_imag") or {}
+    if re_.get("value") is None:
+        return "–"
+    return _eigenvalue({"eigenvalue_real": re_, "eigenvalue_imag": im})
+
+
 def modes(r: dict, fig) -> str:
     """Trim of both wings, the mode tables and the eigenvalue figure."""
     V = num(r["trim"]["free"]["airspeed"])
@@ -53,10 +63,12 @@ def modes(r: dict, fig) -> str:
         out += table(
             f"Modes of the {kind} wing linearized about its trim, fastest first"
             + (f"; not shown: {neutral} (|λ| < {ZERO_EIG:g} 1/s)." if neutral else "."),
-            ["mode", "eigenvalue [1/s]", *map(words, _MODE_KEYS), "dominant motion"],
+            ["mode", "eigenvalue [1/s]", *map(words, _MODE_KEYS), "dominant motion",
+             "textbook approximation [1/s]"],
             [[escape(MODE_LABELS.get(m["name"], m["name"])), _eigenvalue(m),
               *(halving(m[k]) if k == "time_to_half" else num(m[k]) for k in _MODE_KEYS),
-              escape(", ".join(m["dominant"]))] for m in shown], {1, 2, 3, 4, 5})  # fmt: skip
+              escape(", ".join(m["dominant"])), _approximation(m)] for m in shown],
+            {1, 2, 3, 4, 5, 7})  # fmt: skip
     return out + fig("modes", f"Eigenvalues of the free and the fixed wing linearized at {V}; "
                               "b) zooms on the slow modes.")  # fmt: skip
 
@@ -198,6 +210,8 @@ def robustness(r: dict, fig) -> str:
             f"Explained in {DOCS}.</p><ul>{listing}</ul>" +
             table("Verdict and headline number of every claim under the baseline and under "
                   "each reading changed alone (bold: the verdict changes).", head, rows) + figs)
+
+
 def mission(r: dict, fig) -> str:
     """Beyond the paper: the whole parabola (:mod:`freewing.report.mission_stage`) --
     phases, payload metrics per control case, target levels, the plan, weather availability,
@@ -262,3 +276,31 @@ def mission(r: dict, fig) -> str:
                  ["facility", "level", "time", "note", "source"],
                  [[escape(x) for x in a] for a in m["anchors"]])
     return out
+
+
+def three_axis(r: dict, fig) -> str:
+    """Three-axis turbulence (u, v, w together): lateral PSDs and the three-axis quality with
+    95 % confidence intervals over the realisations; "" for results without it."""
+    t = r.get("three_axis")
+    if t is None:
+        return ""
+    cases = t["cases"]
+    keys = list(next(iter(cases.values())))
+
+    def cell(ci):
+        return f"{num(ci['mean'])} [{num(ci['low'], 3)}, {num(ci['high'], 3)}]"
+
+    n = len(t["seeds"]["value"])
+    lin = t["linear_std"]["fixed"]
+    return ('<h2 id="three-axis">Three-axis turbulence</h2>' +
+            fig("lateral_psd", "PSDs of n_y, p, r and φ: linear theory for the side gust (the "
+                "same for free and fixed wing: the hinge motion is symmetric) beside the "
+                "simulated flights through u, v and w together (Welch, first realisation).") +
+            table(f"Three-axis quality over {n} realisations of {num(t['t_final'])} each: mean "
+                  "and 95 % confidence interval of the mean (Student t); error = |n − n_trim| "
+                  "of the payload's specific force (n_x, n_y, n_z).",
+                  ["quantity", *cases], [[words(k), *(cell(cases[c][k]) for c in cases)]
+                                         for k in keys], set(range(1, len(cases) + 1))) +
+            table("Standard deviations from linear theory (side gust only).",
+                  ["", *lin], [["linear", *(num(v) for v in lin.values())]],
+                  set(range(1, len(lin) + 1))))  # fmt: skip

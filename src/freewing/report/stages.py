@@ -61,6 +61,10 @@ ABOVE_WING_MODE_BAND = (1.0, 10.0)
 #: multiple of the wing's aerodynamic damping (sec. IV.B), and the alpha controller's
 #: measurement ("inertial" or "air", :class:`freewing.control.AlphaController`).
 OPTIONS = {"damping_factor": None, "alpha_measurement": "inertial"}
+#: Realisations and flight time of the three-axis turbulence encounter
+#: (:mod:`freewing.scenarios.three_axis`).
+THREE_AXIS_SEEDS = tuple(range(1, 9))
+THREE_AXIS_DURATION = 60.0
 
 
 @dataclass
@@ -126,10 +130,13 @@ def _trim(aircraft, airspeed, altitude, figures=True) -> StageResult:
 
 
 def _modes(aircraft, airspeed, altitude, figures=True) -> StageResult:
+    from ..analysis.lateral_modes import approximation_fields, free_and_fixed_approximations
     from ..analysis.study import free_and_fixed_modes
 
     m = free_and_fixed_modes(aircraft, airspeed, altitude)
-    data = {k: [mode.as_dict() for mode in v] for k, v in m.items()}
+    approx = free_and_fixed_approximations(aircraft, airspeed, altitude)
+    data = {k: [approximation_fields(mode.as_dict(), approx[k]) for mode in v]
+            for k, v in m.items()}
     if not figures:
         return StageResult(data)
     from .figures import modes_figure
@@ -308,6 +315,31 @@ def _mission(aircraft, figures=True, **params) -> StageResult:
     return StageResult(*mission_study(aircraft, **params))
 
 
+def _three_axis(aircraft, t_final, seeds, sigma, length, airspeed, damping_factor,
+                figures=True) -> StageResult:
+    """Three-axis turbulence (:mod:`freewing.scenarios.three_axis`): quality over the
+    realisations, lateral gust PSDs from linear theory; the figure and CSV only with
+    ``figures``."""
+    from ..scenarios import three_axis as ta
+
+    enc = ta.three_axis_encounter(aircraft, t_final, seeds, sigma, length, airspeed,
+                                  damping_factor)  # fmt: skip
+    lin = ta.lateral_gust_psd(aircraft, np.logspace(-3, 3, 3000), sigma, length, airspeed,
+                              damping_factor)  # fmt: skip
+    data = {"t_final": t_final, "seeds": list(seeds), "sigma": sigma, "length": length,
+            "cases": {c: v["quality"] for c, v in enc["cases"].items()},
+            "linear_std": ta.linear_std(lin)}  # fmt: skip
+    if not figures:
+        return StageResult(data)
+    import pandas as pd
+
+    cols = {"omega": lin["omega"], **{f"S_{k}_vgust_{c}": lin[c][k]
+                                      for c in ("free", "fixed") for k in ta.LATERAL_OUTPUTS}}
+    csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
+    return StageResult(data, _rendered({"lateral_psd": ta.lateral_psd_figure(lin, enc)}),
+                       {"lateral_psd.csv": csv})
+
+
 def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
     """The stages in the order they run, with the model ``options`` (:data:`OPTIONS`; None:
     the paper's) and ``figures`` (False: numbers only); the free-wing concept's stages
@@ -337,6 +369,10 @@ def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
         Stage("spectra", "gust PSDs and variances (Fig. 10)",
               {"length": _c("gust_length"), "sigma": _c("gust_sigma"), **k, **flight},
               _spectra),
+        Stage("three-axis", "three-axis turbulence, lateral PSDs and quality",
+              {"t_final": THREE_AXIS_DURATION, "seeds": THREE_AXIS_SEEDS,
+               "sigma": _c("gust_sigma"), "length": _c("gust_length"),
+               "airspeed": _c("airspeed"), "damping_factor": o["damping_factor"]}, _three_axis),
         Stage("mission", "beyond the paper: the whole parabola, planning, weather",
               {"plan_speeds": (90.0, 110.0), "plan_angles_deg": (40.0, 60.0),
                "weather_runs": 6, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),

@@ -38,6 +38,8 @@ ALPHA_INERTIAL = _CP["alpha_inertial"]
 
 _jit = njit(cache=True)
 N_AUG = 18
+#: Length of the applied-control vector (:meth:`freewing.model.Inputs.as_array`).
+N_CTRL = 11
 N_MARGINS = 6
 NONFINITE, ATMOSPHERE, AIRSPEED = 1, 3, 4  # reason codes (:data:`freewing.simulation.events.
 #: REASONS`)
@@ -65,9 +67,9 @@ def gust_at(gust, gdt, t, ctrl, k0):
 
 @_jit
 def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
-    """dy (18,) of the closed loop at time t (s); fills ctrl (9,) with the applied controls and
-    winds, diag (:data:`freewing.core.aero.DIAGNOSTICS`) and out (:data:`freewing.core.rhs.
-    OUTPUTS`). cfg: the closed-loop configuration tuple built by
+    """dy (18,) of the closed loop at time t (s); fills ctrl (N_CTRL,) with the applied controls
+    and winds (then aileron and rudder), diag (:data:`freewing.core.aero.DIAGNOSTICS`) and out
+    (:data:`freewing.core.rhs.OUTPUTS`). cfg: the closed-loop configuration tuple built by
     :func:`freewing.simulation.simulate` (u_open, controller parameters, gust record, its
     spacing, tail delay, ``model.arrays.rhs_args()``, damping, aero_on, locked, thrust_law,
     payload, g). Returns 0, or the reason code ATMOSPHERE / NONFINITE without evaluating the
@@ -84,8 +86,8 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
     MC, GC, JRC, JLC, RRC, RLC, ap = plant
     z = y[14:N_AUG]
     m_cmd = apply_controls(z, u_open, cp, ctrl)
-    for i in range(3, 9):
-        ctrl[i] = u_open[i]
+    for i in range(3, ctrl.shape[0]):  # winds, then held aileron and rudder if given
+        ctrl[i] = u_open[i] if i < u_open.shape[0] else 0.0
     gust_at(gust, gdt, t, ctrl, 3)
     gust_at(gust, gdt, t - delay, ctrl, 6)
     if _airspeed_below(y, ctrl, aero_on, MIN_AIRSPEED):
@@ -168,10 +170,10 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
     y = y0.copy()
     K = np.empty((4, N_AUG))  # the RK4 stages
     tmp = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
-    scratch = np.empty(9)
+    scratch = np.empty(N_CTRL)
     sd = np.zeros(N_DIAG)
     so = np.empty(N_OUT)
     m = np.empty(N_MARGINS)
@@ -223,7 +225,7 @@ def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, T, Y, D, C, Out, kept, re
 def evaluate_samples(T, Y, cfg, D, C, Out):
     """D, C, Out (as in :func:`rk4_run`) at given samples (T, Y), e.g. of the adaptive path."""
     dy = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
     for k in range(T.shape[0]):
@@ -239,7 +241,7 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
 def margins_at(t, y, cfg, ev, m):
     """The end margins (:func:`end_margins`) at (t, y); for the adaptive path's events."""
     dy = np.empty(N_AUG)
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
     augmented_rhs(t, y, cfg, dy, ctrl, diag, out)
@@ -356,10 +358,10 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     tmp = np.empty(n)
     ys = np.empty(n)
     r5 = np.empty((5, n))
-    ctrl = np.empty(9)
+    ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
-    scratch = np.empty(9)
+    scratch = np.empty(N_CTRL)
     sd = np.zeros(N_DIAG)
     so = np.empty(N_OUT)
     dy = np.empty(n)
