@@ -5,6 +5,8 @@ the speed dependence."""
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 
@@ -102,7 +104,8 @@ def test_trim_accepts_a_root_that_minpack_calls_slow_progress(monkeypatch):
     still raises."""
     import scipy.optimize
 
-    from freewing.analysis import trim as trim_mod
+    # the module (freewing.analysis.trim is the function of the same name since issue 11)
+    trim_mod = importlib.import_module("freewing.analysis.trim")
 
     def slow(*args, **kwargs):
         sol = scipy.optimize.root(*args, **kwargs)
