@@ -17,7 +17,8 @@ def _leaf(x: dict) -> str:
 
 
 def markdown(results: dict) -> str:
-    """Two markdown tables: the trim beside the paper's, and the verdict on each claim."""
+    """Two markdown tables: the trim beside the paper's, and the verdict on each claim; then the
+    robustness headline over the readings."""
     comp = results["comparison"]
     lines = ["| trim (sec. IV.B) | ours | paper | verdict |", "|---|---|---|---|"]
     lines += [f"| {r['symbol']} | {_leaf(r['ours'])} | {_leaf(r['paper'])} | {r['verdict']} |"
@@ -26,6 +27,10 @@ def markdown(results: dict) -> str:
               "|---|---|---|---|---|"]  # fmt: skip
     lines += [f"| {r['claim']} | {r['ref']} | {r['criterion']} | {r['measured']} | "
               f"**{r['verdict']}** |" for r in comp["claims"]]  # fmt: skip
+    robustness = results.get("robustness")
+    if robustness:  # the readings the paper leaves open (freewing.report.readings)
+        lines += ["", "Under the readings the paper leaves open (docs/against-the-paper.md): "
+                  + robustness["headline"]["text"]]
     return "\n".join(lines)
 
 
