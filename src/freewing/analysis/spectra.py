@@ -172,7 +172,7 @@ def unstable_configurations(models: GustModels, tol: float = 1e-6) -> dict[str, 
     """{configuration: its most unstable eigenvalue (1/s)} of every closed loop of ``models``
     with an eigenvalue of real part > ``tol``. Such a loop has no stationary gust response:
     its variances are unbounded (Lyapunov NaN in :func:`variance_table`), and its "PSD" is the
-    frequency-domain |H(j omega)|^2 S_gg that the paper's method computes whatever the
+    frequency-domain ``|H(j omega)|^2 S_gg`` that the paper's method computes whatever the
     stability."""
     out = {}
     for name, sys in models.systems.items():
@@ -268,7 +268,7 @@ def variance_table(models: GustModels) -> list[dict]:
     """One row per configuration and gust component: the n_x and n_z variances (g^2) by the
     PSD integral and by the Lyapunov equation. A configuration with an unstable mode has no
     bounded variance: its Lyapunov entries are NaN, and its PSD integral is that of the
-    transfer function |H(j omega)|^2 S_gg (what the paper's frequency-domain method computes
+    transfer function ``|H(j omega)|^2 S_gg`` (what the paper's frequency-domain method computes
     whatever the stability)."""
 
     def lyapunov(conf, gust, response):
