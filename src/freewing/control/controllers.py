@@ -64,6 +64,18 @@ def _positive(name, value):
     return v
 
 
+def _check_elevator(elevator_limits, rate_limit) -> None:
+    """An elevator loop's optional deflection limits (lower < upper, rad) and rate limit
+    (> 0, rad/s), shared by the alpha and the elevator n_z controllers."""
+    if rate_limit is not None:
+        _positive("rate_limit", rate_limit)
+    if elevator_limits is not None:
+        lo, hi = (_finite("elevator_limits", v) for v in elevator_limits)
+        if not lo < hi:
+            raise ValueError(f"elevator_limits must be (lower, upper), got "
+                             f"{elevator_limits!r}")  # fmt: skip
+
+
 def _finite(name, value):
     v = float(value)
     if not math.isfinite(v):
@@ -98,13 +110,7 @@ class AlphaController:
         _finite("kp", self.kp)
         _finite("ki", self.ki)
         _positive("servo_tau", self.servo_tau)
-        if self.rate_limit is not None:
-            _positive("rate_limit", self.rate_limit)
-        if self.elevator_limits is not None:
-            lo, hi = (_finite("elevator_limits", v) for v in self.elevator_limits)
-            if not lo < hi:
-                raise ValueError(f"elevator_limits must be (lower, upper), got "
-                                 f"{self.elevator_limits!r}")  # fmt: skip
+        _check_elevator(self.elevator_limits, self.rate_limit)
 
     @property
     def signal(self) -> str:

@@ -43,7 +43,7 @@ import control
 import numpy as np
 from numba import njit
 
-from .controllers import _finite, _positive
+from .controllers import _check_elevator, _finite, _positive
 
 #: Controller states of this loop (units: rad, g, g s).
 STATES: tuple[str, ...] = ("elevator_servo", "n_z_sensor", "n_z_elevator_integral")
@@ -76,13 +76,7 @@ class NzElevatorController:
             _finite(name, getattr(self, name))
         _positive("servo_tau", self.servo_tau)
         _positive("sensor_tau", self.sensor_tau)
-        if self.rate_limit is not None:
-            _positive("rate_limit", self.rate_limit)
-        if self.elevator_limits is not None:
-            lo, hi = (_finite("elevator_limits", v) for v in self.elevator_limits)
-            if not lo < hi:
-                raise ValueError(f"elevator_limits must be (lower, upper), got "
-                                 f"{self.elevator_limits!r}")  # fmt: skip
+        _check_elevator(self.elevator_limits, self.rate_limit)
 
     def limits(self, aircraft) -> tuple[float, float, float]:
         """(lower, upper, rate): deflection limits (rad) and rate limit (rad/s)."""
