@@ -1,6 +1,6 @@
 """Lateral controllers: n_y nulled with the rudder, wings held level with the ailerons, in level
-flight and on the zero-g arc; their python-control models; anti-windup; the compiled closed
-loop against the project's simulation where both apply."""
+flight and on the zero-g arc (flown by freewing.simulate, RK4); their python-control models;
+anti-windup; symmetric flight unchanged by them."""
 
 from __future__ import annotations
 
@@ -19,12 +19,17 @@ from freewing.control.lateral import (
     WingsLevelController,
     lateral_rates,
     pack_lateral,
-    simulate_lateral,
 )
 from freewing.scenarios.reduced_g import setup
 from freewing.simulation import simulate
 
 LATERAL = (SideForceController(), WingsLevelController())
+
+
+def simulate_lateral(model, x0, t_final, inputs, controllers, dt=0.002):
+    """The closed loop with the given controllers, fixed-step RK4 at dt."""
+    return simulate(model, x0, t_final, dt=dt, controllers=controllers, inputs=inputs,
+                    method="rk4")
 
 
 def _settled(run, limit=0.01):
@@ -103,15 +108,15 @@ def test_rudder_integrator_stops_while_saturated_in_its_push_direction():
     assert lp[LP["ny_on"]] == 1.0 and lp[LP["roll_on"]] == 0.0
 
 
-def test_without_lateral_loops_the_closed_loop_matches_the_project_simulation(zero_g):
-    """Same plant, same longitudinal controllers, same RK4 step: the compiled lateral loop and
-    freewing.simulate agree (they share the model; this checks the loop's assembly)."""
+def test_lateral_loops_leave_symmetric_flight_unchanged(zero_g):
+    """In symmetric flight (no sideslip, no bank, no side gust) n_y and phi stay zero, so the
+    lateral loops command nothing: the zero-g arc with them is the arc without them, to
+    round-off, and the rudder and ailerons stay at zero."""
     ctl = (AlphaController(), NzController(nz_ref=0.0))
-    a = simulate_lateral(zero_g.model, zero_g.x0, 5.0, zero_g.inputs, ctl, dt=0.002)
-    b = simulate(zero_g.model, zero_g.x0, 5.0, dt=0.002, controllers=ctl, inputs=zero_g.inputs,
-                 method="rk4")  # the same fixed-step RK4 as the lateral loop
-    np.testing.assert_allclose(a["n_z"], b["n_z"], atol=1e-9)
-    np.testing.assert_allclose(a.states[:, :14], b.states[:, :14], rtol=1e-9, atol=1e-9)
+    a = simulate_lateral(zero_g.model, zero_g.x0, 5.0, zero_g.inputs, ctl + LATERAL)
+    b = simulate_lateral(zero_g.model, zero_g.x0, 5.0, zero_g.inputs, ctl)
+    np.testing.assert_allclose(a.states, b.states, rtol=0.0, atol=1e-12)
+    assert np.abs(a["rudder"]).max() < 1e-12 and np.abs(a["aileron"]).max() < 1e-12
 
 
 def test_bad_controller_arguments():
@@ -120,21 +125,23 @@ def test_bad_controller_arguments():
     with pytest.raises(ValueError, match="kp"):
         SideForceController(kp=math.nan)
     (free, t_free), _ = free_and_fixed(Aircraft.reference(), 150.0)
-    with pytest.raises(ValueError, match="repeated"):
+    with pytest.raises(TypeError, match="at most one each"):
         simulate_lateral(free, t_free.state, 1.0, t_free.inputs,
                          (WingsLevelController(), WingsLevelController()))
 
 
 def test_simulate_flies_held_aileron_and_rudder_and_checks_their_limits():
-    """freewing.simulate passes held aileron and rudder to the model (the same flight as the
-    lateral closed loop with its loops off) and rejects them outside the limits."""
+    """freewing.simulate passes held aileron and rudder to the model (the derivative at the
+    first sample is the model's own for those inputs) and rejects them outside the limits."""
     import dataclasses
 
     _, (fixed, t_fixed) = free_and_fixed(Aircraft.reference(), 150.0)
     u = dataclasses.replace(t_fixed.inputs, aileron=0.001, rudder=-0.002)
     a = simulate(fixed, t_fixed.state, 1.0, dt=0.002, inputs=u, method="rk4")
-    b = simulate_lateral(fixed, t_fixed.state, 1.0, u, (), dt=0.002)
     assert a.states[-1, 10] > 0.005  # rolling right
-    np.testing.assert_allclose(a.states[:, :14], b.states[:, :14], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(a.state_derivatives[0], fixed.evaluate(t_fixed.state, u)[0],
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(a["aileron"], 0.001)
+    np.testing.assert_array_equal(a["rudder"], -0.002)
     with pytest.raises(ValueError, match=r"Inputs\.rudder"):
         simulate(fixed, t_fixed.state, 1.0, inputs=dataclasses.replace(u, rudder=1.0))

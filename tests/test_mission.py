@@ -12,7 +12,7 @@ import pytest
 from freewing.errors import ConfigError
 from freewing.scenarios.mission import MissionSpec, reachable_entry
 from freewing.scenarios.mission_flight import MissionSetup, fly
-from freewing.scenarios.mission_kernel import END_REASONS, PHASE_REASONS, PHASES
+from freewing.simulation.maneuver import END_REASONS, PHASE_REASONS, PHASES
 from freewing.scenarios.mission_metrics import arc_bound, longest_run, mission_metrics
 
 G0 = 9.80665

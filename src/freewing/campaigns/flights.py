@@ -144,7 +144,8 @@ class CampaignSetup:
         x0, _ = self.initial_state(item)
         return simulate(f.model, x0, self.spec.t_final, dt=self.spec.dt,
                         controllers=f.controllers, inputs=f.inputs, gust=self.turbulence,
-                        seed=item.seed, gust_dt=self.spec.gust_dt, method="rk4")  # fmt: skip
+                        seed=item.seed, gust_dt=self.spec.gust_dt, method="rk4",
+                        exact_servo=True)  # fmt: skip
 
     def metrics(self, item: Item, res) -> dict:
         """The row's metrics of a result (:data:`REDUCED_G_METRICS` or :data:`LEVEL_METRICS`)."""
@@ -212,13 +213,15 @@ class CampaignSetup:
         p0, n_runs = preps[0], len(ok)
         n = p0.n_steps + 1
         T, Y = np.empty((n_runs, n)), np.empty((n_runs, n, loop.N_AUG))
-        D, C, Out = np.empty((n_runs, n, 14)), np.empty((n_runs, n, 3)), np.empty((n_runs, n, len(
-            OUTPUTS)))  # fmt: skip
+        D, C = np.empty((n_runs, n, 14)), np.empty((n_runs, n, loop.N_C))
+        Out = np.empty((n_runs, n, len(OUTPUTS)))
         kept, reasons = np.zeros(n_runs, np.int64), np.zeros(n_runs, np.int64)
+        none = np.zeros((n_runs, 0))  # no manoeuvre: empty schedule state, rows and phase log
         loop.rk4_batch(np.stack([p.y0 for p in preps]), p0.dt, min(p0.n_steps, p0.max_steps),
                        p0.cfg, np.stack([p.cfg[2] for p in preps]),
                        np.array([p.cfg[4] for p in preps]), np.stack([p.ev for p in preps]),
-                       T, Y, D, C, Out, kept, reasons)  # fmt: skip
+                       none, T, Y, D, C, Out, np.zeros((n_runs, 0, 4)),
+                       np.zeros((n_runs, 0, 3)), kept, reasons, True)  # fmt: skip
         for r, (it, p) in enumerate(zip(ok, preps, strict=True)):
             k = int(kept[r])
             try:
@@ -318,5 +321,5 @@ def warm_up(spec: CampaignSpec) -> float:
         f = s.flights[case, wing]
         simulate(f.model, f.x0, 2 * spec.dt, dt=spec.dt, controllers=f.controllers,
                  inputs=f.inputs, gust=s.turbulence, seed=0, gust_dt=spec.gust_dt,
-                 method="rk4")  # fmt: skip
+                 method="rk4", exact_servo=True)  # fmt: skip
     return time.perf_counter() - t0

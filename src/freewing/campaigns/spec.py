@@ -68,6 +68,12 @@ def _number(name, value, low=None, *, strict=False, finite=True):
     return v
 
 
+#: Default RK4 step of a campaign (s). Measured (docs/performance.md, "Campaigns"): against
+#: 1/800 s on the same 20 turbulence records, the mean n_z variance of level flight moves by
+#: 0.26 % (uncontrolled) and 1.0 % (alpha + n_z loops), the zero-g RMS deviation by 0.05 %;
+#: peaks are not resolved (-5.7 %): fly 1/800 s for peak statistics.
+CAMPAIGN_DT = 1.0 / 50.0
+
 @dataclass(frozen=True, eq=False)
 class CampaignSpec:
     """Arguments of a campaign (SI units, rad).
@@ -78,10 +84,12 @@ class CampaignSpec:
     :data:`freewing.scenarios.CASES`; compare_fixed: also fly the locked wing
     (:data:`FIXED_COUNTERPART` of each case). Turbulence: Dryden, ``sigma`` (m/s) and
     ``length_scale`` (m) for u and w, v too if ``lateral`` (paper sec. IV.C: u and w only).
-    t_final: s per run (None = :data:`DEFAULT_T_FINAL`); dt: RK4 step (s); gust_dt: spacing of
-    the Dryden record (s), independent of dt so that a run flies the same turbulence at any
-    step (with dt = gust_dt, the defaults, a run is exactly ``simulate(model, x0, t_final,
-    gust=Dryden(...), seed=seed_i)``); transient: level
+    t_final: s per run (None = :data:`DEFAULT_T_FINAL`); dt: RK4 step (s, default
+    :data:`CAMPAIGN_DT`; the elevator servo integrated exactly, so that the step is not bound
+    by its 5 ms lag); gust_dt: spacing of the Dryden record (s), independent of dt so that a
+    run flies the same turbulence at any step (a run is exactly ``simulate(model, x0, t_final,
+    dt=dt, gust=Dryden(...), seed=seed_i, gust_dt=gust_dt, method="rk4",
+    exact_servo=True)``); transient: level
     flight's discarded start (s); tolerance: settling band (g); airspeed (m/s) and altitude (m)
     of the trim; series_dt: spacing (s) of the decimated time series kept per run (None =
     none); aircraft: a :class:`freewing.config.Aircraft` (None = the reference).
@@ -97,7 +105,7 @@ class CampaignSpec:
     length_scale: float = 300.0
     lateral: bool = False
     t_final: float | None = None
-    dt: float = DEFAULT_DT
+    dt: float = CAMPAIGN_DT
     gust_dt: float = DEFAULT_DT
     transient: float = 10.0
     tolerance: float = 0.01

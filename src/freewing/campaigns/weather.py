@@ -54,9 +54,9 @@ METRICS: tuple[str, ...] = (
     "altitude_lost_m", "peak_airspeed", "peak_dynamic_pressure", "mission_time_s",
 )  # fmt: skip
 KEY = ("sigma_index", "run", "case")
-#: RK4 step of the campaign's missions, s: the metrics agree with 1/800 s to 0.01 s and 1e-5 g
-#: in calm air and at sigma = 1 m/s (docs/mission.md).
-WEATHER_DT = 1.0 / 200.0
+#: RK4 step of the campaign's missions (s; the elevator servo integrated exactly): the
+#: accuracy against DOPRI5 at rtol 1e-8 is in docs/mission.md.
+WEATHER_DT = 1.0 / 50.0
 
 
 class WeatherItem(NamedTuple):
@@ -83,7 +83,7 @@ class WeatherSpec:
     """
 
     mission: MissionSpec = field(default_factory=lambda: MissionSpec(
-        dt=WEATHER_DT, output_dt=0.01, level_time=0.5, recovery_time=1.0))
+        method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0))
     sigmas: tuple[float, ...] = DEFAULT_SIGMAS
     runs: int = 50
     seed: int = 0

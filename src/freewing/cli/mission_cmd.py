@@ -244,7 +244,7 @@ def weather_cmd(
 
     mission = MissionSpec(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
                           gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
-                          altitude=altitude, dt=WEATHER_DT, output_dt=0.01, level_time=0.5,
+                          altitude=altitude, method="rk4", dt=WEATHER_DT, level_time=0.5,
                           recovery_time=1.0)  # fmt: skip
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,

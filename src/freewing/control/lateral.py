@@ -1,5 +1,5 @@
-"""Lateral controllers for the reduced-g arc, as continuous-time systems, and a closed-loop
-simulation of them with the longitudinal ones (:mod:`freewing.control.controllers`).
+"""Lateral controllers for the reduced-g arc, as continuous-time systems (flown with the
+longitudinal ones of :mod:`freewing.control.controllers` by :func:`freewing.simulate`).
 
 The free wing controls the payload's n_z with the hinge moment; its lateral counterpart keeps
 the other two axes quiet:
@@ -28,9 +28,9 @@ follows the command clipped to the aircraft's limits (``limits.rudder_deg``,
 anti-windup as the longitudinal loops do: it stops while the rudder command is beyond a limit
 and the integrator (K_I times the error) pushes it further.
 
-Lateral controller state z_l = :data:`LATERAL_STATES`; the closed loop is
-(14 plant states, 4 longitudinal controller states, 4 lateral), integrated by
-:func:`simulate_lateral` with a compiled fixed-step RK4 (no sample-and-hold).
+Lateral controller state z_l = :data:`LATERAL_STATES`, the last four states of the closed
+loop of :mod:`freewing.simulation.loop` (no sample-and-hold); :func:`lateral_rates` is their
+compiled law.
 """
 
 from __future__ import annotations
@@ -42,11 +42,7 @@ import control
 import numpy as np
 from numba import njit
 
-from ..core.aero import N_DIAG
-from ..core.rhs import G0, N_OUT, OUTPUTS, free_wing_outputs
-from .controllers import AlphaController, NzController, pack
-from .controllers import P as _CP
-from .kernels import apply_controls, controller_rates
+from ..core.rhs import G0
 
 #: Lateral controller states (g, m/s, rad, rad).
 LATERAL_STATES: tuple[str, ...] = ("n_y_sensor", "n_y_integral", "rudder_servo",
@@ -58,7 +54,6 @@ LATERAL_PARAMETERS: tuple[str, ...] = (
     "aileron_min", "aileron_max", "aileron_rate",
 )  # fmt: skip
 LP = {name: i for i, name in enumerate(LATERAL_PARAMETERS)}
-_ALPHA_INERTIAL = _CP["alpha_inertial"]
 
 
 def _check(name, value, positive=False):
@@ -174,7 +169,7 @@ def pack_lateral(aircraft, side: SideForceController | None,
     return p
 
 
-# --- compiled closed loop ------------------------------------------------------------------
+# --- compiled law ------------------------------------------------------------------------
 
 _NY_ON, _NY_REF, _NY_KP, _NY_KI, _NY_KR, _NY_TAU = (LP[k] for k in (
     "ny_on", "ny_ref", "ny_kp", "ny_ki", "ny_kr", "ny_sensor_tau"))
@@ -183,32 +178,11 @@ _R_TAU, _R_MIN, _R_MAX, _R_RATE = (LP[k] for k in ("rudder_tau", "rudder_min", "
 _ROLL_ON, _PHI_REF, _KPHI, _KP = (LP[k] for k in ("roll_on", "phi_ref", "roll_kphi", "roll_kp"))
 _A_TAU, _A_MIN, _A_MAX, _A_RATE = (LP[k] for k in ("aileron_tau", "aileron_min", "aileron_max",
                                                     "aileron_rate"))
-N_CLOSED = 22  # 14 plant + 4 longitudinal + 4 lateral controller states
-_IN, _IP, _IR, _IPHI = 7, 10, 12, 3  # output n_y index in OUTPUTS; state p, r, phi
 
 
 @njit(cache=True)
 def _clip(v, lo, hi):
     return lo if v < lo else (hi if v > hi else v)
-
-
-@njit(cache=True)
-def _gust(gust, gdt, t, ctrl, k0):
-    """ctrl[k0:k0+3] += the gust record linearly interpolated at t (held outside it)."""
-    n = gust.shape[0]
-    if n == 0:
-        return
-    s = t / gdt
-    if s <= 0.0:
-        i, f = 0, 0.0
-    elif s >= n - 1:
-        i, f = n - 1, 0.0
-    else:
-        i = int(s)
-        f = s - i
-    j = min(i + 1, n - 1)
-    for c in range(3):
-        ctrl[k0 + c] += (1.0 - f) * gust[i, c] + f * gust[j, c]
 
 
 @njit(cache=True)
@@ -230,127 +204,3 @@ def lateral_rates(zl, n_y, phi, p, r, u_open, lp, dzl):
         cmd = u_open[9] - (lp[_KPHI] * (phi - lp[_PHI_REF]) + lp[_KP] * p)
         lo, hi = lp[_A_MIN], lp[_A_MAX]
         dzl[3] = _clip((_clip(cmd, lo, hi) - zl[3]) / lp[_A_TAU], -lp[_A_RATE], lp[_A_RATE])
-
-
-@njit(cache=True)
-def closed_loop_rhs(t, y, u_open, cp, lp, gust, gdt, delay, MC, GC, JRC, JLC, RRC, RLC, ap,
-                    damping, locked, thrust_law, payload, g, dy, ctrl, diag, out):
-    """dy (N_CLOSED,) of plant + longitudinal (:mod:`freewing.control.kernels`) + lateral
-    controllers at time t; fills ctrl (11,) with the applied controls and winds."""
-    z = y[14:18]
-    zl = y[18:22]
-    m_cmd = apply_controls(z, u_open, cp, ctrl)
-    for i in range(3, 11):
-        ctrl[i] = u_open[i]
-    _gust(gust, gdt, t, ctrl, 3)
-    _gust(gust, gdt, t - delay, ctrl, 6)
-    if lp[_NY_ON] != 0.0:
-        ctrl[10] = zl[2]
-    if lp[_ROLL_ON] != 0.0:
-        ctrl[9] = zl[3]
-    free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, True, locked,
-                      thrust_law, payload, g, dy[:14], diag, out)
-    alpha_meas = math.atan2(y[9], y[7]) if cp[_ALPHA_INERTIAL] != 0.0 else out[0]
-    controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:18])
-    lateral_rates(zl, out[_IN], y[_IPHI], y[_IP], y[_IR], u_open, lp, dy[18:22])
-
-
-@njit(cache=True)
-def _rk4(y0, dt, n, u_open, cp, lp, gust, gdt, delay, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
-         locked, thrust_law, payload, g):
-    Y = np.empty((n + 1, N_CLOSED))
-    Out = np.empty((n + 1, N_OUT))
-    C = np.empty((n + 1, 11))
-    Y[0] = y0
-    k = np.empty((4, N_CLOSED))
-    tmp = np.empty(N_CLOSED)
-    ctrl = np.empty(11)
-    diag = np.zeros(N_DIAG)
-    out = np.empty(N_OUT)
-    for i in range(n + 1):
-        t = i * dt
-        y = Y[i]
-        closed_loop_rhs(t, y, u_open, cp, lp, gust, gdt, delay, MC, GC, JRC, JLC, RRC, RLC, ap,
-                        damping, locked, thrust_law, payload, g, k[0], ctrl, diag, out)
-        Out[i] = out
-        C[i] = ctrl
-        if i == n:
-            break
-        for s, c in ((1, 0.5), (2, 0.5), (3, 1.0)):
-            for j in range(N_CLOSED):
-                tmp[j] = y[j] + c * dt * k[s - 1, j]
-            closed_loop_rhs(t + c * dt, tmp, u_open, cp, lp, gust, gdt, delay, MC, GC, JRC,
-                            JLC, RRC, RLC, ap, damping, locked, thrust_law, payload, g, k[s],
-                            ctrl, diag, out)
-        for j in range(N_CLOSED):
-            Y[i + 1, j] = y[j] + dt / 6.0 * (k[0, j] + 2.0 * k[1, j] + 2.0 * k[2, j] + k[3, j])
-    return Y, Out, C
-
-
-@dataclass
-class LateralRun:
-    """A closed-loop run: time (s), states (n, 22: plant, longitudinal and lateral controller
-    states), outputs {name: (n,)} (:data:`freewing.core.rhs.OUTPUTS`, plus ``phi``, ``p``,
-    ``r`` rad, rad/s) and the applied ``aileron``, ``rudder`` (rad)."""
-
-    time: np.ndarray
-    states: np.ndarray
-    outputs: dict
-
-    def __getitem__(self, name):
-        return self.outputs[name]
-
-
-def simulate_lateral(model, x0, t_final: float, inputs=None, controllers=(),
-                     dt: float = 0.002, gust=None, gust_dt: float | None = None,
-                     tail_delay: float | None = None) -> LateralRun:
-    """Fly ``model`` from plant state x0 (14,) for ``t_final`` s with held ``inputs``
-    (:class:`freewing.model.Inputs`: the trim and feed-forward values) and any of
-    :class:`SideForceController`, :class:`WingsLevelController`,
-    :class:`freewing.control.AlphaController`, :class:`freewing.control.NzController` in
-    ``controllers``; fixed-step RK4 of step ``dt`` s. ``gust``: (k, 3) NED wind samples at
-    spacing ``gust_dt`` at the wing, the tail sees them ``tail_delay`` s later (default: the
-    wing-to-tail arm over the airspeed, Taylor's frozen field)."""
-    from ..model import Inputs, check_lateral_limits
-
-    inputs = Inputs() if inputs is None else inputs
-    check_lateral_limits(model.aircraft, inputs)
-    if not model.aerodynamics:
-        raise ValueError("simulate_lateral needs the aerodynamic model")
-    _check("t_final", t_final, positive=True)
-    _check("dt", dt, positive=True)
-    kinds = {SideForceController: None, WingsLevelController: None, AlphaController: None,
-             NzController: None}  # fmt: skip
-    for c in controllers:
-        if type(c) not in kinds or kinds[type(c)] is not None:
-            raise ValueError(f"controllers: unknown or repeated {type(c).__name__}")
-        kinds[type(c)] = c
-    x0 = model.state(x0)
-    u_open = inputs.as_array()
-    cp = pack(model.aircraft, kinds[AlphaController], kinds[NzController])
-    lp = pack_lateral(model.aircraft, kinds[SideForceController], kinds[WingsLevelController])
-    V = float(np.linalg.norm(x0[7:10]))
-    if gust is None:
-        gust, gdt = np.zeros((0, 3)), 1.0
-    else:
-        gust = np.ascontiguousarray(gust, dtype=np.float64)
-        gdt = float(dt if gust_dt is None else gust_dt)
-    delay = float(model.arrays.ap[19] / V if tail_delay is None else tail_delay)
-    xdot, out0 = model.evaluate(x0, inputs)
-    nz = kinds[NzController]
-    y0 = np.zeros(N_CLOSED)
-    y0[:14] = x0
-    y0[15] = u_open[0]
-    y0[16] = out0["n_z"] if nz is None or nz.sensor0 is None else nz.sensor0
-    y0[18] = out0["n_y"]
-    y0[20] = u_open[10]
-    y0[21] = u_open[9]
-    n = int(round(t_final / dt))
-    a = model.arrays
-    Y, Out, C = _rk4(y0, dt, n, u_open, cp, lp, gust, gdt, delay, a.MC, a.GC, a.JRC, a.JLC,
-                   a.RRC, a.RLC, a.ap, model.damping, model.locked,
-                   int(model.thrust_cancels_drag), model.payload, model.g)  # fmt: skip
-    outputs = {k: Out[:, i] for i, k in enumerate(OUTPUTS)}
-    outputs.update(phi=Y[:, 3], p=Y[:, 10], r=Y[:, 12], aileron=C[:, 9], rudder=C[:, 10],
-                   elevator=C[:, 0], hinge_moment=C[:, 2])
-    return LateralRun(np.arange(n + 1) * dt, Y, outputs)

@@ -60,7 +60,7 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
     from ..scenarios.mission_flight import fly
     from ..scenarios.mission_plan import plan
 
-    base = MissionSpec(aircraft=aircraft, output_dt=0.01)
+    base = MissionSpec(aircraft=aircraft)
     runs = {c: fly(base.replace(control=c)) for c in CONTROLS}
     cases = {}
     for c, r in runs.items():
@@ -80,7 +80,8 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
                                     "arc_duration_s", "arc_bound_s")}}  # fmt: skip
     p = plan(base, plan_speeds, plan_angles_deg)
     best = p["best"]
-    weather = WeatherSpec(mission=base.replace(dt=WEATHER_DT, level_time=0.5, recovery_time=1.0),
+    weather = WeatherSpec(mission=base.replace(method="rk4", dt=WEATHER_DT, output_dt=None,
+                                               level_time=0.5, recovery_time=1.0),
                           sigmas=weather_sigmas, runs=weather_runs,
                           cases=("alpha+nz", "fixed"), threshold_s=threshold_s)  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp:

@@ -1,7 +1,7 @@
 """A whole reduced-gravity mission on the full nonlinear model: trimmed level flight, pull-up,
 injection, the reduced-g arc, pull-out and recovery to level flight (issue 14).
 
-Profile (phases :data:`freewing.scenarios.mission_kernel.PHASES`):
+Profile (phases :data:`freewing.simulation.maneuver.PHASES`):
 
 1. ``level``: trimmed straight level flight at ``airspeed`` and ``altitude`` (fuselage alpha 0
    for the free wing, :func:`freewing.analysis.trim.trim`) for ``level_time`` s, trim thrust;
@@ -12,7 +12,7 @@ Profile (phases :data:`freewing.scenarios.mission_kernel.PHASES`):
    set-point ramps to the target level ``target_g`` (0 g, Moon 0.165 g, Mars 0.38 g, any n);
 4. ``arc``: the set-point holds the target until gamma reaches ``-gamma_exit`` or the pull-out
    begun now would come within ``margin`` of the altitude floor, the airspeed, q-bar or Mach
-   limit (:func:`~freewing.scenarios.mission_kernel.pull_out_prediction`, conservative);
+   limit (:func:`~freewing.simulation.maneuver.pull_out_prediction`, conservative);
 5. ``pull-out``: idle thrust (``pull_out_thrust``); the set-point ramps to ``n_pull`` and holds
    it until gamma is so close to 0 that the ramp back to 1 g ends in level flight;
 6. ``recovery``: trim thrust of the start, the set-point ramps to 1 g, then ``recovery_time`` s.
@@ -43,8 +43,10 @@ from ..errors import ConfigError
 #: sheets: 1.62 and 3.71 m/s^2).
 LEVELS = {"zero-g": 0.0, "moon": 0.165, "mars": 0.38}
 CONTROLS: tuple[str, ...] = ("none", "alpha", "alpha+nz", "fixed")
-#: Default RK4 step of a mission, s (docs/mission.md: accuracy against 1/800 s).
-MISSION_DT = 1.0 / 400.0
+#: Default sample spacing of a mission, s: the output grid of "dopri5" (its step follows from
+#: ``rtol``) and the step of "rk4"; the phase logic runs at every sample (docs/mission.md).
+MISSION_DT = 0.01
+METHODS: tuple[str, ...] = ("dopri5", "rk4")
 
 
 def target_level(value) -> float:
@@ -72,10 +74,15 @@ class MissionSpec:
     one of :data:`CONTROLS`; damping_factor: extra hinge damping (x aerodynamic); level_time,
     recovery_time (s); margin: fraction of a limit kept free (0.05); pull_out_thrust (N, None =
     idle 0); floor: altitude floor (m, None = the aircraft's ``envelope.min_altitude``);
-    payload (m, fuselage axes): where n is measured; dt: RK4 step (s); output_dt: spacing of
-    the stored samples (s, None = dt); max_time: longest mission (s). Turbulence: sigma (m/s,
-    0 = calm air), length_scale (m), seed; Dryden u and w (paper sec. IV.C), sampled at
-    gust_dt (s) along a northbound path, frozen field at the start airspeed.
+    payload (m, fuselage axes): where n is measured; method: "dopri5" (error-controlled,
+    accuracy ``rtol``) or "rk4" (fixed step, for campaigns), both with the elevator servo
+    integrated exactly (:func:`freewing.simulation.simulate.integrate`); dt: sample spacing
+    (s; the step of "rk4"; the phase logic runs at every sample); output_dt: spacing of the
+    stored samples (s, None = dt); max_time: longest mission (s). lateral: the rudder nulls
+    the payload's n_y and the ailerons hold the wings level
+    (:mod:`freewing.control.lateral`), and the turbulence has its v component. Turbulence:
+    sigma (m/s, 0 = calm air), length_scale (m), seed; Dryden u, w (paper sec. IV.C) and v,
+    sampled at gust_dt (s) along a northbound path, frozen field at the start airspeed.
     """
 
     target_g: float = 0.0
@@ -93,9 +100,12 @@ class MissionSpec:
     pull_out_thrust: float | None = None
     floor: float | None = None
     payload: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    method: str = "dopri5"
     dt: float = MISSION_DT
+    rtol: float = 1e-6
     output_dt: float | None = None
     max_time: float = 240.0
+    lateral: bool = True
     sigma: float = 0.0
     length_scale: float = 300.0
     seed: int = 0
@@ -111,6 +121,9 @@ class MissionSpec:
             put(self, "aircraft", Aircraft.reference())
         elif not isinstance(self.aircraft, Aircraft):
             raise ConfigError(f"aircraft must be a freewing Aircraft, got {type(self.aircraft)}")
+        if self.method not in METHODS:
+            raise ConfigError(f"method {self.method!r} is unknown: expected one of "
+                              f"{', '.join(METHODS)}")  # fmt: skip
         if self.control not in CONTROLS:
             raise ConfigError(f"control {self.control!r} is unknown: expected one of "
                               f"{', '.join(CONTROLS)}")  # fmt: skip
@@ -136,6 +149,11 @@ class MissionSpec:
                             else self.gamma_exit_deg)  # fmt: skip
 
     @property
+    def sample_dt(self) -> float:
+        """Spacing of the integrator's samples (s): the RK4 step, or DOPRI5's output grid."""
+        return float(self.dt)
+
+    @property
     def floor_altitude(self) -> float:
         return float(self.aircraft.envelope.min_altitude if self.floor is None else self.floor)
 
@@ -155,7 +173,7 @@ class MissionSpec:
         angle outside (0, 90) deg or not reachable before the airspeed / q-bar / Mach / wing
         alpha limits (:func:`reachable_entry`), non-positive steps or times."""
         env = self.aircraft.envelope
-        positive = ("jerk", "airspeed", "dt", "max_time", "length_scale", "gust_dt")
+        positive = ("jerk", "airspeed", "dt", "max_time", "length_scale", "gust_dt", "rtol")
         for name in positive:
             if not getattr(self, name) > 0.0:
                 raise ConfigError(f"{name} = {getattr(self, name)!r} must be > 0")

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import atomic_write
-from .mission_kernel import PHASES
+from ..simulation.maneuver import PHASES
 
 PHASE_COLOURS = {"level": "#dddddd", "pull-up": "#f4c7a1", "injection": "#f7e39c",
                  "arc": "#b9dcf2", "pull-out": "#f4c7a1", "recovery": "#dddddd"}  # fmt: skip

@@ -1,5 +1,8 @@
 """Setting up and flying one mission (:mod:`freewing.scenarios.mission`): the trims, the models,
-the packed parameters of the compiled loop (:mod:`.mission_kernel`), and the result."""
+the packed schedule of the manoeuvre (:mod:`freewing.simulation.maneuver`), the run on the
+toolkit's closed loop and integrators (:func:`freewing.simulation.simulate.integrate`:
+error-controlled DOPRI5 or fixed-step RK4, both with the elevator servo integrated exactly),
+and the result."""
 
 from __future__ import annotations
 
@@ -11,28 +14,39 @@ import numpy as np
 from ..aerodynamics.parameters import AERO_INDEX
 from ..analysis.trim import trim
 from ..control import AlphaController, NzController, with_wing_damping
-from ..control.controllers import CONTROLLER_STATES, pack
+from ..control.lateral import SideForceController, WingsLevelController
 from ..control.nz_elevator import NzElevatorController
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import isa
 from ..environment.turbulence import Dryden
 from ..model import STATE_NAMES, FreeWing
-from . import mission_kernel as mk
+from ..simulation import loop
+from ..simulation import maneuver as mv
+from ..simulation.events import EndConditions
+from ..simulation.result import CONTROL_NAMES, CONTROLLER_STATE_NAMES
+from ..simulation.simulate import integrate, prepare
 from .mission import MissionSpec
 
-#: Controller states of a mission (the paper's four, then the elevator n_z loop's integral).
-MISSION_CONTROLLER_STATES: tuple[str, ...] = (*CONTROLLER_STATES, "n_z_elevator_integral")
-CONTROL_NAMES: tuple[str, ...] = ("elevator", "thrust", "hinge_moment")
-EXTRA_NAMES: tuple[str, ...] = ("n_ref", "phase", "dynamic_pressure", "mach")
+#: Controller states of a mission: those of every simulation
+#: (:data:`freewing.simulation.result.CONTROLLER_STATE_NAMES`).
+MISSION_CONTROLLER_STATES: tuple[str, ...] = CONTROLLER_STATE_NAMES
+EXTRA_NAMES: tuple[str, ...] = mv.EXTRA_NAMES
+#: How a run of the integrator that is not the schedule's own end maps to an end reason.
+_INTEGRATOR_END = {0: "duration limit", loop.NONFINITE: "non-finite",
+                   loop.ATMOSPHERE: "atmosphere", loop.AIRSPEED: "airspeed too low",
+                   loop.BUDGET: "step budget", loop.STEP_SIZE: "step size"}  # fmt: skip
 
 
 @dataclass
 class MissionResult:
-    """Samples of one mission at ``time`` (n,) s: states (n, 14), controller_states (n, 5)
+    """Samples of one mission at ``time`` (n,) s: states (n, 14), controller_states (n, 9)
     (:data:`MISSION_CONTROLLER_STATES`), state_derivatives (n, 14), controls (elevator rad,
-    thrust N, hinge moment N m), outputs (:data:`freewing.core.rhs.OUTPUTS`), extras (n_ref g,
-    phase index, dynamic_pressure Pa, mach). phases: one dict per phase flown {"phase",
-    "start_s", "end_s", "ended_by"}; end_reason: :data:`~.mission_kernel.END_REASONS`;
+    thrust N, hinge moment N m, aileron, rudder rad), outputs (:data:`freewing.core.rhs.
+    OUTPUTS`), extras (n_ref g, phase index, dynamic_pressure Pa, mach). phases: one dict per
+    phase flown {"phase", "start_s", "end_s", "ended_by"}; end_reason:
+    :data:`freewing.simulation.maneuver.END_REASONS`, or the integrator's end ("duration
+    limit" at max_time, "non-finite", "atmosphere", "airspeed too low", "step budget", "step
+    size");
     metrics: :func:`freewing.scenarios.mission_metrics.mission_metrics`. ``result["n_z"]``
     returns any signal by name."""
 
@@ -68,16 +82,19 @@ class MissionResult:
 
 @dataclass(frozen=True)
 class MissionSetup:
-    """Everything the compiled loop needs for one spec (built once; flying it again with
-    another seed only draws new turbulence)."""
+    """Everything one spec needs (built once; flying it again with another seed only draws
+    new turbulence): the model, its initial augmented state y0 (:data:`freewing.simulation.
+    loop.N_AUG`,), held inputs, controllers, the fixed-wing elevator loop's parameters ``fw``
+    (empty for the free wing), the schedule parameters ``sp`` (:data:`freewing.simulation.
+    maneuver.SCHEDULE`), the tail delay and the trim."""
 
     spec: MissionSpec
     model: FreeWing
     y0: np.ndarray
-    cp: np.ndarray
+    inputs: object
+    controllers: tuple
     fw: np.ndarray
     sp: np.ndarray
-    ev: np.ndarray
     tail_delay: float
     trim: dict
 
@@ -90,8 +107,7 @@ class MissionSetup:
         plain = FreeWing(ac, payload=spec.payload)
         tr = trim(plain, airspeed=spec.airspeed, altitude=spec.altitude, alpha=0.0)
         fixed = spec.control == "fixed"
-        fw = NzElevatorController().pack(ac)
-        z0 = np.zeros(len(MISSION_CONTROLLER_STATES))
+        lateral = (SideForceController(), WingsLevelController()) if spec.lateral else ()
         if fixed:
             model = plain.fixed_wing(tr.wing_deflection)
             t1 = trim(model, airspeed=spec.airspeed, altitude=spec.altitude)
@@ -103,21 +119,28 @@ class MissionSetup:
             cl1, cl2 = ac.total_mass * model.g / q0, 2.0 * ac.total_mass * model.g / q0
             elevator_per_cl = (t2.elevator - t1.elevator) / (cl2 - cl1)
             hinge_per_g, elevator_cl0 = 0.0, t1.elevator - elevator_per_cl * cl1
-            cp = pack(ac, None, None)
+            controllers = lateral
+            fw = NzElevatorController().pack(ac)
             thrust_level = t1.thrust
             trim_info = {**t1.as_dict(), "elevator_per_lift_coefficient": elevator_per_cl}
         else:
             model = with_wing_damping(plain, spec.damping_factor, tr.state, tr.inputs)
             x0, inputs = tr.state, tr.inputs
             hinge_per_g, elevator_cl0, elevator_per_cl = tr.hinge_moment, tr.elevator, 0.0
-            alpha = AlphaController(alpha_ref=0.0) if spec.control != "none" else None
-            nz = NzController(nz_ref=1.0) if spec.control == "alpha+nz" else None
-            cp = pack(ac, alpha, nz)
+            controllers = lateral
+            if spec.control != "none":
+                controllers += (AlphaController(alpha_ref=0.0),)
+            if spec.control == "alpha+nz":
+                controllers += (NzController(nz_ref=1.0),)
+            fw = np.zeros(0)
             thrust_level = tr.thrust
             trim_info = tr.as_dict()
         _, out = model.evaluate(x0, inputs)
-        z0[1] = inputs.elevator
-        z0[2] = out["n_z"]
+        y0 = np.zeros(loop.N_AUG)
+        y0[:14] = x0
+        y0[loop.SERVO] = inputs.elevator
+        y0[16] = out["n_z"]
+        y0[loop.LATERAL0] = out["n_y"]
         inf = math.inf
         ap = plain.arrays.ap
         limits = {
@@ -140,58 +163,75 @@ class MissionSetup:
             "drag_cd0": ap[AERO_INDEX["cd0_w"]] + ap[AERO_INDEX["cd0_b"]],
             "drag_k": ap[AERO_INDEX["k_w"]], "area_over_mass": ac.wing.area / ac.total_mass,
             "mass": ac.total_mass,
+            "predict_every": max(1, round(mv.PREDICT_INTERVAL / spec.sample_dt)),
         }  # fmt: skip
-        sp = np.array([limits[k] for k in mk.SCHEDULE], float)
-        ev = np.array([*np.radians(lim.fuselage_alpha_deg), *np.radians(lim.wing_alpha_deg),
-                       *((-inf, inf) if fixed else np.radians(lim.theta_w_deg))])
+        for name, (lo, hi) in (("alpha", np.radians(lim.fuselage_alpha_deg)),
+                               ("wing_alpha", np.radians(lim.wing_alpha_deg)),
+                               ("theta_w", (-inf, inf) if fixed else np.radians(
+                                   lim.theta_w_deg))):  # fmt: skip
+            limits[f"{name}_min"], limits[f"{name}_max"] = float(lo), float(hi)
+        sp = np.array([limits[k] for k in mv.SCHEDULE], float)
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]]
         trim_info.update(hinge_moment_per_g=hinge_per_g, thrust_level=thrust_level)
-        return cls(spec, model, np.concatenate([x0, z0]), cp, fw, sp, ev,
-                   float(arm / spec.airspeed), trim_info)
+        return cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
+                   trim_info)  # fmt: skip
 
     def gust_record(self, seed: int | None = None) -> np.ndarray:
         """(k, 3) NED wind (m/s) at spacing gust_dt for the whole mission: Dryden u (north,
-        along the path) and w (down) at sigma, L and the start airspeed; empty in calm air."""
+        along the path), v (east; with ``spec.lateral``, else none) and w (down) at sigma, L
+        and the start airspeed; empty in calm air."""
         s = self.spec
         if s.sigma == 0.0:
             return np.zeros((0, 3))
         turb = Dryden(length_scale=s.length_scale, sigma=s.sigma, airspeed=s.airspeed,
-                      sigma_v=0.0)  # fmt: skip
+                      sigma_v=s.sigma if s.lateral else 0.0)  # fmt: skip
         rec = turb.sample(s.max_time + 1.0, s.gust_dt, s.seed if seed is None else seed)
         return np.ascontiguousarray(rec)
 
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
         """Fly the mission (turbulence of ``seed``, default the spec's). ``start``: "level"
-        (the whole mission) or "arc" (start in the arc from ``y0`` (19,) or (14,), e.g. an
+        (the whole mission) or "arc" (start in the arc from ``y0`` (14,) or longer, e.g. an
         injection state of a test)."""
         s = self.spec
-        start_phase = mk.PHASES.index(start)
+        phase = mv.PHASES.index(start)
         y = self.y0.copy()
         if y0 is not None:
             y0 = np.asarray(y0, float)
             y[: len(y0)] = y0
-        stride = 1 if s.output_dt is None else max(1, round(s.output_dt / s.dt))
-        n = int(s.max_time / s.dt) // stride + 3
-        T, X = np.empty(n), np.empty((n, mk.N_EXTRA))
-        Y, D, C = np.empty((n, mk.N_AUG)), np.empty((n, 14)), np.empty((n, 3))
-        Out = np.empty((n, len(OUTPUTS)))
-        LOG = np.empty((mk.N_PHASE_LOG, 3))
-        a = self.model.arrays
-        kept, reason = mk.mission_run(
-            y, s.dt, stride, a.rhs_args(), self.model.damping, self.model.aerodynamics,
-            self.model.locked, self.model.payload, self.model.g, self.cp, self.fw, self.sp,
-            self.gust_record(seed), s.gust_dt, self.tail_delay, self.ev, start_phase,
-            T, Y, D, C, Out, X, LOG)  # fmt: skip
-        phases = [{"phase": mk.PHASES[i], "start_s": float(LOG[i, 0]),
-                   "end_s": float(LOG[i, 1]), "ended_by": mk.PHASE_REASONS[int(LOG[i, 2])]
-                   if LOG[i, 2] != 9 else f"mission ended: {mk.END_REASONS[reason]}"}
-                  for i in range(mk.N_PHASE_LOG) if LOG[i, 2] >= 0]  # fmt: skip
+        off = EndConditions(floor=-math.inf, min_airspeed=0.0, attitude_limits=False)
+        record = self.gust_record(seed)
+        run = prepare(self.model, y[:14], s.max_time, s.sample_dt, self.controllers,
+                      self.inputs, record if len(record) else None, None, s.gust_dt,
+                      self.tail_delay,
+                      s.method, off, maneuver=(self.fw, self.sp, mv.initial_state(self.sp,
+                                                                               phase)))
+        run = run._replace(y0=y)
+        n = run.n_steps + 1
+        X = np.full((n, mv.N_EXTRA), math.nan)
+        LOG = np.full((mv.N_PHASES, 3), math.nan)
+        LOG[:, 2] = -1.0
+        T, Y, D, C, Out, reason, _ = integrate(run, s.method, s.rtol, None, True, X, LOG)
+        sched = run.cfg[15]
+        kept = len(T)
+        if reason == loop.MANEUVER:
+            end = mv.END_REASONS[int(sched[7])]
+        else:
+            end = _INTEGRATOR_END.get(int(reason), "non-finite")
+            ph = int(sched[6])
+            LOG[ph, 1] = T[-1] if kept else 0.0
+            LOG[ph, 2] = 9
+        k = 1 if s.output_dt is None else max(1, round(s.output_dt / s.sample_dt))
+        idx = np.unique(np.r_[np.arange(0, kept, k), kept - 1]) if kept else np.arange(0)
+        phases = [{"phase": mv.PHASES[i], "start_s": float(LOG[i, 0]),
+                   "end_s": float(LOG[i, 1]), "ended_by": mv.PHASE_REASONS[int(LOG[i, 2])]
+                   if LOG[i, 2] != 9 else f"mission ended: {end}"}
+                  for i in range(mv.N_PHASES) if LOG[i, 2] >= 0]  # fmt: skip
         return MissionResult(
-            spec=s, time=T[:kept], states=Y[:kept, :14], controller_states=Y[:kept, 14:],
-            state_derivatives=D[:kept], controls=dict(zip(CONTROL_NAMES, C[:kept].T, strict=True)),
-            outputs=dict(zip(OUTPUTS, Out[:kept].T, strict=True)),
-            extras=dict(zip(EXTRA_NAMES, X[:kept].T, strict=True)), phases=phases,
-            end_reason=mk.END_REASONS[reason], trim=self.trim)  # fmt: skip
+            spec=s, time=T[idx], states=Y[idx, :14], controller_states=Y[idx, 14:],
+            state_derivatives=D[idx], controls=dict(zip(CONTROL_NAMES, C[idx].T, strict=True)),
+            outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
+            extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
+            end_reason=end, trim=self.trim)  # fmt: skip
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from ..core.rhs import G0
-from .mission_kernel import PHASES
+from ..simulation.maneuver import PHASES
 
 ENTRY_WINDOW = 2.0  # s
 TOLERANCES = {"10mg": 0.01, "50mg": 0.05}

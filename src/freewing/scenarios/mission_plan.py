@@ -36,7 +36,7 @@ def plan(base: MissionSpec | None = None, speeds=DEFAULT_SPEEDS,
     rows = []
     for V in speeds:
         for g in angles_deg:
-            spec = base.replace(airspeed=float(V), gamma_entry_deg=float(g), output_dt=0.01)
+            spec = base.replace(airspeed=float(V), gamma_entry_deg=float(g))
             row = dict.fromkeys(COLUMNS)
             row.update(airspeed=float(V), gamma_entry_deg=float(g), completed=False,
                        duration_nz_10mg_s=0.0, duration_nz_50mg_s=0.0, duration_vec_10mg_s=0.0)

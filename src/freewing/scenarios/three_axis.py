@@ -5,7 +5,7 @@ The paper flies only u and w (symmetric flight). Here the same encounter (trim a
 level, fuselage alpha = 0, thrust held, the free wing with ``damping_factor`` x its
 aerodynamic hinge damping) meets all three Dryden components (MIL-F-8785C; isotropic, L = 300 m,
 sigma = 1 m/s by default) of a frozen field (Taylor): the wing sees the gust at t, tailplane and
-fin at t - l/V (l the wing-to-tail arm), in :func:`freewing.control.lateral.simulate_lateral`.
+fin at t - l/V (l the wing-to-tail arm), flown by :func:`freewing.simulate` (RK4 at ``dt``).
 
 Cases (:data:`CASES`): ``free`` (uncontrolled), ``fixed`` (wing locked at its trim deflection),
 ``free+lateral`` (the free wing with the rudder n_y loop and the ailerons' wings-level loop of
@@ -37,8 +37,9 @@ from ..analysis.linearize import linearize
 from ..analysis.study import free_and_fixed
 from ..config import Aircraft
 from ..control import with_wing_damping
-from ..control.lateral import SideForceController, WingsLevelController, simulate_lateral
+from ..control.lateral import SideForceController, WingsLevelController
 from ..environment.turbulence import Dryden
+from ..simulation import simulate
 from .turbulence import gust_field
 
 CASES: tuple[str, ...] = ("free", "fixed", "free+lateral")
@@ -99,8 +100,8 @@ def three_axis_encounter(aircraft: Aircraft | None = None, t_final: float = 60.0
         field = gust_field(t_final, dt, seed, sigma, length_scale, airspeed, components="uvw")
         for case in cases:
             model, tr, ctl = setups[case]
-            run = simulate_lateral(model, tr.state, t_final, tr.inputs, ctl, dt=dt, gust=field,
-                                   gust_dt=dt)  # fmt: skip
+            run = simulate(model, tr.state, t_final, dt=dt, controllers=ctl, inputs=tr.inputs,
+                           gust=field, gust_dt=dt, method="rk4")  # fmt: skip
             _, trim_out = model.evaluate(tr.state, tr.inputs)
             out["cases"][case]["runs"].append(quality(run, trim_out))
             if seed == seeds[0]:

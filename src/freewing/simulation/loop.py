@@ -1,8 +1,16 @@
-"""Compiled closed-loop right-hand side and the fixed-step RK4 loop (Numba, no Python per step).
+"""Compiled closed loop and its integrators (Numba, no Python per step): fixed-step RK4 and the
+error-controlled Dormand-Prince 5(4) pair, one loop for every run the toolkit flies.
 
-Augmented state y (18,) = the 14 plant states (:data:`freewing.model.STATE_NAMES`) followed by
-the 4 controller states (:data:`freewing.control.CONTROLLER_STATES`). The plant is
-:func:`freewing.core.rhs.free_wing_outputs`, the controllers :mod:`freewing.control.kernels`.
+Augmented state y (:data:`N_AUG` = 23,) = the 14 plant states (:data:`freewing.model.
+STATE_NAMES`), then the controller states :data:`AUGMENTED_CONTROLLER_STATES`: the paper's
+four (:data:`freewing.control.CONTROLLER_STATES`, y[14:18]), the fixed-wing elevator n_z
+loop's integral (y[18], :mod:`freewing.control.nz_elevator`) and the four lateral ones
+(:data:`freewing.control.lateral.LATERAL_STATES`, y[19:23]). The plant is
+:func:`freewing.core.rhs.free_wing_outputs`, the controllers :mod:`freewing.control.kernels`,
+:func:`freewing.control.lateral.lateral_rates` and :mod:`freewing.control.nz_elevator`; a
+loop that is off has zero rates. A run may carry a manoeuvre schedule
+(:mod:`freewing.simulation.maneuver`: the phases of a parabolic flight), which sets the n_z
+set-point, feed-forward and thrust at every instant.
 
 Wind: ``u_open[3:9]`` is a held wind (wing, tail; m/s NED) to which a gust record ``gust``
 (k, 3) of NED samples at times k * ``gdt`` is added, linearly interpolated and held before the
@@ -21,6 +29,7 @@ import numpy as np
 from numba import njit
 
 from ..control.controllers import P as _CP
+from ..control.controllers import CONTROLLER_STATES
 from ..control.kernels import (
     A_ON,
     E_RATE,
@@ -30,19 +39,38 @@ from ..control.kernels import (
     servo_command,
     servo_command_rate,
 )
-from ..core.aero import N_DIAG
+from ..control.lateral import LATERAL_STATES, LP, lateral_rates
+from ..control.nz_elevator import elevator_command
+from ..control.nz_elevator import rates as elevator_loop_rates
+from ..core.aero import CTRL_AILERON, CTRL_RUDDER, N_DIAG
+from ..core.eom import stack_empty
 from ..core.rhs import N_OUT, free_wing_outputs
-from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
+from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE, isa_core
+from . import maneuver as mv
 
 ALPHA_INERTIAL = _CP["alpha_inertial"]
+_N_REF = _CP["nz_ref"]
+_NY_ON, _ROLL_ON = LP["ny_on"], LP["roll_on"]
+_M0, _DE0 = mv.S["hinge_moment_per_g"], mv.S["elevator_cl0"]
+_DEG, _WS = mv.S["elevator_per_cl"], mv.S["wing_loading"]
 
 _jit = njit(cache=True)
-N_AUG = 18
+#: Controller states after the 14 plant states of the augmented state.
+AUGMENTED_CONTROLLER_STATES: tuple[str, ...] = (*CONTROLLER_STATES, "n_z_elevator_integral",
+                                                *LATERAL_STATES)  # fmt: skip
+N_AUG = 14 + len(AUGMENTED_CONTROLLER_STATES)
+N_LONGITUDINAL = 18  # plant and the paper's four controller states
+SERVO = 15  # index of the elevator servo in the augmented state
+FW_INTEGRAL, LATERAL0 = 18, 19  # indices of the elevator n_z integral and the lateral states
 #: Length of the applied-control vector (:meth:`freewing.model.Inputs.as_array`).
 N_CTRL = 11
+#: Stored controls per sample: elevator (rad), thrust applied (N), hinge moment (N m),
+#: aileron, rudder (rad).
+N_C = 5
 N_MARGINS = 6
 NONFINITE, ATMOSPHERE, AIRSPEED = 1, 3, 4  # reason codes (:data:`freewing.simulation.events.
 #: REASONS`)
+MANEUVER = 10  # the manoeuvre schedule ended the run (its own code: maneuver.END_REASONS)
 MIN_AIRSPEED = 1e-6  # m/s: below it the aerodynamic model (which divides by V) is not evaluated
 
 
@@ -67,16 +95,21 @@ def gust_at(gust, gdt, t, ctrl, k0):
 
 @_jit
 def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
-    """dy (18,) of the closed loop at time t (s); fills ctrl (N_CTRL,) with the applied controls
-    and winds (then aileron and rudder), diag (:data:`freewing.core.aero.DIAGNOSTICS`) and out
-    (:data:`freewing.core.rhs.OUTPUTS`). cfg: the closed-loop configuration tuple built by
-    :func:`freewing.simulation.simulate` (u_open, controller parameters, gust record, its
-    spacing, tail delay, ``model.arrays.rhs_args()``, damping, aero_on, locked, thrust_law,
-    payload, g). Returns 0, or the reason code ATMOSPHERE / NONFINITE without evaluating the
+    """dy (N_AUG,) of the closed loop at time t (s); fills ctrl (N_CTRL,) with the applied
+    controls and winds (then aileron and rudder), diag (:data:`freewing.core.aero.DIAGNOSTICS`)
+    and out (:data:`freewing.core.rhs.OUTPUTS`). cfg: the closed-loop configuration tuple built
+    by :func:`freewing.simulation.simulate.prepare` (u_open, controller parameters, gust
+    record, its spacing, tail delay, ``model.arrays.rhs_args()``, damping, aero_on, locked,
+    thrust_law, payload, g, lateral controller parameters, fixed-wing elevator n_z loop
+    parameters (empty: off), manoeuvre parameters and state (empty: none)). With a manoeuvre
+    the schedule writes the n_z set-point, the feed-forward hinge moment n_ref M0, the thrust
+    and its law of the instant into u_open and the controller parameters (they are the run's
+    own arrays). Returns 0, or the reason code ATMOSPHERE / NONFINITE without evaluating the
     plant (dy, diag, out set to NaN) if the altitude is outside the ISA kernel's range or
     not finite, or AIRSPEED if the fuselage's airspeed is below MIN_AIRSPEED (the
     aerodynamic kernels divide by it)."""
-    u_open, cp, gust, gdt, delay, plant, damping, aero_on, locked, thrust_law, payload, g = cfg
+    (u_open, cp, gust, gdt, delay, plant, damping, aero_on, locked, thrust_law, payload, g,
+     lp, fw, sp, sched) = cfg  # fmt: skip
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
         dy[:] = np.nan
@@ -84,22 +117,61 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         out[:] = np.nan
         return ATMOSPHERE if math.isfinite(alt) else NONFINITE
     MC, GC, JRC, JLC, RRC, RLC, ap = plant
-    z = y[14:N_AUG]
-    m_cmd = apply_controls(z, u_open, cp, ctrl)
+    law = thrust_law
+    n_ref = 0.0
+    elevator_loop = fw.shape[0] > 0
+    if sched.shape[0] > 0:  # the manoeuvre's set-point, feed-forward and thrust of the instant
+        n_ref = mv.ramp_value(sched, t)
+        law = int(sched[5])
+        u_open[1] = sched[4]
+        if not elevator_loop:
+            cp[_N_REF] = n_ref
+            u_open[0] = sp[_DE0]
+            u_open[2] = n_ref * sp[_M0]
+    z = y[14:18]
+    if elevator_loop:
+        ctrl[0], ctrl[1], ctrl[2] = y[SERVO], u_open[1], u_open[2]
+        m_cmd = 0.0
+    else:
+        m_cmd = apply_controls(z, u_open, cp, ctrl)
     for i in range(3, ctrl.shape[0]):  # winds, then held aileron and rudder if given
         ctrl[i] = u_open[i] if i < u_open.shape[0] else 0.0
     gust_at(gust, gdt, t, ctrl, 3)
     gust_at(gust, gdt, t - delay, ctrl, 6)
+    if lp[_NY_ON] != 0.0:
+        ctrl[CTRL_RUDDER] = y[LATERAL0 + 2]
+    if lp[_ROLL_ON] != 0.0:
+        ctrl[CTRL_AILERON] = y[LATERAL0 + 3]
     if _airspeed_below(y, ctrl, aero_on, MIN_AIRSPEED):
         dy[:] = np.nan
         diag[:] = np.nan
         out[:] = np.nan
         return AIRSPEED
     free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
-                      thrust_law, payload, g, dy[:14], diag, out)
-    alpha_meas = math.atan2(y[9], y[7]) if cp[ALPHA_INERTIAL] != 0.0 else out[0]
-    controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:N_AUG])
+                      law, payload, g, dy[:14], diag, out)
+    if elevator_loop:  # the fixed-wing twin flies n_ref with the elevator
+        qbar = 0.5 * isa_core(alt)[0] * (y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
+        d_ff = sp[_DE0] + sp[_DEG] * n_ref * sp[_WS] / qbar
+        d_c = elevator_command(n_ref, d_ff, y[16], y[FW_INTEGRAL], y[11], fw)
+        r3 = stack_empty(1, 3)[0]
+        elevator_loop_rates(n_ref, d_c, y[SERVO], y[16], out[8], fw, r3)
+        dy[14], dy[SERVO], dy[16], dy[17], dy[FW_INTEGRAL] = 0.0, r3[0], r3[1], 0.0, r3[2]
+    else:
+        alpha_meas = math.atan2(y[9], y[7]) if cp[ALPHA_INERTIAL] != 0.0 else out[0]
+        controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:18])
+        dy[FW_INTEGRAL] = 0.0
+    lateral_rates(y[LATERAL0:N_AUG], out[7], y[3], y[10], y[12], u_open, lp, dy[LATERAL0:N_AUG])
     return 0
+
+
+@_jit
+def live_states(cfg):
+    """How many augmented states a run integrates (the error norm of :func:`dopri5_run` is
+    taken over them): the 18 of plant and paper controllers, the elevator n_z integral if that
+    loop is on, the four lateral states if a lateral loop is on."""
+    lp, fw = cfg[12], cfg[13]
+    n = N_LONGITUDINAL + (1 if fw.shape[0] > 0 else 0)
+    return n + (4 if (lp[_NY_ON] != 0.0 or lp[_ROLL_ON] != 0.0) else 0)
 
 
 @_jit
@@ -158,15 +230,79 @@ def _reason(y, dy, out, diag, ev, m):
 
 
 @_jit
-def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
+def _store(k, t, y, dy, ctrl, diag, out, T, Y, D, C, Out):
+    """Row k of the sample buffers: time, state, plant derivatives, the stored controls
+    (elevator rad, thrust applied N, hinge moment N m, aileron, rudder rad), outputs."""
+    T[k] = t
+    Y[k] = y
+    D[k] = dy[:14]
+    C[k, 0] = ctrl[0]
+    C[k, 1] = diag[11]
+    C[k, 2] = ctrl[2]
+    C[k, 3] = ctrl[CTRL_AILERON]
+    C[k, 4] = ctrl[CTRL_RUDDER]
+    Out[k] = out
+
+
+@_jit
+def _servo_exact(cfg, dt, exact_servo):
+    """Whether the elevator servo is integrated exactly over steps of dt: asked for, an
+    elevator loop on whose command is a function of time and the state other than the servo
+    (the alpha loop with inertial alpha, or the elevator n_z loop), and a step longer than
+    the servo's time constant."""
+    cp, fw = cfg[1], cfg[13]
+    if not exact_servo:
+        return False
+    if fw.shape[0] > 0:
+        return dt > fw[3]
+    return cp[A_ON] != 0.0 and cp[ALPHA_INERTIAL] != 0.0 and dt > cp[S_TAU]
+
+
+@_jit
+def _servo_input(t, y, cfg):
+    """The elevator servo's input (rad) at (t, y): the clipped command of the elevator n_z
+    loop (:mod:`freewing.control.nz_elevator`) or of the alpha loop (inertial alpha)."""
+    u_open, cp, fw, sp, sched = cfg[0], cfg[1], cfg[13], cfg[14], cfg[15]
+    if fw.shape[0] > 0:
+        n_ref = mv.ramp_value(sched, t)
+        alt = min(max(-y[2], ISA_CORE_MIN_ALTITUDE), ISA_CORE_MAX_ALTITUDE)
+        qbar = 0.5 * isa_core(alt)[0] * (y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
+        d_ff = sp[_DE0] + sp[_DEG] * n_ref * sp[_WS] / qbar
+        d_c = elevator_command(n_ref, d_ff, y[16], y[FW_INTEGRAL], y[11], fw)
+        return min(max(d_c, fw[5]), fw[6])
+    return servo_command(y[14:], math.atan2(y[9], y[7]), u_open, cp)
+
+
+@_jit
+def _servo_limits(cfg):
+    """(time constant s, rate limit rad/s) of the elevator servo."""
+    fw, cp = cfg[13], cfg[1]
+    if fw.shape[0] > 0:
+        return fw[3], fw[7]
+    return cp[S_TAU], cp[E_RATE]
+
+
+@_jit
+def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False):
     """Classical RK4 with fixed step dt (s) for n_steps steps from y0 at t = 0.
 
-    Fills row k of T (time), Y (18 states), D (14 plant state derivatives), C (elevator rad,
-    thrust applied N, hinge moment N m) and Out (outputs) at t_k = k dt; the right-hand side at
-    a sample is the first RK4 stage of the next step. Stops at the first sample where an end
+    Fills row k of T (time), Y (augmented states), D (14 plant state derivatives), C (the
+    :data:`N_C` stored controls) and Out (outputs) at t_k = k dt; the right-hand side at a
+    sample is the first RK4 stage of the next step. Stops at the first sample where an end
     condition holds (kept; a non-finite sample is dropped), or after the last good sample if
-    an RK4 stage leaves the atmosphere range or is not finite. Returns (samples kept,
-    reason)."""
+    an RK4 stage leaves the atmosphere range or is not finite. With a manoeuvre (cfg's
+    schedule not empty) :func:`freewing.simulation.maneuver.at_sample` runs at every sample
+    (X, LOG: its rows and phase log); a phase change re-evaluates the sample's derivative
+    with the new phase's set-points before the step, and its end ends the run (MANEUVER).
+
+    exact_servo: integrate the elevator servo exactly (exponential integration of the linear
+    lag, as :func:`dopri5_run` does; without derivatives of the command, so that it serves the
+    alpha loop and the elevator n_z loop alike): over each stage the lag is solved in closed
+    form (:func:`_lag`) for the input linear from the command at the step's start to the
+    command at the stage's state, and over the step for the quadratic through the commands at
+    the start, the second (midpoint) stage and the end state; its 5 ms time constant then no
+    longer bounds the step (RK4's stability limit on the servo alone is 2.79 tau = 14 ms).
+    Otherwise the servo is an RK4 state like the others. Returns (samples kept, reason)."""
     y = y0.copy()
     K = np.empty((4, N_AUG))  # the RK4 stages
     tmp = np.empty(N_AUG)
@@ -177,6 +313,11 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
     sd = np.zeros(N_DIAG)
     so = np.empty(N_OUT)
     m = np.empty(N_MARGINS)
+    g, sp, sched = cfg[11], cfg[14], cfg[15]
+    maneuver = sched.shape[0] > 0
+    exact = _servo_exact(cfg, dt, exact_servo)
+    alpha_servo = cfg[13].shape[0] == 0
+    tau, rate = _servo_limits(cfg)
     for k in range(n_steps + 1):
         t = k * dt
         r = augmented_rhs(t, y, cfg, K[0], ctrl, diag, out)
@@ -185,40 +326,68 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out):
         r = _reason(y, K[0], out, diag, ev, m)
         if r == NONFINITE:
             return k, r
-        T[k] = t
-        Y[k] = y
-        D[k] = K[0, :14]
-        C[k, 0] = ctrl[0]
-        C[k, 1] = diag[11]
-        C[k, 2] = ctrl[2]
-        Out[k] = out
+        _store(k, t, y, K[0], ctrl, diag, out, T, Y, D, C, Out)
+        if maneuver:
+            verdict = mv.at_sample(k, t, y, out, diag, g, sp, sched, LOG, X)
+            if verdict == mv.ENDED:
+                return k + 1, MANEUVER
+            if verdict == mv.SWITCHED:
+                augmented_rhs(t, y, cfg, K[0], scratch, sd, so)
         if r != 0 or k == n_steps:
             return k + 1, r
+        servo0 = y[SERVO]
+        c0 = c0_rate = c_mid = 0.0
+        if exact:
+            c0 = _servo_input(t, y, cfg)
+            if alpha_servo:  # the alpha loop's command rate is known in closed form
+                al, al_dot = _alpha_rate(y, K[0])
+                c0_rate = servo_command_rate(y[14:], K[0, 14:], al, al_dot, cfg[0], cfg[1])
         for j in range(1, 4):
             c = dt if j == 3 else 0.5 * dt
             for i in range(N_AUG):
                 tmp[i] = y[i] + c * K[j - 1, i]
+            if exact:  # the lag over the stage, for the input through c0 and the stage's
+                c_s = _servo_input(t + c, tmp, cfg)
+                if alpha_servo:  # quadratic with the rate at the start
+                    tmp[SERVO] = _lag(servo0, c, tau, c0, c0_rate,
+                                      (c_s - c0 - c0_rate * c) / (c * c), rate)  # fmt: skip
+                else:  # linear
+                    tmp[SERVO] = _lag(servo0, c, tau, c0, (c_s - c0) / c, 0.0, rate)
+                if j == 2:
+                    c_mid = c_s
             r = augmented_rhs(t + c, tmp, cfg, K[j], scratch, sd, so)
             if r != 0:
                 return k + 1, r
         for i in range(N_AUG):
             y[i] += dt / 6.0 * (K[0, i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
+        if exact:  # the lag over the step, for the quadratic input through the command at
+            # the start (and its rate), or the midpoint (second stage), and the end state
+            c_e = _servo_input(t + dt, y, cfg)
+            if alpha_servo:
+                b1, b2 = c0_rate, (c_e - c0 - c0_rate * dt) / (dt * dt)
+            else:
+                b1 = (4.0 * c_mid - 3.0 * c0 - c_e) / dt
+                b2 = 2.0 * (c_e - 2.0 * c_mid + c0) / (dt * dt)
+            y[SERVO] = _lag(servo0, dt, tau, c0, b1, b2, rate)
     return n_steps + 1, 0
 
 
 @_jit
-def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, T, Y, D, C, Out, kept, reasons):
+def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, SCHED, T, Y, D, C, Out, X, LOG, kept,
+              reasons, exact_servo=False):
     """:func:`rk4_run` for R runs in one call: run r starts from Y0[r] with the gust record
-    gusts[r] and tail delay delays[r] in place of cfg's, end conditions EV[r], and fills
-    T[r], Y[r], D[r], C[r], Out[r] (R leading rows of the buffers of :func:`rk4_run`), kept[r]
-    and reasons[r]. Each run is the same compiled :func:`rk4_run` call a single run makes, so
-    the results are bit for bit those of one-by-one runs."""
-    u_open, cp, _, gdt, _, plant, damping, aero_on, locked, thrust_law, payload, g = cfg
+    gusts[r], tail delay delays[r] and manoeuvre state SCHED[r] ((R, 0) without) in place of
+    cfg's, end conditions EV[r], and fills T[r], Y[r], D[r], C[r], Out[r], X[r], LOG[r] (R
+    leading rows of the buffers of :func:`rk4_run`), kept[r] and reasons[r]. Each run is the
+    same compiled :func:`rk4_run` call a single run makes, so the results are bit for bit
+    those of one-by-one runs."""
+    (u_open, cp, _, gdt, _, plant, damping, aero_on, locked, thrust_law, payload, g, lp, fw,
+     sp, _) = cfg  # fmt: skip
     for r in range(Y0.shape[0]):
         cfg_r = (u_open, cp, gusts[r], gdt, delays[r], plant, damping, aero_on, locked,
-                 thrust_law, payload, g)  # fmt: skip
+                 thrust_law, payload, g, lp, fw, sp, SCHED[r])  # fmt: skip
         kept[r], reasons[r] = rk4_run(Y0[r], dt, n_steps, cfg_r, EV[r], T[r], Y[r], D[r],
-                                      C[r], Out[r])  # fmt: skip
+                                      C[r], Out[r], X[r], LOG[r], exact_servo)  # fmt: skip
 
 
 @_jit
@@ -230,11 +399,7 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
     out = np.empty(N_OUT)
     for k in range(T.shape[0]):
         augmented_rhs(T[k], Y[k], cfg, dy, ctrl, diag, out)
-        D[k] = dy[:14]
-        C[k, 0] = ctrl[0]
-        C[k, 1] = diag[11]
-        C[k, 2] = ctrl[2]
-        Out[k] = out
+        _store(k, T[k], Y[k], dy, ctrl, diag, out, T, Y, D, C, Out)
 
 
 @_jit
@@ -280,17 +445,8 @@ def _sample(k, t, y, cfg, ev, T, Y, D, C, Out, dy, ctrl, diag, out, m):
     r = _reason(y, dy, out, diag, ev, m)
     if r == NONFINITE:
         return r, False
-    T[k] = t
-    Y[k] = y
-    D[k] = dy[:14]
-    C[k, 0] = ctrl[0]
-    C[k, 1] = diag[11]
-    C[k, 2] = ctrl[2]
-    Out[k] = out
+    _store(k, t, y, dy, ctrl, diag, out, T, Y, D, C, Out)
     return r, True
-
-
-SERVO = 15  # index of the elevator servo in the augmented state
 
 
 @_jit
@@ -320,8 +476,8 @@ def _cubic_lag(H, tau, c3):
 
 
 @_jit
-def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Out, stats,
-               exact_servo=True):
+def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Out, X, LOG,
+               stats, exact_servo=True):
     """Error-controlled Dormand-Prince 5(4) from y0 at t = 0 to t = n_out dt, samples on the
     fixed grid t_k = k dt (k = 0..n_out) from the dense output, each evaluated and stored as in
     :func:`rk4_run`.
@@ -344,13 +500,22 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     step or not at all). ``exact_servo=False`` integrates it by the RK stages like the other
     states (for comparison).
 
+    The error norm is taken over the :func:`live_states` (a loop that is off adds states with
+    zero rates, which would only dilute it). A manoeuvre (cfg's schedule) is handled as in
+    :func:`rk4_run`: :func:`freewing.simulation.maneuver.at_sample` at every output sample, and
+    on a phase change the integration restarts from that sample (its dense-output state, the
+    rest of the step discarded), so a phase's set-points and thrust law hold from the sample
+    at which it began.
+
     Ends like :func:`rk4_run`, or with BUDGET after ``max_steps`` steps (accepted or
     rejected), or STEP_SIZE if the step falls below 1e-12 (1 + t) s. Returns (samples kept,
     reason); stats (3,) = steps accepted, steps rejected, model evaluations.
     """
     n = N_AUG
-    u_open, cp = cfg[0], cfg[1]
-    servo_exact = exact_servo and cp[A_ON] != 0.0 and cp[ALPHA_INERTIAL] != 0.0
+    n_live = live_states(cfg)
+    u_open, cp, g, sp, sched = cfg[0], cfg[1], cfg[11], cfg[14], cfg[15]
+    maneuver = sched.shape[0] > 0
+    servo_exact = _servo_exact(cfg, math.inf, exact_servo) and cfg[13].shape[0] == 0
     tau, rate = cp[S_TAU], cp[E_RATE]
     K = np.empty((7, n))
     y = y0.copy()
@@ -372,6 +537,13 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     stats[2] += 1
     if not ok:
         return 0, r
+    if maneuver:
+        verdict = mv.at_sample(0, 0.0, y, out, diag, g, sp, sched, LOG, X)
+        if verdict == mv.ENDED:
+            return 1, MANEUVER
+        if verdict == mv.SWITCHED:
+            augmented_rhs(0.0, y, cfg, dy, scratch, sd, so)
+            stats[2] += 1
     if r != 0 or n_out == 0:
         return 1, r
     for i in range(n):
@@ -383,11 +555,12 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
             sc = atol[i] + rtol * abs(y[i])
             d0 += (y[i] / sc) ** 2
             d1 += (K[0, i] / sc) ** 2
-        d0, d1 = math.sqrt(d0 / n), math.sqrt(d1 / n)
+        d0, d1 = math.sqrt(d0 / n_live), math.sqrt(d1 / n_live)
         h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h = min(h, t_end)
     t = 0.0
     k_next = 1  # next output sample
+    tk = 0.0
     err_old = 1e-4
     rejected = False
     steps = 0
@@ -461,7 +634,7 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
                      + _cubic_lag(h, tau, d3))  # fmt: skip
             sc = atol[i] + rtol * max(abs(y[i]), abs(yn[i]))
             err += (e / sc) ** 2
-        err = math.sqrt(err / n)
+        err = math.sqrt(err / n_live)
         if not math.isfinite(err):
             h *= 0.25
             rejected = True
@@ -476,6 +649,7 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
             continue
         # accepted: samples in (t, t + h] from the dense output
         t_new = t + h
+        switched = False
         if k_next * dt <= t_new * (1.0 + 1e-13) or last:
             for i in range(n):
                 ydiff = yn[i] - y[i]
@@ -507,10 +681,27 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
                 stats[2] += 1
                 if not ok:
                     return k_next, r
+                verdict = mv.GO_ON
+                if maneuver:
+                    verdict = mv.at_sample(k_next, tk, ys, out, diag, g, sp, sched, LOG, X)
                 k_next += 1
+                if verdict == mv.ENDED:
+                    return k_next, MANEUVER
                 if r != 0:
                     return k_next, r
+                if verdict == mv.SWITCHED:
+                    switched = True
+                    break
         stats[0] += 1
+        if switched:  # restart from the sample with the new phase's set-points
+            for i in range(n):
+                y[i] = ys[i]
+            t = tk
+            augmented_rhs(t, y, cfg, K[0], scratch, sd, so)
+            stats[2] += 1
+            err_old = 1e-4
+            rejected = False
+            continue
         if last:
             return k_next, 0
         for i in range(n):

@@ -8,14 +8,20 @@ from pathlib import Path
 
 import numpy as np
 
-from ..control.controllers import CONTROLLER_STATES
 from ..core.rhs import OUTPUTS
 from ..errors import FreewingError
 from ..io import atomic_write
 from ..model import STATE_NAMES
+from .loop import AUGMENTED_CONTROLLER_STATES
 
-#: Controls actually applied: elevator (rad), thrust (N), hinge moment (N m).
-CONTROL_NAMES: tuple[str, ...] = ("elevator", "thrust", "hinge_moment")
+#: Controls actually applied: elevator (rad), thrust (N), hinge moment (N m), aileron, rudder
+#: (rad).
+CONTROL_NAMES: tuple[str, ...] = ("elevator", "thrust", "hinge_moment", "aileron", "rudder")
+#: Controller states of a result: the paper's four (:data:`freewing.control.CONTROLLER_STATES`),
+#: the fixed-wing elevator n_z loop's integral and the lateral loops' four
+#: (:data:`freewing.control.lateral.LATERAL_STATES`); a loop that is off keeps its initial
+#: values.
+CONTROLLER_STATE_NAMES: tuple[str, ...] = AUGMENTED_CONTROLLER_STATES
 _DERIVATIVES = tuple(f"d_{n}" for n in STATE_NAMES)
 _CSV_TAG = "# freewing-simulation "
 
@@ -28,8 +34,8 @@ KEPT_RATE = 50.0
 class SimulationResult:
     """Samples of one run at ``time`` (n,) s.
 
-    states (n, 14): :data:`freewing.STATE_NAMES`; controller_states (n, 4):
-    :data:`freewing.control.CONTROLLER_STATES`; state_derivatives (n, 14): d/dt of the states;
+    states (n, 14): :data:`freewing.STATE_NAMES`; controller_states (n, 9):
+    :data:`CONTROLLER_STATE_NAMES`; state_derivatives (n, 14): d/dt of the states;
     controls: dict of (n,) arrays, :data:`CONTROL_NAMES`; outputs: dict of (n,) arrays,
     :data:`freewing.core.rhs.OUTPUTS` (rad, m/s, m, n_* in g). end_reason: a code of
     :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "dopri5", "rk4"
@@ -59,8 +65,8 @@ class SimulationResult:
             return self.controls[name]
         if name in STATE_NAMES:
             return self.states[:, STATE_NAMES.index(name)]
-        if name in CONTROLLER_STATES:
-            return self.controller_states[:, CONTROLLER_STATES.index(name)]
+        if name in CONTROLLER_STATE_NAMES:
+            return self.controller_states[:, CONTROLLER_STATE_NAMES.index(name)]
         raise KeyError(f"{name!r} is not a state, controller state, control or output")
 
     @property
@@ -96,7 +102,7 @@ class SimulationResult:
 
         cols = {"time": self.time}
         cols.update(zip(STATE_NAMES, self.states.T, strict=True))
-        cols.update(zip(CONTROLLER_STATES, self.controller_states.T, strict=True))
+        cols.update(zip(CONTROLLER_STATE_NAMES, self.controller_states.T, strict=True))
         cols.update(zip(_DERIVATIVES, self.state_derivatives.T, strict=True))
         cols.update(self.controls)
         cols.update({k: v for k, v in self.outputs.items() if k not in STATE_NAMES})
@@ -153,8 +159,14 @@ class SimulationResult:
         states = frame[list(STATE_NAMES)].to_numpy(float)
         outputs = {k: (states[:, STATE_NAMES.index(k)] if k in STATE_NAMES
                        else frame[k].to_numpy(float)) for k in OUTPUTS}  # fmt: skip
+        n = len(frame)
+        # files written before the lateral loops have only the paper's four controller states
+        # and no aileron or rudder columns: those read as their never-changed value, 0
+        controller = np.column_stack([frame[k].to_numpy(float) if k in frame else np.zeros(n)
+                                      for k in CONTROLLER_STATE_NAMES])  # fmt: skip
         return cls(time=frame["time"].to_numpy(float), states=states,
-                   controller_states=frame[list(CONTROLLER_STATES)].to_numpy(float),
+                   controller_states=controller,
                    state_derivatives=frame[list(_DERIVATIVES)].to_numpy(float),
-                   controls={k: frame[k].to_numpy(float) for k in CONTROL_NAMES},
+                   controls={k: frame[k].to_numpy(float) if k in frame else np.zeros(n)
+                             for k in CONTROL_NAMES},
                    outputs=outputs, **meta)  # fmt: skip

@@ -1,7 +1,7 @@
 """Nonlinear closed-loop simulation of the free-wing aircraft (paper sec. IV.B and C).
 
-One ODE: the 14 plant states and the 4 controller states (:mod:`freewing.control`),
-integrated by one of :data:`METHODS`:
+One ODE: the 14 plant states and the controller states (:mod:`freewing.control`; the
+augmented state of :mod:`freewing.simulation.loop`), integrated by one of :data:`METHODS`:
 
 - ``method="dopri5"`` (default): error-controlled Dormand-Prince 5(4) with the elevator servo
   integrated exactly, the whole loop compiled (:func:`freewing.simulation.loop.dopri5_run`, no
@@ -38,7 +38,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..aerodynamics.parameters import AERO_INDEX
-from ..control.controllers import CONTROLLER_STATES, AlphaController, NzController, pack
+from ..control.controllers import AlphaController, NzController, pack
+from ..control.lateral import SideForceController, WingsLevelController, pack_lateral
 from ..core.aero import N_DIAG
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
@@ -47,6 +48,7 @@ from ..model import FreeWing, Inputs, check_lateral_limits
 from ..validation import check_simulation
 from . import loop
 from .events import REASONS, EndConditions, describe
+from .maneuver import N_EXTRA
 from .result import CONTROL_NAMES, SimulationResult
 
 #: RK4 step (s), and the sample spacing of "rk4" and "adaptive" runs and of Dryden records.
@@ -82,13 +84,17 @@ def simulate(
     rtol: float | None = None,
     atol: float | None = None,
     max_steps: int | None = None,
+    exact_servo: bool | None = None,
 ) -> SimulationResult:
     """Fly ``model`` from state ``x0`` (14,) for ``t_final`` s.
 
-    controllers: any of an :class:`~freewing.control.AlphaController` and an
-    :class:`~freewing.control.NzController`. inputs: the held open-loop controls, which are
-    also the trim elevator and the feed-forward hinge moment of the controllers (None = all
-    zero); its gust fields are a held wind. With ``FreeWing(..., thrust_cancels_drag=True)``
+    controllers: at most one each of :class:`~freewing.control.AlphaController`,
+    :class:`~freewing.control.NzController` and the lateral
+    :class:`~freewing.control.lateral.SideForceController` (rudder nulls the payload's n_y)
+    and :class:`~freewing.control.lateral.WingsLevelController` (ailerons hold the bank).
+    inputs: the held open-loop controls, which are also the trim elevator, aileron and rudder
+    and the feed-forward hinge moment of the controllers (None = all zero); its gust fields
+    are a held wind. With ``FreeWing(..., thrust_cancels_drag=True)``
     the thrust input is ignored and thrust cancels drag at every instant.
 
     gust: None; an (n, 3) array of NED wind samples (m/s) at spacing ``gust_dt`` (default dt)
@@ -103,19 +109,34 @@ def simulate(
     "dopri5", :data:`DEFAULT_DT` otherwise; it is shortened to t_final / ceil(t_final/dt) so
     that the run ends at t_final. gust_dt defaults to dt if dt is given, else
     :data:`DEFAULT_DT`. rtol, atol: accuracy of "dopri5" (None = :data:`DEFAULT_RTOL`, atol =
-    rtol; scalar or (18,) per augmented state, SI units) or of "adaptive" (None = 1e-10,
+    rtol; scalar or (N_AUG,) per augmented state, SI units) or of "adaptive" (None = 1e-10,
     1e-12); ignored by "rk4". max_steps: step budget (None = :func:`default_max_steps`); a
     run that reaches it ends with reason "step-budget". end: :class:`EndConditions` (None =
-    defaults). Returns a :class:`SimulationResult`.
+    defaults). exact_servo: integrate the elevator servo exactly (None = yes for "dopri5",
+    no for "rk4"; :func:`freewing.simulation.loop.rk4_run`): with it RK4 is stable at steps
+    beyond the servo's limit of ~1/72 s. Returns a :class:`SimulationResult`.
     """
     run = prepare(model, x0, t_final, dt, controllers, inputs, gust, seed, gust_dt, tail_delay,
                   method, end, max_steps)
+    T, Y, D, C, Out, reason, stats = integrate(run, method, rtol, atol, exact_servo)
+    return make_result(T, Y, D, C, Out, reason, run.ev, method, run.dt, stats)
+
+
+def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
+              exact_servo: bool | None = None, X=None, LOG=None):
+    """Integrate a :class:`Prepared` run: (T, Y, D, C, Out, reason code, stats) of the kept
+    samples. exact_servo: integrate the elevator servo exactly (None = yes for "dopri5", no
+    for "rk4", which then stays the classical scheme). X, LOG: a manoeuvre's per-sample rows
+    and phase log (:mod:`freewing.simulation.maneuver`; None: empty, for runs without one)."""
     dt, n_steps, y0, cfg, ev, max_steps = (run.dt, run.n_steps, run.y0, run.cfg, run.ev,
                                            run.max_steps)  # fmt: skip
+    X = np.zeros((0, N_EXTRA)) if X is None else X
+    LOG = np.zeros((0, 3)) if LOG is None else LOG
     stats = np.zeros(3, np.int64)
     if method == "rk4":
         T, Y, D, C, Out = _buffers(n_steps + 1)
-        kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out)
+        kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out,
+                                    X, LOG, bool(exact_servo))  # fmt: skip
         reason = rk4_reason(kept, reason, n_steps, max_steps)
         stats[:] = max(kept - 1, 0), 0, 4 * max(kept - 1, 0) + 1
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
@@ -123,20 +144,23 @@ def simulate(
         rt, at = _tolerances(rtol, atol)
         T, Y, D, C, Out = _buffers(n_steps + 1)
         kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
-                                       D, C, Out, stats)  # fmt: skip
+                                       D, C, Out, X, LOG, stats,
+                                       exact_servo is None or bool(exact_servo))  # fmt: skip
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
     else:
+        if len(cfg[15]):
+            raise ValueError("a manoeuvre flies with method 'dopri5' or 'rk4', not 'adaptive'")
         rtol = 1e-10 if rtol is None else rtol
         atol = 1e-12 if atol is None else atol
-        T, Y, reason = _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats)
+        T, Y, reason = _adaptive(cfg, ev, y0, n_steps * dt, dt, rtol, atol, max_steps, stats)
         _, _, D, C, Out = _buffers(len(T))
         loop.evaluate_samples(T, Y, cfg, D, C, Out)
-    return make_result(T, Y, D, C, Out, reason, ev, method, dt, stats)
+    return T, Y, D, C, Out, reason, stats
 
 
 class Prepared(NamedTuple):
     """A checked run, ready for the compiled loops: sample spacing dt (s), n_steps samples
-    after t = 0, augmented initial state y0 (18,), closed-loop configuration cfg
+    after t = 0, augmented initial state y0 (N_AUG,), closed-loop configuration cfg
     (:func:`freewing.simulation.loop.augmented_rhs`), end-condition vector ev, step budget."""
 
     dt: float
@@ -148,9 +172,13 @@ class Prepared(NamedTuple):
 
 
 def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None, seed=None,
-            gust_dt=None, tail_delay=None, method="dopri5", end=None,
-            max_steps=None) -> Prepared:  # fmt: skip
-    """The checks and set-up of :func:`simulate` (same arguments), without integrating."""
+            gust_dt=None, tail_delay=None, method="dopri5", end=None, max_steps=None, *,
+            maneuver=None) -> Prepared:  # fmt: skip
+    """The checks and set-up of :func:`simulate` (same arguments), without integrating.
+    maneuver: None, or (fw, sp, sched) of a manoeuvre (:mod:`freewing.simulation.maneuver`):
+    the packed fixed-wing elevator n_z loop (:meth:`freewing.control.NzElevatorController.
+    pack`; empty for the free wing's own loops), the schedule parameters and its initial
+    state (all copied)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if gust_dt is None:
@@ -170,7 +198,9 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
         raise ValueError(f"x0 must be finite with altitude -z in {ISA_CORE_MIN_ALTITUDE:g}.."
                          f"{ISA_CORE_MAX_ALTITUDE:g} m, got {x0.tolist()}")  # fmt: skip
     check_simulation(model, x0, t_final, dt)  # step budget, aerodynamic envelope at x0
-    alpha, nz = _split(controllers)
+    alpha, nz, side, roll = _split(controllers)
+    if (side is not None or roll is not None) and not model.aerodynamics:
+        raise ValueError("the lateral controllers need the aerodynamic model")
     u_open = (inputs or Inputs()).as_array()
     check_lateral_limits(model.aircraft, inputs or Inputs())
     records, gdt = _gust_record(gust, seed, gust_dt, t_final, x0)
@@ -178,10 +208,14 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]] if model.aerodynamics else 0.0
         v0 = float(np.linalg.norm(x0[7:10]))
         tail_delay = arm / v0 if v0 > 0.0 else 0.0
+    empty = np.zeros(0)
+    fw, sp, sched = (empty, empty, empty) if maneuver is None else (
+        np.array(a, dtype=np.float64) for a in maneuver)  # fmt: skip
     cfg = (u_open, pack(model.aircraft, alpha, nz), records, gdt, float(tail_delay),
            model.arrays.rhs_args(), model.damping, model.aerodynamics, model.locked,
-           int(model.thrust_cancels_drag), model.payload, model.g)  # fmt: skip
-    y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, u_open, records)])
+           int(model.thrust_cancels_drag), model.payload, model.g,
+           pack_lateral(model.aircraft, side, roll), fw, sp, sched)  # fmt: skip
+    y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, side, u_open, records)])
     ev = (end or EndConditions()).pack(model, x0)
     return Prepared(dt, n_steps, y0, cfg, ev, max_steps)
 
@@ -208,7 +242,7 @@ def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationRes
 
 
 def _tolerances(rtol, atol):
-    """(rtol, atol (18,)) of a "dopri5" run, checked."""
+    """(rtol, atol (N_AUG,)) of a "dopri5" run, checked."""
     rt = DEFAULT_RTOL if rtol is None else float(rtol)
     if not (math.isfinite(rt) and 1e-14 <= rt <= 0.1):
         raise ValueError(f"rtol must be finite within 1e-14..0.1, got {rtol!r}")
@@ -222,21 +256,22 @@ def _tolerances(rtol, atol):
 
 def _buffers(n):
     """(T, Y, D, C, Out) sample arrays for n samples."""
-    return (np.empty(n), np.empty((n, loop.N_AUG)), np.empty((n, 14)), np.empty((n, 3)),
-            np.empty((n, len(OUTPUTS))))  # fmt: skip
+    return (np.empty(n), np.empty((n, loop.N_AUG)), np.empty((n, 14)),
+            np.empty((n, loop.N_C)), np.empty((n, len(OUTPUTS))))  # fmt: skip
+
+
+_KINDS = (AlphaController, NzController, SideForceController, WingsLevelController)
 
 
 def _split(controllers):
-    alpha = nz = None
+    """(alpha, n_z, side-force, wings-level) controllers, None where not given."""
+    found = dict.fromkeys(_KINDS)
     for c in controllers:
-        if isinstance(c, AlphaController) and alpha is None:
-            alpha = c
-        elif isinstance(c, NzController) and nz is None:
-            nz = c
-        else:
-            raise TypeError(f"controllers: expected at most one AlphaController and one "
-                            f"NzController, got {c!r}")  # fmt: skip
-    return alpha, nz
+        if type(c) not in found or found[type(c)] is not None:
+            raise TypeError(f"controllers: expected at most one each of "
+                            f"{', '.join(k.__name__ for k in _KINDS)}, got {c!r}")  # fmt: skip
+        found[type(c)] = c
+    return tuple(found.values())
 
 
 def _gust_record(gust, seed, gdt, t_final, x0):
@@ -264,22 +299,29 @@ def dryden_ned(uvw, psi: float) -> np.ndarray:
     return np.ascontiguousarray(ned)
 
 
-def _controller_state0(model, x0, alpha, nz, u_open, records):
-    """Initial (alpha integral, servo = held elevator, n_z sensor, n_z integral)."""
-    z0 = np.zeros(len(CONTROLLER_STATES))
+def _controller_state0(model, x0, alpha, nz, side, u_open, records):
+    """Initial controller states (:data:`freewing.simulation.loop.AUGMENTED_CONTROLLER_STATES`):
+    the integrators at their ``integrator0`` (else 0), the servos at the held elevator,
+    rudder and aileron, the n_z and n_y sensors at the sensors' ``sensor0`` or the value at
+    x0 with the held inputs and the first gust sample."""
+    z0 = np.zeros(loop.N_AUG - 14)
     z0[1] = u_open[0]
+    z0[loop.LATERAL0 - 14 + 2] = u_open[10]
+    z0[loop.LATERAL0 - 14 + 3] = u_open[9]
     if alpha is not None:
         z0[0] = alpha.integrator0
     if nz is not None:
         z0[3] = nz.integrator0
-        if nz.sensor0 is None:
-            wind = u_open[3:9] + (np.tile(records[0], 2) if len(records) else 0.0)
-            held = Inputs(elevator=u_open[0], thrust=u_open[1], hinge_moment=u_open[2],
-                          gust=tuple(wind[:3]), gust_tail=tuple(wind[3:]), aileron=u_open[9],
-                          rudder=u_open[10])  # fmt: skip
-            z0[2] = model.evaluate(x0, held)[1]["n_z"]
-        else:
-            z0[2] = nz.sensor0
+    if (nz is not None and nz.sensor0 is None) or side is not None:
+        wind = u_open[3:9] + (np.tile(records[0], 2) if len(records) else 0.0)
+        held = Inputs(elevator=u_open[0], thrust=u_open[1], hinge_moment=u_open[2],
+                      gust=tuple(wind[:3]), gust_tail=tuple(wind[3:]), aileron=u_open[9],
+                      rudder=u_open[10])  # fmt: skip
+        out0 = model.evaluate(x0, held)[1]
+        z0[2] = out0["n_z"] if nz is not None and nz.sensor0 is None else z0[2]
+        z0[loop.LATERAL0 - 14] = out0["n_y"]
+    if nz is not None and nz.sensor0 is not None:
+        z0[2] = nz.sensor0
     return z0
 
 
