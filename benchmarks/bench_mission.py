@@ -73,7 +73,7 @@ def campaign(runs: int, workers: int) -> dict:
     sigmas = (0.05, 0.1, 0.25, 0.5, 1.0)
     cases = ("none", "alpha", "alpha+nz", "fixed")
     per = max(1, round(runs / (len(sigmas) * len(cases))))
-    mission = MissionSpec(dt=WEATHER_DT, output_dt=0.01, level_time=0.5, recovery_time=1.0)
+    mission = MissionSpec(method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0)
     spec = WeatherSpec(mission=mission, sigmas=sigmas, runs=per, cases=cases)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()

@@ -68,8 +68,10 @@ def test_batched_runs_equal_simulate_one_by_one(tmp_path):
     """A zero-g campaign on a 2-process pool gives, bit for bit, the metrics of run_scenario
     (free wing) and of simulate on the same set-up (locked wing), and the decimated series are
     the simulate samples."""
+    # at 1/800 s the exact servo integration is off (the step is below the servo's 5 ms), so
+    # the campaign's RK4 is simulate's classical one
     spec = CampaignSpec("zero-g", runs=2, seed=4, compare_fixed=True, t_final=4.0,
-                        series_dt=0.05)  # fmt: skip
+                        series_dt=0.05, dt=DEFAULT_DT)  # fmt: skip
     res = run_campaign(spec, tmp_path / "c", engine="processes", workers=2, batch=2)
     assert res.complete and res.computed == 2 * 5 and res.rows["error"].isna().all()
     rows = load_rows(tmp_path / "c", columns=None).set_index(KEY)

@@ -9,10 +9,11 @@ from scipy import stats
 
 from freewing.analysis.study import free_and_fixed
 from freewing.config import Aircraft
-from freewing.control.controllers import pack
-from freewing.control.lateral import closed_loop_rhs, pack_lateral
+from freewing.control.lateral import SideForceController, WingsLevelController
 from freewing.core.aero import N_DIAG
 from freewing.core.rhs import N_OUT
+from freewing.simulation import loop
+from freewing.simulation.simulate import prepare
 from freewing.scenarios.three_axis import (
     LATERAL_OUTPUTS,
     QUALITY,
@@ -80,19 +81,18 @@ def test_confidence_interval_is_the_student_t_interval():
 
 
 def test_frozen_field_reaches_the_tail_later():
-    """The closed loop gives the wing the gust record at t and tailplane and fin at t - delay."""
+    """The closed loop gives the wing the gust record at t and tailplane and fin at t - delay
+    (u, v and w)."""
     ac = Aircraft.reference()
     (model, tr), _ = free_and_fixed(ac, 150.0)
     dt, delay = 0.01, 0.0137
     gust = np.random.default_rng(0).normal(size=(200, 3))
-    a = model.arrays
-    ctrl = np.empty(11)
-    y = np.concatenate([tr.state, np.zeros(8)])
+    run = prepare(model, tr.state, 1.5, inputs=tr.inputs, gust=gust, gust_dt=dt,
+                  tail_delay=delay, controllers=(SideForceController(), WingsLevelController()))
+    ctrl = np.empty(loop.N_CTRL)
     for t in (0.5, 1.234):
-        closed_loop_rhs(t, y, tr.inputs.as_array(), pack(ac, None, None),
-                        pack_lateral(ac, None, None), gust, dt, delay, a.MC, a.GC, a.JRC, a.JLC,
-                        a.RRC, a.RLC, a.ap, model.damping, False, 0, model.payload, model.g,
-                        np.empty(22), ctrl, np.zeros(N_DIAG), np.empty(N_OUT))  # fmt: skip
+        loop.augmented_rhs(t, run.y0, run.cfg, np.empty(loop.N_AUG), ctrl, np.zeros(N_DIAG),
+                           np.empty(N_OUT))  # fmt: skip
         k = np.arange(200) * dt
         for c in range(3):
             assert ctrl[3 + c] == pytest.approx(np.interp(t, k, gust[:, c]), abs=1e-12)

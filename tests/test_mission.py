@@ -12,7 +12,7 @@ import pytest
 from freewing.errors import ConfigError
 from freewing.scenarios.mission import MissionSpec, reachable_entry
 from freewing.scenarios.mission_flight import MissionSetup, fly
-from freewing.simulation.maneuver import END_REASONS, PHASE_REASONS, PHASES
+from freewing.simulation.maneuver import END_REASONS, PHASE_REASONS, PHASES, S
 from freewing.scenarios.mission_metrics import arc_bound, longest_run, mission_metrics
 
 G0 = 9.80665
@@ -28,11 +28,13 @@ def missions():
 def test_arc_without_aerodynamics_is_ballistic(V, gamma_deg):
     """No aerodynamics, thrust law 'cancel drag' = no thrust: the arc from gamma to -gamma
     lasts 2 V sin(gamma) / g (within 1 %), and n_z stays 0 at the fuselage cg."""
-    spec = MissionSpec(gamma_entry_deg=gamma_deg, control="none")  # no hinge moment at 0 g
+    spec = MissionSpec(gamma_entry_deg=gamma_deg, control="none", lateral=False)  # no moment at 0 g
     setup = MissionSetup.build(spec)
     # no aerodynamics: nothing turns the fuselage with the path, so its alpha limits are off
-    off = np.array([-np.inf, np.inf] * 3)
-    setup = dataclasses.replace(setup, model=setup.model.variant(aerodynamics=False), ev=off)
+    sp = setup.sp.copy()
+    for name in ("alpha", "wing_alpha", "theta_w"):
+        sp[S[f"{name}_min"]], sp[S[f"{name}_max"]] = -np.inf, np.inf
+    setup = dataclasses.replace(setup, model=setup.model.variant(aerodynamics=False), sp=sp)
     g = math.radians(gamma_deg)
     x = np.zeros(14)
     x[2], x[4], x[6] = -3000.0, g, setup.y0[6]

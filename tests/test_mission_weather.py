@@ -19,7 +19,7 @@ from freewing.scenarios.mission import MissionSpec
 
 
 def _mission():
-    return MissionSpec(dt=WEATHER_DT, output_dt=0.01, level_time=0.5, recovery_time=1.0)
+    return MissionSpec(method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0)
 
 
 def test_probability_falls_with_sigma(tmp_path):
@@ -83,7 +83,9 @@ def test_same_seed_scales_the_same_field():
     a = MissionSetup.build(_mission().replace(sigma=1.0, seed=7)).gust_record()
     b = MissionSetup.build(_mission().replace(sigma=2.5, seed=7)).gust_record()
     assert np.abs(b - 2.5 * a).max() < 1e-10 * np.abs(b).max()  # rounding of the filters
-    assert np.all(a[:, 1] == 0.0)  # u and w only
+    assert np.std(a[:, 1]) > 0.5  # u, v and w (the lateral model flies v)
+    c = MissionSetup.build(_mission().replace(sigma=1.0, seed=7, lateral=False)).gust_record()
+    assert np.all(c[:, 1] == 0.0)  # without the lateral loops: u and w only
 
 
 def test_availability_and_crossing():

@@ -79,9 +79,11 @@ def test_compiled_loop_equals_python_rk4(level, measurement):
                    gust_dt=gdt, method="rk4")
     assert res.end_reason == "completed" and len(res.time) == n + 1
     delay = model.arrays.ap[19] / 150.0
-    ref = python_rk4(model, np.concatenate([x0, res.controller_states[0]]), dt, n,
+    ref = python_rk4(model, np.concatenate([x0, res.controller_states[0, :4]]), dt, n,
                      inputs.as_array(), a, nz, gust, gdt, delay)
-    got = np.hstack([res.states, res.controller_states])
+    got = np.hstack([res.states, res.controller_states[:, :4]])  # the paper's four
+    # the loops that are off (elevator n_z, lateral) keep their initial states
+    assert np.ptp(res.controller_states[:, 4:], axis=0).max() == 0.0
     scale = np.maximum(np.abs(ref).max(axis=0), 1.0)
     np.testing.assert_array_less(np.abs(got - ref).max(axis=0) / scale, 1e-12)
     assert np.ptp(res.controls["hinge_moment"]) > 1.0  # the loops were active
