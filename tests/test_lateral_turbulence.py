@@ -12,8 +12,6 @@ from freewing.config import Aircraft
 from freewing.control.lateral import SideForceController, WingsLevelController
 from freewing.core.aero import N_DIAG
 from freewing.core.rhs import N_OUT
-from freewing.simulation import loop
-from freewing.simulation.simulate import prepare
 from freewing.scenarios.three_axis import (
     LATERAL_OUTPUTS,
     QUALITY,
@@ -21,6 +19,8 @@ from freewing.scenarios.three_axis import (
     lateral_gust_psd,
     three_axis_encounter,
 )
+from freewing.simulation import loop
+from freewing.simulation.simulate import prepare
 
 STD_KEY = {"n_y": "std_n_y_g", "p": "std_p_rad_s", "r": "std_r_rad_s", "phi": "std_phi_rad"}
 

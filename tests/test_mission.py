@@ -12,8 +12,8 @@ import pytest
 from freewing.errors import ConfigError
 from freewing.scenarios.mission import MissionSpec, reachable_entry
 from freewing.scenarios.mission_flight import MissionSetup, fly
-from freewing.simulation.maneuver import END_REASONS, PHASE_REASONS, PHASES, S
 from freewing.scenarios.mission_metrics import arc_bound, longest_run, mission_metrics
+from freewing.simulation.maneuver import END_REASONS, PHASE_REASONS, PHASES, S
 
 G0 = 9.80665
 

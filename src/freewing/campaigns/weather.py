@@ -1,6 +1,7 @@
 """Weather availability of the facility: Monte Carlo of the whole mission in Dryden turbulence
-(u and w, paper sec. IV.C) over a range of intensities sigma, for the free wing in its three
-control cases and the fixed-wing twin.
+(u, v and w: the paper's u and w, sec. IV.C, and the side gust with the lateral loops of
+:mod:`freewing.control.lateral` flying, as ``MissionSpec.lateral`` sets) over a range of
+intensities sigma, for the free wing in its three control cases and the fixed-wing twin.
 
 A run i has the integer seed ``SeedSequence(seed).spawn(runs)[i]`` (as
 :meth:`freewing.campaigns.CampaignSpec.seeds`); every case and every sigma of run i flies the
@@ -11,7 +12,9 @@ function of sigma within one campaign (common random numbers).
 A run *delivers* when the mission completes (no hard limit crossed) with at least
 ``threshold_s`` s of consecutive payload n_z within +-0.01 g (and, reported beside,
 +-0.05 g) of the target (:func:`freewing.scenarios.mission_metrics.mission_metrics`); the
-headline band is ``tolerance``. The campaign's missions fly a shorter level start (0.5 s) and
+headline band is ``tolerance``. The same is reported for the three-axis quality: the
+magnitude of the whole specific-force error |(n_x, n_y, n_z - n_t)| within the band
+(``vector_bands``). The campaign's missions fly a shorter level start (0.5 s) and
 recovery (1 s) than a single mission: the turbulence-sensitive part is the same.
 
 Per band, case and sigma: the fraction delivering with its Clopper-Pearson interval
@@ -57,6 +60,10 @@ KEY = ("sigma_index", "run", "case")
 #: RK4 step of the campaign's missions (s; the elevator servo integrated exactly): the
 #: accuracy against DOPRI5 at rtol 1e-8 is in docs/mission.md.
 WEATHER_DT = 1.0 / 50.0
+#: Longest mission of a campaign (s): the missions of the reference aircraft last 50-60 s; the
+#: turbulence record is drawn for this long, so a shorter cap makes each run cheaper (a
+#: mission still flying then ends with "duration limit", and does not deliver).
+WEATHER_MAX_TIME = 120.0
 
 
 class WeatherItem(NamedTuple):
@@ -83,7 +90,8 @@ class WeatherSpec:
     """
 
     mission: MissionSpec = field(default_factory=lambda: MissionSpec(
-        method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0))
+        method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0,
+        max_time=WEATHER_MAX_TIME))
     sigmas: tuple[float, ...] = DEFAULT_SIGMAS
     runs: int = 50
     seed: int = 0
@@ -319,33 +327,40 @@ def crossing(sigmas, values, level: float) -> float | None:
 
 
 BANDS = {0.01: "duration_nz_10mg_s", 0.05: "duration_nz_50mg_s"}
+#: The same for the three-axis error |(n_x, n_y, n_z - n_t)|.
+VECTOR_BANDS = {0.01: "duration_vec_10mg_s", 0.05: "duration_vec_50mg_s"}
 
 
-def delivered(rows, threshold_s: float, tolerance: float):
-    """Boolean per row: the mission completed with >= threshold_s s of consecutive n_z within
-    +-tolerance (0.01 or 0.05 g) of the target."""
-    return (rows["end_reason"] == "completed") & (rows[BANDS[tolerance]] >= threshold_s)
+def delivered(rows, threshold_s: float, tolerance: float, vector: bool = False):
+    """Boolean per row: the mission completed with >= threshold_s s of consecutive n_z (with
+    ``vector``: of the whole specific-force error vector) within +-tolerance (0.01 or 0.05 g)
+    of the target."""
+    col = (VECTOR_BANDS if vector else BANDS)[tolerance]
+    return (rows["end_reason"] == "completed") & (rows[col] >= threshold_s)
 
 
 def summarize(spec: WeatherSpec, rows) -> dict:
     """Per band (0.01 g, 0.05 g), case and sigma: the delivering fraction with its 95 %
     Clopper-Pearson interval, the mean times and arc RMS with their t-intervals, the completed
     fraction; per band and case the weather availability at ``level`` (module docstring).
-    ``cases`` is the headline band ``tolerance``; ``bands`` holds both."""
+    ``cases`` is the headline band ``tolerance``; ``bands`` holds both, ``vector_bands`` the
+    same for the three-axis error vector."""
     out = {"threshold_s": spec.threshold_s, "tolerance_g": spec.tolerance, "level": spec.level,
            "runs": spec.runs, "sigmas": list(spec.sigmas), "target_g": spec.mission.target_g,
-           "errors": int(rows["error"].notna().sum()), "bands": {}}  # fmt: skip
-    for tol in BANDS:
+           "errors": int(rows["error"].notna().sum()), "bands": {},
+           "vector_bands": {}}  # fmt: skip
+    for tol, vector in ((t, v) for v in (False, True) for t in BANDS):
         cases = {}
         for case in spec.cases:
             per = []
             for j, s in enumerate(spec.sigmas):
                 r = rows[(rows["case"] == case) & (rows["sigma_index"] == j)
                          & rows["error"].isna()]  # fmt: skip
-                k = int(delivered(r, spec.threshold_s, tol).sum())
+                k = int(delivered(r, spec.threshold_s, tol, vector).sum())
                 per.append({"sigma": s, "delivered": proportion_interval(k, len(r)),
                             "duration_nz_10mg_s": mean_interval(r["duration_nz_10mg_s"]),
                             "duration_nz_50mg_s": mean_interval(r["duration_nz_50mg_s"]),
+                            "duration_vec_10mg_s": mean_interval(r["duration_vec_10mg_s"]),
                             "arc_rms_nz_g": mean_interval(r["arc_rms_nz_g"]),
                             "completed_fraction": float((r["end_reason"] == "completed").mean())
                             if len(r) else math.nan})  # fmt: skip
@@ -357,6 +372,6 @@ def summarize(spec: WeatherSpec, rows) -> dict:
                 "sigma_available_lower_bound": availability(spec.sigmas, low, spec.level),
                 "sigma_crossing": crossing(spec.sigmas, est, spec.level),
             }
-        out["bands"][f"{tol:g}"] = cases
+        out["vector_bands" if vector else "bands"][f"{tol:g}"] = cases
     out["cases"] = out["bands"][f"{spec.tolerance:g}"]
     return out

@@ -240,11 +240,12 @@ def weather_cmd(
         raise ConfigError("choose one of --serial, --processes, --scheduler")
     engine = ("serial" if serial else "processes" if processes
               else "dask" if scheduler is not None else "auto")  # fmt: skip
-    from ..campaigns.weather import WEATHER_DT
+    from ..campaigns.weather import WEATHER_DT, WEATHER_MAX_TIME
 
     mission = MissionSpec(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
                           gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
-                          altitude=altitude, method="rk4", dt=WEATHER_DT, level_time=0.5,
+                          altitude=altitude, method="rk4", dt=WEATHER_DT,
+                          max_time=WEATHER_MAX_TIME, level_time=0.5,
                           recovery_time=1.0)  # fmt: skip
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,

@@ -50,11 +50,24 @@ def _png(write) -> bytes:
         return write(Path(tmp) / "f.png").read_bytes()
 
 
+def _bands(bands: dict) -> dict:
+    """{band: {case: availability and P by sigma}} of a weather summary, as result leaves."""
+    return {band: {c: {
+        "sigma_available": _leaf(v["sigma_available"], "m/s"),
+        "sigma_available_lower_bound": _leaf(v["sigma_available_lower_bound"], "m/s"),
+        "by_sigma": [{"sigma": _leaf(x["sigma"], "m/s"),
+                      "fraction": _leaf(x["delivered"]["fraction"], "-"),
+                      "ci_low": _leaf(x["delivered"]["ci"][0], "-"),
+                      "ci_high": _leaf(x["delivered"]["ci"][1], "-")}
+                     for x in v["by_sigma"]]}
+        for c, v in cs.items()} for band, cs in bands.items()}  # fmt: skip
+
+
 def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0, 100.0, 120.0),
                   plan_angles_deg=(30.0, 45.0, 60.0), weather_runs: int = 8,
                   weather_sigmas=(0.05, 0.25, 1.0), threshold_s: float = 10.0):
     """(data, figures, files) of the report section (module docstring)."""
-    from ..campaigns.weather import WEATHER_DT, WeatherSpec, run_weather
+    from ..campaigns.weather import WEATHER_DT, WEATHER_MAX_TIME, WeatherSpec, run_weather
     from ..scenarios.mission import CONTROLS, MissionSpec
     from ..scenarios.mission_figures import plot_mission, plot_plan
     from ..scenarios.mission_flight import fly
@@ -81,7 +94,8 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
     p = plan(base, plan_speeds, plan_angles_deg)
     best = p["best"]
     weather = WeatherSpec(mission=base.replace(method="rk4", dt=WEATHER_DT, output_dt=None,
-                                               level_time=0.5, recovery_time=1.0),
+                                               max_time=WEATHER_MAX_TIME, level_time=0.5,
+                                               recovery_time=1.0),
                           sigmas=weather_sigmas, runs=weather_runs,
                           cases=("alpha+nz", "fixed"), threshold_s=threshold_s)  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp:
@@ -109,16 +123,7 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
             "completed": _leaf(sum(bool(r["completed"]) for r in p["rows"]), "-")},
         "weather": {"runs": _leaf(ws["runs"], "-"), "threshold": _leaf(ws["threshold_s"], "s"),
                     "level": _leaf(ws["level"], "-"),
-                    "bands": {band: {c: {
-                        "sigma_available": _leaf(v["sigma_available"], "m/s"),
-                        "sigma_available_lower_bound": _leaf(v["sigma_available_lower_bound"],
-                                                             "m/s"),
-                        "by_sigma": [{"sigma": _leaf(x["sigma"], "m/s"),
-                                      "fraction": _leaf(x["delivered"]["fraction"], "-"),
-                                      "ci_low": _leaf(x["delivered"]["ci"][0], "-"),
-                                      "ci_high": _leaf(x["delivered"]["ci"][1], "-")}
-                                     for x in v["by_sigma"]]}
-                        for c, v in cs.items()} for band, cs in ws["bands"].items()}},
+                    "bands": _bands(ws["bands"]), "vector_bands": _bands(ws["vector_bands"])},
         "anchors": [list(a) for a in ANCHORS],
     }  # fmt: skip
     figures = {

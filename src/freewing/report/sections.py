@@ -261,12 +261,14 @@ def mission(r: dict, fig) -> str:
                                   f"{num(w['threshold'])} within the band against the Dryden "
                                   f"σ ({num(w['runs'])} runs per point).")
     rows = []
-    for band, by_case in w["bands"].items():
-        for c, v in by_case.items():
-            rows.append([f"±{escape(band)} g", escape(c),
-                         *(f"{num(x['fraction'], 3)} [{num(x['ci_low'], 3)}, "
-                           f"{num(x['ci_high'], 3)}]" for x in v["by_sigma"]),
-                         num(v["sigma_available"]), num(v["sigma_available_lower_bound"])])
+    for key, what in (("bands", "n_z"), ("vector_bands", "|n − n_t|, three axes")):
+        for band, by_case in w.get(key, {}).items():
+            for c, v in by_case.items():
+                rows.append([f"±{escape(band)} g ({what})", escape(c),
+                             *(f"{num(x['fraction'], 3)} [{num(x['ci_low'], 3)}, "
+                               f"{num(x['ci_high'], 3)}]" for x in v["by_sigma"]),
+                             num(v["sigma_available"]),
+                             num(v["sigma_available_lower_bound"])])  # fmt: skip
     sig = next(iter(next(iter(w["bands"].values())).values()))["by_sigma"]
     out += table(f"P(≥ {num(w['threshold'])} within the band) [95 % interval] and the largest "
                  f"σ of the grid with P ≥ {num(w['level'])} (estimate, lower bound).",

@@ -28,8 +28,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..control.controllers import P as _CP
 from ..control.controllers import CONTROLLER_STATES
+from ..control.controllers import P as _CP
 from ..control.kernels import (
     A_ON,
     E_RATE,
@@ -55,6 +55,7 @@ _M0, _DE0 = mv.S["hinge_moment_per_g"], mv.S["elevator_cl0"]
 _DEG, _WS = mv.S["elevator_per_cl"], mv.S["wing_loading"]
 
 _jit = njit(cache=True)
+_inline = njit(cache=True, inline="always")  # small helpers: no compiled module of their own
 #: Controller states after the 14 plant states of the augmented state.
 AUGMENTED_CONTROLLER_STATES: tuple[str, ...] = (*CONTROLLER_STATES, "n_z_elevator_integral",
                                                 *LATERAL_STATES)  # fmt: skip
@@ -229,19 +230,22 @@ def _reason(y, dy, out, diag, ev, m):
     return 0
 
 
-@_jit
+@_inline
 def _store(k, t, y, dy, ctrl, diag, out, T, Y, D, C, Out):
     """Row k of the sample buffers: time, state, plant derivatives, the stored controls
     (elevator rad, thrust applied N, hinge moment N m, aileron, rudder rad), outputs."""
     T[k] = t
-    Y[k] = y
-    D[k] = dy[:14]
+    for i in range(N_AUG):  # element loops: no broadcasting (and no compiled shape errors)
+        Y[k, i] = y[i]
+    for i in range(14):
+        D[k, i] = dy[i]
     C[k, 0] = ctrl[0]
     C[k, 1] = diag[11]
     C[k, 2] = ctrl[2]
     C[k, 3] = ctrl[CTRL_AILERON]
     C[k, 4] = ctrl[CTRL_RUDDER]
-    Out[k] = out
+    for i in range(N_OUT):
+        Out[k, i] = out[i]
 
 
 @_jit
@@ -435,7 +439,7 @@ _D1, _D3, _D4, _D5, _D6, _D7 = (-12715105075.0 / 11282082432.0, 87487479700.0 / 
 BUDGET, STEP_SIZE = 8, 9  # reason codes of an integration that cannot go on
 
 
-@_jit
+@_inline
 def _sample(k, t, y, cfg, ev, T, Y, D, C, Out, dy, ctrl, diag, out, m):
     """Evaluate the closed loop at output sample k (t, y) and store it; returns the reason code
     (0 = go on; NONFINITE / ATMOSPHERE: not stored) as :func:`rk4_run`."""
