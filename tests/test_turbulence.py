@@ -4,10 +4,23 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import integrate, signal, stats
 from scipy.linalg import expm, solve_continuous_lyapunov
 
-from freewing.environment.turbulence import COMPONENTS, Dryden, dryden_step_core
+from freewing.environment.turbulence import (
+    COMPONENTS,
+    Dryden,
+    DrydenKernelArrays,
+    dryden_blocks_core,
+    dryden_ned_core,
+    dryden_record,
+    dryden_sample_core,
+    dryden_step_core,
+    is_block_diagonal,
+)
+from freewing.simulation.simulate import dryden_ned
 from freewing.errors import ConfigError
 
 CASES = [
@@ -202,3 +215,91 @@ def test_invalid_usage():
         turb.sample(-1.0, 0.1, seed=0)
     with pytest.raises(TypeError, match="seed"):
         turb.sample(1.0, 0.1, seed=1.5)
+
+
+# --- the block kernel: the dense filter's record, bit for bit ---------------------------------
+
+RECORD_CASES = [
+    {},  # isotropic, the paper's case
+    {"sigma_v": 0.0},  # the campaigns' longitudinal case: a zero block
+    {"sigma_u": 0.0, "sigma_w": 0.0},  # only v
+    {"sigma": 0.0},  # no turbulence at all
+    {"length_scale": 50.0, "sigma": 2.5, "airspeed": 12.0, "L_v": 7.0},
+    {"length_scale": 0.1, "airspeed": 150.0, "L_v": 5.0, "sigma_u": 0.0},  # T << dt
+]
+
+
+def _dense(k, noise):
+    return dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)
+
+
+@pytest.mark.parametrize("kwargs", RECORD_CASES)
+@pytest.mark.parametrize("dt", [1 / 800, 1 / 50, 0.7, 1e4])
+def test_record_is_the_dense_filter_bit_for_bit(kwargs, dt):
+    """dryden_record (what Dryden.sample runs) gives the bytes of the dense compiled filter
+    for the same draws, signed zeros included, and so does Dryden.sample: with dt = 0.7 s
+    and 1e4 s the transition matrix has exact zeros inside the blocks (e^(-dt/T)
+    underflows), with sigma = 0 whole blocks of the noise factors are zero."""
+    turb = Dryden(**kwargs)
+    k = turb.kernel_arrays(dt)
+    assert is_block_diagonal(k)
+    for seed in (0, 7, 2**40 + 3):
+        noise = np.random.default_rng(seed).standard_normal((1500, 5))
+        dense = _dense(k, noise)
+        assert dryden_record(k, noise).tobytes() == dense.tobytes()
+        assert turb.sample(1499 * dt, dt, seed).tobytes() == dense.tobytes()
+        gust = np.empty((1500, 3))
+        assert dryden_blocks_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise, gust)  # no fallback
+        assert gust.tobytes() == dense.tobytes()
+    for c, s in turb.sigmas.items():
+        if s == 0.0:  # +0.0 everywhere, as the dense sums give
+            col = dense[:, COMPONENTS.index(c)]
+            assert np.all(col == 0.0) and not np.any(np.signbit(col))
+
+
+@settings(max_examples=40, deadline=None)
+@given(L=st.floats(0.5, 3000.0), sigma=st.floats(0.0, 20.0), V=st.floats(1.0, 300.0),
+       zero=st.sampled_from([None, "u", "v", "w"]), dt=st.floats(1e-4, 2.0),
+       seed=st.integers(0, 2**63 - 1))  # fmt: skip
+def test_record_bit_for_bit_property(L, sigma, V, zero, dt, seed):
+    extra = {} if zero is None else {f"sigma_{zero}": 0.0}
+    turb = Dryden(L, sigma, V, L_v=0.3 * L, **extra)
+    k = turb.kernel_arrays(dt)
+    noise = np.random.default_rng(seed).standard_normal((400, 5))
+    assert dryden_record(k, noise).tobytes() == _dense(k, noise).tobytes()
+
+
+def test_record_falls_back_to_the_dense_filter():
+    """A NaN draw or an overflowing state (where the dense kernel's 0 * inf spreads NaN
+    across the blocks) makes the block kernel report it, and the record is the dense one;
+    arrays that are not block diagonal go to the dense kernel directly."""
+    k = Dryden().kernel_arrays(0.01)
+    noise = np.random.default_rng(1).standard_normal((300, 5))
+    noise[100, 1] = np.nan
+    gust = np.empty((300, 3))
+    assert not dryden_blocks_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise, gust)
+    dense = _dense(k, noise)
+    assert np.isnan(dense[101:]).all()  # NaN everywhere after the draw, u and w too
+    assert dryden_record(k, noise).tobytes() == dense.tobytes()
+    huge = k._replace(Ad=k.Ad * 1e10)  # unstable, still block diagonal: overflows
+    noise = np.random.default_rng(2).standard_normal((50, 5))
+    assert is_block_diagonal(huge) and not np.isfinite(_dense(huge, noise)).all()
+    assert not dryden_blocks_core(huge.P_chol, huge.Ad, huge.Q_chol, huge.C, noise, gust[:50])
+    assert dryden_record(huge, noise).tobytes() == _dense(huge, noise).tobytes()
+    rng = np.random.default_rng(3)
+    full = DrydenKernelArrays(*(np.ascontiguousarray(rng.normal(0.0, 0.3, s))
+                                for s in ((5, 5), (5, 5), (5, 5), (3, 5))))  # fmt: skip
+    assert not is_block_diagonal(full)
+    assert dryden_record(full, noise).tobytes() == _dense(full, noise).tobytes()
+    with pytest.raises(ValueError, match=r"noise must have shape \(n >= 1, 5\)"):
+        dryden_record(k, np.zeros((0, 5)))
+    with pytest.raises(ValueError, match="noise must have shape"):
+        dryden_record(k, np.zeros((10, 3)))
+
+
+@pytest.mark.parametrize("psi", [0.0, 0.3, -2.0, math.pi / 2, math.pi])
+def test_ned_core_is_dryden_ned_bit_for_bit(psi):
+    uvw = Dryden(sigma_v=0.0).sample(20.0, 0.01, seed=4)
+    out = np.empty_like(uvw)
+    dryden_ned_core(uvw, math.cos(psi), math.sin(psi), out)
+    assert out.tobytes() == dryden_ned(uvw, psi).tobytes()

@@ -50,6 +50,20 @@ autocorrelation at every dt; the only effect of dt is that the gust is sampled (
 not averaged over the step).  For comparison, forward Euler with discrete noise of variance
 W/dt, x_{k+1} = (I + A dt) x_k + B sqrt(W/dt) dt n_k, has for the u-filter the variance
 sigma^2 / (1 - dt/(2 T)) (an O(dt/T) error) and is unstable for dt > 2 T.
+
+Sampling cost
+-------------
+The combined filter is block diagonal (u: state 0; v: states 1, 2; w: states 3, 4;
+:data:`BLOCKS`), and so are Ad, Qd, P and their Cholesky factors: exact zeros outside the
+blocks (block_diag, products and exponentials of block-diagonal matrices).
+:func:`dryden_record` (what :meth:`Dryden.sample` runs) computes the record of the dense
+:func:`dryden_sample_core` with only the in-block terms, in the same order, bit for bit:
+an omitted term is (0 x) + (0 n) = +-0 for finite x, n, and adding +-0 leaves a finite
+sum unchanged unless that sum is -0, which a sum that starts at +0.0 never is (in
+round-to-nearest, x + y = -0 only for x = y = -0). The block kernel keeps the leading
+``0.0 +`` of each dense sum (it turns a -0 first term into +0 as the dense sum does) and
+checks that every state stayed finite; otherwise (a NaN or an overflow, where the dense
+kernel's 0 x = NaN would spread across the blocks) it recomputes the record densely.
 """
 
 import math
@@ -62,9 +76,25 @@ from scipy.linalg import block_diag, expm
 
 from freewing.errors import ConfigError
 
-__all__ = ["Dryden", "DrydenKernelArrays", "dryden_sample_core", "dryden_step_core"]
+__all__ = ["BLOCKS", "Dryden", "DrydenKernelArrays", "dryden_blocks_core", "dryden_ned_core",
+           "dryden_record", "dryden_sample_core", "dryden_step_core", "is_block_diagonal"]
 
 COMPONENTS = ("u", "v", "w")
+#: States of the u, v and w shaping filters in the combined filter (:meth:`Dryden.state_space`).
+BLOCKS: tuple[tuple[int, ...], ...] = ((0,), (1, 2), (3, 4))
+
+
+def _off_block_masks():
+    """(entries of a 5x5 filter matrix outside BLOCKS, entries of C (3x5) outside the block of
+    their own component), boolean."""
+    outside, not_read = np.ones((5, 5), bool), np.ones((3, 5), bool)
+    for c, block in enumerate(BLOCKS):
+        outside[np.ix_(block, block)] = False
+        not_read[c, list(block)] = False
+    return outside, not_read
+
+
+_OUTSIDE, _NOT_READ = _off_block_masks()
 _SQRT3 = math.sqrt(3.0)
 _PIVOT_RTOL = 1e-14  # Cholesky pivots below this fraction of the diagonal are rounding noise
 
@@ -300,7 +330,32 @@ class Dryden:
             raise TypeError(f"seed = {seed!r} must be an int or a numpy.random.Generator")
         k = self.kernel_arrays(dt)
         noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
-        return dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)
+        return dryden_record(k, noise)
+
+
+def is_block_diagonal(k: DrydenKernelArrays) -> bool:
+    """True if P_chol, Ad and Q_chol of ``k`` are exactly zero outside :data:`BLOCKS` and row c
+    of C (gust component c) reads only the states of block c."""
+    if k.Ad.shape != (5, 5) or k.C.shape != (3, 5):
+        return False
+    return bool(all(np.all(m[_OUTSIDE] == 0.0) for m in (k.P_chol, k.Ad, k.Q_chol))
+                and np.all(k.C[_NOT_READ] == 0.0))
+
+
+def dryden_record(k: DrydenKernelArrays, noise) -> np.ndarray:
+    """Gust record (n, 3) (u, v, w; m/s) of the draws ``noise`` (n, 5), bit for bit
+    ``dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)``: by the block kernel
+    :func:`dryden_blocks_core` when ``k`` :func:`is_block_diagonal` (always for
+    :meth:`Dryden.kernel_arrays`) and every state stays finite, else by the dense kernel
+    (module docstring, "Sampling cost")."""
+    noise = np.ascontiguousarray(noise, dtype=np.float64)
+    if noise.ndim != 2 or noise.shape[1] != k.Ad.shape[0] or len(noise) == 0:
+        raise ValueError(f"noise must have shape (n >= 1, {k.Ad.shape[0]}), got {noise.shape}")
+    if is_block_diagonal(k):
+        gust = np.empty((len(noise), 3))
+        if dryden_blocks_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise, gust):
+            return gust
+    return dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)
 
 
 @njit(cache=True)
@@ -341,3 +396,45 @@ def dryden_sample_core(P_chol, Ad, Lq, C, noise):
         x, x_new = x_new, x
         dryden_step_core(x, Ad, Lq, C, noise[k], x_new, gust[k])
     return gust
+
+
+@njit(cache=True)
+def _blocks_step(x, A, L, r):
+    """The states (u, v1, v2, w1, w2) after x by :func:`dryden_step_core`'s sums without their
+    terms outside :data:`BLOCKS` (A = Ad, L = the noise factor, both 5x5; r: 5 draws)."""
+    xu, xv1, xv2, xw1, xw2 = x
+    return (0.0 + (A[0, 0] * xu + L[0, 0] * r[0]),
+            (0.0 + (A[1, 1] * xv1 + L[1, 1] * r[1])) + (A[1, 2] * xv2 + L[1, 2] * r[2]),
+            (0.0 + (A[2, 1] * xv1 + L[2, 1] * r[1])) + (A[2, 2] * xv2 + L[2, 2] * r[2]),
+            (0.0 + (A[3, 3] * xw1 + L[3, 3] * r[3])) + (A[3, 4] * xw2 + L[3, 4] * r[4]),
+            (0.0 + (A[4, 3] * xw1 + L[4, 3] * r[3])) + (A[4, 4] * xw2 + L[4, 4] * r[4]))
+
+
+@njit(cache=True)
+def dryden_blocks_core(P_chol, Ad, Lq, C, noise, gust):
+    """Fill ``gust`` (n, 3) with the record of :func:`dryden_sample_core` for block-diagonal
+    arrays (:func:`is_block_diagonal`; compiled); True if every state stayed finite, which
+    makes the record bit-identical to the dense one (module docstring, "Sampling cost")."""
+    x = (0.0, 0.0, 0.0, 0.0, 0.0)
+    check = 0.0  # stays 0.0 while all states are finite (x - x = 0), NaN after inf or NaN
+    for k in range(noise.shape[0]):
+        x = _blocks_step(x, Ad, P_chol if k == 0 else Lq, noise[k])
+        total = x[0] + x[1] + x[2] + x[3] + x[4]
+        check += total - total
+        gust[k, 0] = 0.0 + C[0, 0] * x[0]
+        gust[k, 1] = (0.0 + C[1, 1] * x[1]) + C[1, 2] * x[2]
+        gust[k, 2] = (0.0 + C[2, 3] * x[3]) + C[2, 4] * x[4]
+    return check == 0.0
+
+
+@njit(cache=True)
+def dryden_ned_core(uvw, c, s, out):
+    """Fill ``out`` (n, 3) with the record ``uvw`` (u along a heading psi, v to its right, w
+    down; m/s) in NED axes, c = cos psi, s = sin psi: (c u - s v, s u + c v, w), the operations
+    of :func:`freewing.simulation.simulate.dryden_ned` (compiled; rotation about the down axis,
+    the yaw rotation of the paper's 3-2-1 Euler sequence)."""
+    for k in range(uvw.shape[0]):
+        u, v = uvw[k, 0], uvw[k, 1]
+        out[k, 0] = c * u - s * v
+        out[k, 1] = s * u + c * v
+        out[k, 2] = uvw[k, 2]
