@@ -114,6 +114,68 @@ def test_envelope_bounds():
             check_envelope(v, h)
 
 
+def test_envelope_kernel_speed_of_sound_within_the_band():
+    """check_envelope's compiled speed of sound is ambiance's to far inside MACH_KERNEL_BAND
+    (measured 2.2e-16 relative) at every altitude of the envelope, tropopause included."""
+    from ambiance import Atmosphere
+
+    from freewing.environment.atmosphere import isa_core
+    from freewing.validation import MACH_KERNEL_BAND, MAX_ALTITUDE, MIN_ALTITUDE
+
+    h_tp = Atmosphere.geop2geom_height(11000.0)[0]
+    h = np.concatenate([np.linspace(MIN_ALTITUDE, MAX_ALTITUDE, 22001),
+                        h_tp + np.array([-1e-9, 0.0, 1e-9])])  # fmt: skip
+    a = np.array([isa_core(float(x))[3] for x in h])
+    rel = np.abs(a / Atmosphere(h).speed_of_sound - 1.0)
+    assert rel.max() < 1e-3 * MACH_KERNEL_BAND, rel.max()
+
+
+def _envelope_by_ambiance(v, h, what="flight condition"):
+    """The Mach verdict and message of check_envelope with the Mach number of mach()
+    (ambiance), the check before the compiled kernel served it."""
+    from freewing.validation import MAX_MACH, mach
+
+    m = mach(v, h)
+    if m > MAX_MACH:
+        return (f"{what}: airspeed {v:g} m/s at {h:g} m is Mach {m:.3f}, outside the "
+                f"aerodynamic model's envelope (Mach <= {MAX_MACH}: a linear subsonic model)")
+    return None
+
+
+def _ulps(x: float, k: int) -> float:
+    """x moved by k units in the last place."""
+    for _ in range(abs(k)):
+        x = float(np.nextafter(x, math.copysign(math.inf, k)))
+    return x
+
+
+def test_envelope_verdicts_at_the_mach_limit_match_ambiance():
+    """At and around Mach 0.6 (down to one ulp) the verdict and the message are those of the
+    Mach number through ambiance; far inside, the kernel alone decides (and agrees). At
+    -1734 m and -1603 m the two speeds of sound differ by one ulp and the kernel alone would
+    reject a speed within 3 ulp of the limit that ambiance accepts, at -799 m and -190 m accept
+    one that ambiance rejects."""
+    from freewing.validation import MAX_MACH, mach
+
+    for h in (-2000.0, -1734.0, -1603.0, -799.0, -190.0, 0.0, 3000.0, 11019.0, 11019.1,
+              19999.0, 20000.0):  # fmt: skip
+        a = 0.6 / mach(0.6, h)  # ambiance's speed of sound, m/s
+        limit = MAX_MACH * a
+        speeds = [_ulps(limit, k) for k in range(-3, 4)] + [
+            limit * (1 - 1e-12), limit * (1 + 1e-12), limit * (1 + 1e-3), 400.0, 150.0, 1.0]
+        verdicts = set()
+        for v in speeds:
+            want = _envelope_by_ambiance(v, h)
+            verdicts.add(want is None)
+            if want is None:
+                assert check_envelope(v, h) == (float(v), h)
+            else:
+                with pytest.raises(ConfigError) as exc:
+                    check_envelope(v, h)
+                assert str(exc.value) == want
+        assert verdicts == {True, False}  # both sides of the limit at every altitude
+
+
 # --- the aircraft file ------------------------------------------------------------------------
 
 

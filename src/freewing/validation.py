@@ -50,6 +50,12 @@ MAX_T_FINAL = 3600.0
 MAX_STEPS = 10_000_000
 #: Longest repr of a rejected value shown in a message, characters.
 MAX_SHOWN = 60
+#: Relative band below :data:`MAX_MACH` from which :func:`check_envelope` takes the Mach number
+#: from :func:`mach` (``ambiance``) instead of the compiled ISA kernel: the kernel's speed of
+#: sound agrees with ``ambiance``'s to 2.2e-16 relative over the envelope's altitudes
+#: (tests/test_validation.py; the temperature is linear in the geopotential height in both
+#: layers, a few roundings each), so below the band both give the same verdict.
+MACH_KERNEL_BAND = 1e-9
 
 
 class PlausibilityWarning(UserWarning):
@@ -137,11 +143,21 @@ def mach(airspeed: float, altitude: float) -> float:
 
 
 def check_envelope(airspeed, altitude, *, what: str = "flight condition", error=ConfigError):
-    """Airspeed, altitude and Mach number within the envelope (module docstring)."""
+    """Airspeed, altitude and Mach number within the envelope (module docstring).
+
+    The Mach number is v / a(h) with the speed of sound of the compiled ISA kernel
+    (:func:`freewing.environment.atmosphere.isa_core`, the atmosphere the model flies, three
+    orders of magnitude cheaper than ``ambiance``: docs/performance.md, "Per-run overheads"),
+    and that of :func:`mach` from :data:`MACH_KERNEL_BAND` below :data:`MAX_MACH` on, so that
+    every verdict and message is the one :func:`mach` gives."""
+    from .environment.atmosphere import isa_core
+
     h = number(f"{what}: altitude", altitude, MIN_ALTITUDE, MAX_ALTITUDE, unit="m",
                error=error)  # fmt: skip
     v = number(f"{what}: airspeed", airspeed, MIN_AIRSPEED, unit="m/s", error=error)
-    m = mach(v, h)
+    m = v / isa_core(h)[3]
+    if m > MAX_MACH * (1.0 - MACH_KERNEL_BAND):
+        m = mach(v, h)
     if m > MAX_MACH:
         raise error(f"{what}: airspeed {v:g} m/s at {h:g} m is Mach {m:.3f}, outside the "
                     f"aerodynamic model's envelope (Mach <= {MAX_MACH}: a linear subsonic "
