@@ -6,7 +6,8 @@ import math
 import numpy as np
 
 from freewing.campaigns import CampaignSetup, CampaignSpec
-from freewing.environment import Dryden
+from freewing.environment import Dryden, dryden_sample_core
+from freewing.simulation.simulate import dryden_ned
 
 
 def _same(a, b):
@@ -39,7 +40,14 @@ def test_cached_dryden_sampler_equals_dryden_sample():
     spec = CampaignSpec("level", runs=2, seed=1, cases=("none",), t_final=2.0,
                         gust_dt=1 / 300, lateral=True, transient=1.0)  # fmt: skip
     s = CampaignSetup(spec)
+    k = s.turbulence.kernel_arrays(1 / 300)
     for seed in (0, 12345678901234):
         ref = s.turbulence.sample(2.0, 1 / 300, seed)
-        np.testing.assert_array_equal(s._dryden(seed), ref)
+        assert s._dryden(seed).tobytes() == ref.tobytes()
+        noise = np.random.default_rng(seed).standard_normal((len(ref), 5))  # the dense filter
+        assert ref.tobytes() == dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C,
+                                                   noise).tobytes()  # fmt: skip
+        for psi in (0.0, 0.4, -3.0):  # the NED record simulate flies from the heading psi
+            want = dryden_ned(ref, psi)
+            assert s._gust_ned(seed, psi).tobytes() == want.tobytes()
     assert isinstance(s.turbulence, Dryden)

@@ -46,13 +46,13 @@ from ..analysis.study import free_and_fixed
 from ..analysis.trim import TrimError, trim_state
 from ..control import with_wing_damping
 from ..core.rhs import OUTPUTS
-from ..environment.turbulence import Dryden, dryden_sample_core
+from ..environment.turbulence import Dryden, dryden_ned_core, dryden_record
 from ..errors import FreewingError
 from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
 from ..scenarios.reduced_g import ReducedG, setup
 from ..simulation import loop, simulate
-from ..simulation.simulate import dryden_ned, make_result, prepare, rk4_reason
+from ..simulation.simulate import make_result, prepare, rk4_reason
 from .spec import CampaignSpec, Item, code_version
 
 #: Reduced-g metrics kept per run (:func:`freewing.scenarios.reduced_g_metrics`; s, g, m, m/s).
@@ -200,7 +200,7 @@ class CampaignSetup:
             try:
                 x0, offsets = self.initial_state(it)
                 row.update(offsets)
-                gust = dryden_ned(self._dryden(it.seed), x0[5])
+                gust = self._gust_ned(it.seed, x0[5])
                 preps.append(prepare(f.model, x0, self.spec.t_final, self.spec.dt,
                                      f.controllers, f.inputs, gust, None, self.spec.gust_dt,
                                      method="rk4"))  # fmt: skip
@@ -232,14 +232,25 @@ class CampaignSetup:
         return rows
 
     def _dryden(self, seed) -> np.ndarray:
-        """``self.turbulence.sample(t_final, gust_dt, seed)`` with the filter's discretisation
-        (a matrix exponential) computed once: the same draws and the same compiled filter."""
+        """``self.turbulence.sample(t_final, gust_dt, seed)`` bit for bit, with the filter's
+        discretisation (a matrix exponential) and the record's length computed once: the same
+        draws and the same record (:func:`freewing.environment.turbulence.dryden_record`)."""
         if getattr(self, "_kernel", None) is None:
             self._kernel = self.turbulence.kernel_arrays(self.spec.gust_dt)
-        k = self._kernel
-        n = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
-        noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
-        return dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)
+            self._n_gust = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
+        shape = (self._n_gust, self._kernel.Ad.shape[0])
+        noise = np.random.default_rng(seed).standard_normal(shape)
+        return dryden_record(self._kernel, noise)
+
+    def _gust_ned(self, seed, psi: float) -> np.ndarray:
+        """``dryden_ned(self._dryden(seed), psi)`` bit for bit: the NED record ``simulate`` flies
+        for ``gust=Dryden(...)`` from the heading psi (rad;
+        :func:`freewing.simulation.simulate.dryden_ned`), by the compiled
+        :func:`freewing.environment.turbulence.dryden_ned_core`."""
+        uvw = self._dryden(seed)
+        ned = np.empty_like(uvw)
+        dryden_ned_core(uvw, math.cos(psi), math.sin(psi), ned)
+        return ned
 
     @staticmethod
     def _new_row(item: Item) -> dict:
