@@ -12,6 +12,9 @@ from freewing.environment.atmosphere import (
 from freewing.environment.turbulence import (
     Dryden,
     DrydenKernelArrays,
+    dryden_blocks_core,
+    dryden_ned_core,
+    dryden_record,
     dryden_sample_core,
     dryden_step_core,
 )
@@ -23,6 +26,9 @@ __all__ = [
     "ISA_MIN_ALTITUDE",
     "Dryden",
     "DrydenKernelArrays",
+    "dryden_blocks_core",
+    "dryden_ned_core",
+    "dryden_record",
     "dryden_sample_core",
     "dryden_step_core",
     "isa",
