@@ -50,4 +50,7 @@ def test_cached_dryden_sampler_equals_dryden_sample():
         for psi in (0.0, 0.4, -3.0):  # the NED record simulate flies from the heading psi
             want = dryden_ned(ref, psi)
             assert s._gust_ned(seed, psi).tobytes() == want.tobytes()
+            block = np.full((2, *ref.shape), np.nan)  # a slot of _batch's block of records
+            s._gust_ned(seed, psi, out=block[1])
+            assert block[1].tobytes() == want.tobytes() and np.isnan(block[0]).all()
     assert isinstance(s.turbulence, Dryden)

@@ -195,12 +195,15 @@ class CampaignSetup:
         """{item key: row} of the items of one variant."""
         f = self.flights[group[0].case, group[0].wing]
         rows, preps, ok = {}, [], []
-        for it in group:
+        # the runs' gust records in one block: one large allocation (huge pages) instead of
+        # one fresh 4 kB page fault per 512 samples (docs/performance.md, "Per-run overheads")
+        records = np.empty((len(group), self._gust_kernel()[1], 3))
+        for it, record in zip(group, records, strict=True):
             row = rows[it.key] = self._new_row(it)
             try:
                 x0, offsets = self.initial_state(it)
                 row.update(offsets)
-                gust = self._gust_ned(it.seed, x0[5])
+                gust = self._gust_ned(it.seed, x0[5], out=record)
                 preps.append(prepare(f.model, x0, self.spec.t_final, self.spec.dt,
                                      f.controllers, f.inputs, gust, None, self.spec.gust_dt,
                                      method="rk4"))  # fmt: skip
@@ -231,24 +234,29 @@ class CampaignSetup:
                 rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"
         return rows
 
-    def _dryden(self, seed) -> np.ndarray:
-        """``self.turbulence.sample(t_final, gust_dt, seed)`` bit for bit, with the filter's
-        discretisation (a matrix exponential) and the record's length computed once: the same
-        draws and the same record (:func:`freewing.environment.turbulence.dryden_record`)."""
+    def _gust_kernel(self):
+        """(the Dryden filter's kernel arrays at gust_dt, samples per record), computed once
+        (the discretisation is a matrix exponential)."""
         if getattr(self, "_kernel", None) is None:
-            self._kernel = self.turbulence.kernel_arrays(self.spec.gust_dt)
-            self._n_gust = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
-        shape = (self._n_gust, self._kernel.Ad.shape[0])
-        noise = np.random.default_rng(seed).standard_normal(shape)
-        return dryden_record(self._kernel, noise)
+            self._kernel = (self.turbulence.kernel_arrays(self.spec.gust_dt),
+                            len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt)))
+        return self._kernel
 
-    def _gust_ned(self, seed, psi: float) -> np.ndarray:
+    def _dryden(self, seed) -> np.ndarray:
+        """``self.turbulence.sample(t_final, gust_dt, seed)`` bit for bit: the same draws and
+        the same record (:func:`freewing.environment.turbulence.dryden_record`)."""
+        k, n = self._gust_kernel()
+        noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
+        return dryden_record(k, noise)
+
+    def _gust_ned(self, seed, psi: float, out=None) -> np.ndarray:
         """``dryden_ned(self._dryden(seed), psi)`` bit for bit: the NED record ``simulate`` flies
         for ``gust=Dryden(...)`` from the heading psi (rad;
         :func:`freewing.simulation.simulate.dryden_ned`), by the compiled
-        :func:`freewing.environment.turbulence.dryden_ned_core`."""
+        :func:`freewing.environment.turbulence.dryden_ned_core`; into ``out`` (n, 3),
+        C-contiguous, if given."""
         uvw = self._dryden(seed)
-        ned = np.empty_like(uvw)
+        ned = np.empty_like(uvw) if out is None else out
         dryden_ned_core(uvw, math.cos(psi), math.sin(psi), ned)
         return ned
 
