@@ -53,8 +53,9 @@ MAX_SHOWN = 60
 #: Relative band below :data:`MAX_MACH` from which :func:`check_envelope` takes the Mach number
 #: from :func:`mach` (``ambiance``) instead of the compiled ISA kernel: the kernel's speed of
 #: sound agrees with ``ambiance``'s to 2.2e-16 relative over the envelope's altitudes
-#: (tests/test_validation.py; the temperature is linear in the geopotential height in both
-#: layers, a few roundings each), so below the band both give the same verdict.
+#: (benchmarks/bench_campaign_overheads.py; tests/test_validation.py holds it below 1e-12;
+#: the temperature is linear in the geopotential height in both layers, a few roundings
+#: each), so below the band both give the same verdict.
 MACH_KERNEL_BAND = 1e-9
 
 
@@ -146,8 +147,8 @@ def check_envelope(airspeed, altitude, *, what: str = "flight condition", error=
     """Airspeed, altitude and Mach number within the envelope (module docstring).
 
     The Mach number is v / a(h) with the speed of sound of the compiled ISA kernel
-    (:func:`freewing.environment.atmosphere.isa_core`, the atmosphere the model flies, three
-    orders of magnitude cheaper than ``ambiance``: docs/performance.md, "Per-run overheads"),
+    (:func:`freewing.environment.atmosphere.isa_core`, the atmosphere the model flies, far
+    cheaper than ``ambiance``: docs/performance.md, "Per-run overheads"),
     and that of :func:`mach` from :data:`MACH_KERNEL_BAND` below :data:`MAX_MACH` on, so that
     every verdict and message is the one :func:`mach` gives."""
     from .environment.atmosphere import isa_core
