@@ -46,13 +46,13 @@ from ..analysis.study import free_and_fixed
 from ..analysis.trim import TrimError, trim_state
 from ..control import with_wing_damping
 from ..core.rhs import OUTPUTS
-from ..environment.turbulence import Dryden, dryden_sample_core
+from ..environment.turbulence import Dryden, dryden_ned_core, dryden_record
 from ..errors import FreewingError
 from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
 from ..scenarios.reduced_g import ReducedG, setup
 from ..simulation import loop, simulate
-from ..simulation.simulate import dryden_ned, make_result, prepare, rk4_reason
+from ..simulation.simulate import make_result, prepare, rk4_reason
 from .spec import CampaignSpec, Item, code_version
 
 #: Reduced-g metrics kept per run (:func:`freewing.scenarios.reduced_g_metrics`; s, g, m, m/s).
@@ -196,12 +196,15 @@ class CampaignSetup:
         """{item key: row} of the items of one variant."""
         f = self.flights[group[0].case, group[0].wing]
         rows, preps, ok = {}, [], []
-        for it in group:
+        # the runs' gust records in one block: one large allocation (huge pages) instead of
+        # one fresh 4 kB page fault per 512 samples (docs/performance.md, "Per-run overheads")
+        records = np.empty((len(group), self._gust_kernel()[1], 3))
+        for it, record in zip(group, records, strict=True):
             row = rows[it.key] = self._new_row(it)
             try:
                 x0, offsets = self.initial_state(it)
                 row.update(offsets)
-                gust = dryden_ned(self._dryden(it.seed), x0[5])
+                gust = self._gust_ned(it.seed, x0[5], out=record)
                 preps.append(prepare(f.model, x0, self.spec.t_final, self.spec.dt,
                                      f.controllers, f.inputs, gust, None, self.spec.gust_dt,
                                      method="rk4"))  # fmt: skip
@@ -234,15 +237,31 @@ class CampaignSetup:
                 rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"
         return rows
 
-    def _dryden(self, seed) -> np.ndarray:
-        """``self.turbulence.sample(t_final, gust_dt, seed)`` with the filter's discretisation
-        (a matrix exponential) computed once: the same draws and the same compiled filter."""
+    def _gust_kernel(self):
+        """(the Dryden filter's kernel arrays at gust_dt, samples per record), computed once
+        (the discretisation is a matrix exponential)."""
         if getattr(self, "_kernel", None) is None:
-            self._kernel = self.turbulence.kernel_arrays(self.spec.gust_dt)
-        k = self._kernel
-        n = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
+            self._kernel = (self.turbulence.kernel_arrays(self.spec.gust_dt),
+                            len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt)))
+        return self._kernel
+
+    def _dryden(self, seed) -> np.ndarray:
+        """``self.turbulence.sample(t_final, gust_dt, seed)`` bit for bit: the same draws and
+        the same record (:func:`freewing.environment.turbulence.dryden_record`)."""
+        k, n = self._gust_kernel()
         noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
-        return dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise)
+        return dryden_record(k, noise)
+
+    def _gust_ned(self, seed, psi: float, out=None) -> np.ndarray:
+        """``dryden_ned(self._dryden(seed), psi)`` bit for bit: the NED record ``simulate`` flies
+        for ``gust=Dryden(...)`` from the heading psi (rad;
+        :func:`freewing.simulation.simulate.dryden_ned`), by the compiled
+        :func:`freewing.environment.turbulence.dryden_ned_core`; into ``out`` (n, 3),
+        C-contiguous, if given."""
+        uvw = self._dryden(seed)
+        ned = np.empty_like(uvw) if out is None else out
+        dryden_ned_core(uvw, math.cos(psi), math.sin(psi), ned)
+        return ned
 
     @staticmethod
     def _new_row(item: Item) -> dict:
