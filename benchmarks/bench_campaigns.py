@@ -7,7 +7,8 @@ Run from the repository root::
 
 Scenario: trimmed level flight at 150 m/s in Dryden turbulence (u, w; sigma 1 m/s, L 300 m),
 free wing uncontrolled, 60 s per run (``CampaignSpec("level", cases=("none",))``), RK4 step
-``--dt`` (default 1/100 s), gust record 1/800 s.
+``--dt`` (default the campaigns' ``CAMPAIGN_DT`` = 1/50 s, elevator servo integrated exactly),
+gust record 1/800 s.
 
 1. Baseline: one run through ``freewing.simulation.simulate(method="rk4")`` (warm; median of
    5), at the old default step 1/800 s and at the campaign step.
@@ -37,6 +38,7 @@ import time
 import numpy as np
 
 from freewing.campaigns import CampaignSetup, CampaignSpec, run_campaign
+from freewing.campaigns.spec import CAMPAIGN_DT
 from freewing.campaigns.stats import mean_interval
 from freewing.simulation import DEFAULT_DT, simulate
 
@@ -52,7 +54,7 @@ def baseline(dt: float, reps: int = 5) -> float:
     for k in range(reps + 1):
         t0 = time.perf_counter()
         simulate(f.model, f.x0, T_FINAL, dt=dt, inputs=f.inputs, gust=s.turbulence, seed=k,
-                 gust_dt=DEFAULT_DT, method="rk4")
+                 gust_dt=DEFAULT_DT, method="rk4", exact_servo=True)
         times.append(time.perf_counter() - t0)
     return statistics.median(times[1:])
 
@@ -67,7 +69,7 @@ def accuracy(n: int, dt_campaign: float) -> tuple[list[dict], list[str]]:
                                 "window_end_s")),
     ):  # fmt: skip
         ref = None
-        for dt in sorted({1 / 800, 1 / 400, 1 / 200, 1 / 100, dt_campaign}, reverse=False):
+        for dt in sorted({1 / 800, 1 / 200, 1 / 100, 1 / 50, dt_campaign}, reverse=False):
             spec = CampaignSpec(scenario, runs=n, seed=99, cases=(case,), dt=dt,
                                 gust_dt=1 / 800)  # fmt: skip
             s = CampaignSetup(spec)
@@ -172,7 +174,8 @@ def main(argv=None):
     ap.add_argument("--runs", type=int, default=1000)
     ap.add_argument("--serial-runs", type=int, default=None,
                     help="runs of the serial engine (default --runs)")
-    ap.add_argument("--dt", type=float, default=1 / 100, help="campaign step, s")
+    ap.add_argument("--dt", type=float, default=CAMPAIGN_DT,
+                    help="campaign step, s (default the campaigns' own, CAMPAIGN_DT)")
     ap.add_argument("--accuracy-runs", type=int, default=20)
     ap.add_argument("--cost-only", action="store_true",
                     help="only the per-run cost beside JSBSim in this process")
