@@ -20,8 +20,8 @@ from freewing.environment.turbulence import (
     dryden_step_core,
     is_block_diagonal,
 )
-from freewing.simulation.simulate import dryden_ned
 from freewing.errors import ConfigError
+from freewing.simulation.simulate import dryden_ned
 
 CASES = [
     {},  # the paper's case: L = 300 m, sigma = 1 m/s, V = 150 m/s
