@@ -17,6 +17,12 @@ written into a staging folder beside ``<out>`` (``.<name>.staging-<pid>-*``) tog
 ``manifest.json`` (the SHA-256 of every file of the set) and swapped with ``<out>`` by one
 atomic rename, so a run killed at any moment leaves the old complete set or the new one, never
 a mix; the next run removes what a killed run left behind.
+
+On a machine with a second core, the stages that read no other stage's result and take the
+longest beyond the paper (:data:`BESIDE`: the three-axis turbulence and the whole mission)
+are computed in a second process while this one computes the paper's stages
+(:func:`_beside`); their results are the same (the same code, the same inputs), only the
+wall time changes. The second process writes nothing: this one caches and publishes.
 """
 
 from __future__ import annotations
@@ -31,6 +37,49 @@ from pathlib import Path
 from ..errors import FreewingError
 
 DEFAULT_OUT = Path("freewing-results")
+#: Stages computed in a second process when one more core is free (module docstring).
+BESIDE: tuple[str, ...] = ("three-axis", "mission")
+
+
+def _cores() -> int:
+    """CPU cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _compute_stage(name: str, aircraft):
+    """The StageResult of stage ``name`` of :func:`freewing.report.stages.stages` for
+    ``aircraft`` (run in the second process)."""
+    from .stages import stages
+
+    st = next(st for st in stages() if st.name == name)
+    return st.compute(aircraft, **st.params)
+
+
+def _beside(cache, aircraft, todo):
+    """{stage name: cached value or a Future of its StageResult} for the :data:`BESIDE`
+    stages of ``todo``: those in the cache are loaded, the others submitted to a second
+    process (spawned: no state of this one is shared) if there are two cores, else left to
+    the main loop. Returns (values, pool or None)."""
+    values, missing = {}, []
+    for st in todo:
+        if st.name in BESIDE:
+            hit, value = cache.load(st.name, st.params)
+            if hit:
+                values[st.name] = value
+            else:
+                missing.append(st.name)
+    if not missing or _cores() < 2:
+        return values, None
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+    for name in missing:
+        values[name] = pool.submit(_compute_stage, name, aircraft)
+    return values, pool
 
 
 @dataclass(frozen=True)
@@ -152,13 +201,23 @@ def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool =
     cache = StageCache(out / ".cache", {"aircraft": aircraft.content_hash(),
                                         "version": __version__, "source": src}, fresh)
     outputs, records = {}, []
-    for st in stages():
-        listener.start(st.name, st.title)
-        t0 = time.perf_counter()
-        outputs[st.name], hit = cache.get(st.name, st.params,
-                                          lambda st=st: st.compute(aircraft, **st.params))
-        records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
-        listener.finish(records[-1])
+    beside, pool = _beside(cache, aircraft, stages())
+    try:
+        for st in stages():
+            listener.start(st.name, st.title)
+            t0 = time.perf_counter()
+            if st.name in beside and not hasattr(beside[st.name], "result"):
+                outputs[st.name], hit = beside[st.name], True  # loaded from the cache
+            elif st.name in beside:  # computed in the second process: wait, then cache it
+                outputs[st.name], hit = cache.get(st.name, st.params, beside[st.name].result)
+            else:
+                outputs[st.name], hit = cache.get(st.name, st.params,
+                                                  lambda st=st: st.compute(aircraft, **st.params))
+            records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
+            listener.finish(records[-1])
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
     meta = _meta(aircraft, config, src)
     results = results_mod.build(meta, {k: v.data for k, v in outputs.items()})
     results["model"] = model_of(aircraft)
