@@ -49,7 +49,7 @@ from numba import njit
 
 import freewing as fw
 from freewing.core import eom, rhs
-from freewing.core.aero import N_DIAG
+from freewing.core.aero import CTRL_AILERON, CTRL_RUDDER, N_DIAG
 
 N_STATES = 64  # distinct states cycled through in the compiled loops
 AGREEMENT_TOL = 1e-9
@@ -169,6 +169,7 @@ t0 = clock()
 import numpy as np
 import freewing as fw
 from freewing.core import eom, rhs
+from freewing.core.aero import N_CTRL, N_DIAG
 t1 = clock()
 model = fw.FreeWing(fw.Aircraft.reference())
 t2 = clock()
@@ -176,8 +177,8 @@ x = np.zeros(14); x[2] = -1000.0; x[7] = 150.0
 model.derivatives(x)
 t3 = clock()
 a = model.arrays
-rhs.free_wing_rhs(x, np.zeros(9), *a.rhs_args(), 0.0, True, False, 0, np.empty(14),
-                  np.zeros(12))
+rhs.free_wing_rhs(x, np.zeros(N_CTRL), *a.rhs_args(), 0.0, True, False, 0, np.empty(14),
+                  np.zeros(N_DIAG))
 eom.state_derivative(x, np.zeros(7), np.zeros(7), a.MC, a.GC, False, np.empty(14))
 t4 = clock()
 print(json.dumps({"import": t1 - t0, "coefficients": t2 - t1, "derivatives": t3 - t2,
@@ -226,7 +227,8 @@ def main(argv=None):
     X = flight_states(rng, N_STATES)
     F = rng.normal(size=7) * np.array([500, 500, 500, 100, 100, 100, 10])
     F_wdot = np.zeros(7)
-    ctrl = np.array([-0.02, 900.0, 0.0, 0.5, -0.3, 0.2, 0.5, -0.3, 0.2])
+    # (elevator, thrust, hinge moment, wing gust, tail gust, aileron, rudder): freewing.core.aero
+    ctrl = np.array([-0.02, 900.0, 0.0, 0.5, -0.3, 0.2, 0.5, -0.3, 0.2, 0.0, 0.0])
     xdot = np.empty(14)
     diag = np.zeros(N_DIAG)
 
@@ -253,7 +255,8 @@ def main(argv=None):
         n, rep)  # fmt: skip
     # lateral-directional terms: the states already have sideslip and rates; with aileron and
     # rudder deflected the two aileron strips are evaluated as well
-    ctrl_lat = np.concatenate([ctrl, [0.02, 0.01]])
+    ctrl_lat = ctrl.copy()
+    ctrl_lat[[CTRL_AILERON, CTRL_RUDDER]] = 0.02, 0.01
     t_lat, c_lat = best_ns_per_call(
         lambda k: _loop_free_wing_rhs(k, X, ctrl_lat, *a.rhs_args(), model.damping,
                                       model.aerodynamics, model.locked, 0, xdot, diag),

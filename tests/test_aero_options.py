@@ -27,7 +27,7 @@ def trimmed():
 
 def _diag(model, x, wing_gust, tail_gust):
     a = model.arrays
-    ctrl = np.array([0.0, 0.0, 0.0, *wing_gust, *tail_gust])
+    ctrl = np.array([0.0, 0.0, 0.0, *wing_gust, *tail_gust, 0.0, 0.0])  # Inputs.as_array
     diag = np.zeros(N_DIAG)
     aero_forces(np.asarray(x, float), ctrl, a.JRC, a.JLC, a.RRC, a.RLC, a.ap, np.zeros(7),
                 np.zeros(7), diag)  # fmt: skip

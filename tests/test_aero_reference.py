@@ -100,8 +100,8 @@ def ap_vector(a):
         **{f"pg_{s}_{k}": 1.0 for s in "whv" for k in ("a2", "t2", "den")},
         # the lateral-directional estimates of issue 15 (freewing.aerodynamics.lateral) at
         # their neutral values: sidewash factor 1, no body side force or Munk yaw moment, no
-        # sweep or wing-body dihedral terms; the aileron and rudder entries are not read with
-        # a 9-vector ctrl (no deflection). So the reference stays the model it writes out; the
+        # sweep or wing-body dihedral terms; the aileron and rudder entries are not used with
+        # aileron and rudder at 0 (random_ctrl). So the reference stays the model it writes out; the
         # lateral terms have their own checks (tests/test_lateral.py: Newton-Euler with the
         # aileron loads, closed forms of the C_l_beta terms, symmetric flight bit-identical).
         "b": 2.0 * a["ac"][1], "aileron_lift": 1.0, "aileron_cm": -0.5, "aileron_arm": 0.5,
@@ -126,7 +126,7 @@ def random_state(rng):
 
 
 def random_ctrl(rng, wind=True):
-    ctrl = np.zeros(9)
+    ctrl = np.zeros(aero.N_CTRL)  # aileron and rudder 0
     ctrl[0] = rng.uniform(-0.2, 0.2)
     ctrl[1] = rng.uniform(0, 800)
     ctrl[2] = rng.uniform(-100, 100)

@@ -16,17 +16,18 @@ from freewing.control import (
 )
 from freewing.control.controllers import pack
 from freewing.control.kernels import apply_controls, controller_rates
+from freewing.core.aero import N_CTRL
 from freewing.core.rhs import G0
 from freewing.simulation import simulate
 
 AC = fw.Aircraft.reference()
 DE0, M_FF = 0.03, 20.0  # held elevator (rad) and feed-forward hinge moment (N m)
-U_OPEN = np.array([DE0, 0.0, M_FF, 0, 0, 0, 0, 0, 0], float)
+U_OPEN = np.array([DE0, 0.0, M_FF, 0, 0, 0, 0, 0, 0, 0, 0], float)  # Inputs.as_array
 
 
 def rates(p, z, alpha, n_z):
     """(zdot, ctrl) of the compiled controller laws."""
-    ctrl = np.zeros(9)
+    ctrl = np.zeros(N_CTRL)
     m_cmd = apply_controls(np.asarray(z, float), U_OPEN, p, ctrl)
     zdot = np.empty(4)
     controller_rates(np.asarray(z, float), alpha, n_z, U_OPEN, m_cmd, p, zdot)

@@ -11,6 +11,7 @@ from freewing.analysis.study import step_responses
 from freewing.analysis.trim import trim
 from freewing.cli import main
 from freewing.control import AlphaController, with_wing_damping
+from freewing.core.aero import N_CTRL
 from freewing.scenarios import CASES, run_scenario, setup
 from freewing.simulation import DEFAULT_DT, simulate
 from freewing.simulation.loop import _airspeed_below, _cubic_lag, _lag
@@ -130,13 +131,13 @@ def test_zero_airspeed_is_an_end_reason_not_an_exception(level, method):
     with pytest.raises(ValueError, match="airspeed is zero"):
         simulate(model, x0, 1.0, inputs=fw.Inputs(elevator=tr.elevator, gust=tuple(v_ned)),
                  method=method)  # fmt: skip
-    ctrl = np.zeros(9)
+    ctrl = np.zeros(N_CTRL)
     ctrl[3:6] = v_ned
     assert _airspeed_below(x0, ctrl, True, 1e-6)
     ctrl[5] += 1e-3
     assert not _airspeed_below(x0, ctrl, True, 1e-6)
     x0[7:10] = 0.0
-    assert _airspeed_below(x0, np.zeros(9), False, 1e-6)
+    assert _airspeed_below(x0, np.zeros(N_CTRL), False, 1e-6)
 
 
 def test_violent_hinge_step_ends_quickly_with_a_reason():

@@ -113,7 +113,7 @@ def test_wing_interaction_term_closes_the_momentum_balance(cases):
         X = S2 * s**2 + S1 * xd[13] + 2 * np.cross(w, S1 * s) + np.cross(wd, S) + np.cross(
             w, np.cross(w, S))
         f = G0 * np.array([r["n_x"][k], r["n_y"][k], -r["n_z"][k]])
-        ctrl = np.array([r["elevator"][k], 0, r["hinge_moment"][k], 0, 0, 0, 0, 0, 0])
+        ctrl = np.array([r["elevator"][k], 0, r["hinge_moment"][k], 0, 0, 0, 0, 0, 0, 0, 0])
         F, Fw = np.zeros(7), np.zeros(7)
         aero_forces(x, ctrl, a.JRC, a.JLC, a.RRC, a.RLC, a.ap, F, Fw, np.zeros(N_DIAG))
         F_ext = F[:3] + Fw[:3] * xd[9] + np.array([r["thrust"][k], 0, 0])

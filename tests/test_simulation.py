@@ -9,6 +9,7 @@ import pytest
 import freewing as fw
 from freewing.analysis.trim import trim
 from freewing.control import AlphaController, NzController, with_wing_damping
+from freewing.core.aero import N_CTRL
 from freewing.core.rhs import G0, OUTPUTS
 from freewing.environment import Dryden
 from freewing.scenarios import CASES, run_scenario
@@ -171,7 +172,7 @@ def test_stall_margin_event(level):
 
 def test_gust_interpolation_and_tail_delay(level):
     rec = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [3.0, 2.0, 1.0]])
-    out = np.zeros(9)
+    out = np.zeros(N_CTRL)  # a control vector: wing gust at 3:6, tail gust at 6:9
     gust_at(rec, 0.5, 0.25, out, 3)
     np.testing.assert_allclose(out[3:6], [0.5, 1.0, 1.5])
     out[:] = 0.0

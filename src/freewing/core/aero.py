@@ -61,7 +61,9 @@ import math
 from numba import njit
 
 from ..aerodynamics.parameters import AERO_INDEX as _AI
+from ..aerodynamics.parameters import AERO_PARAMETERS as _AP
 from ..environment.atmosphere import isa_core
+from . import checks as ck
 from .eom import at_theta_w, borrow, stack_empty, state_trig
 
 _jit = njit(cache=True)
@@ -75,12 +77,18 @@ DIAGNOSTICS: tuple[str, ...] = (
     "aileron_hinge_moment_right", "aileron_hinge_moment_left",
 )  # fmt: skip
 #: Indices of the lateral-directional parameters (:mod:`freewing.aerodynamics.lateral`) in the
-#: aerodynamic-parameter vector, and of aileron and rudder in ctrl (read only if ctrl has them).
+#: aerodynamic-parameter vector, and of aileron and rudder in the control vector ctrl.
 _B, _DA_CL, _DA_CM, _DA_ARM, _TAU_R, _SIDEWASH, _CYB_B, _CNB_B, _CLB_SWEEP, _CLB_BODY = (
     _AI[k] for k in ("b", "aileron_lift", "aileron_cm", "aileron_arm", "tau_r", "fin_sidewash",
                      "cyb_b", "cnb_b", "clb_sweep", "clb_body"))  # fmt: skip
 CTRL_AILERON, CTRL_RUDDER = 9, 10
+#: Length of the control vector ctrl of the kernels (:meth:`freewing.model.Inputs.as_array`:
+#: elevator, thrust, hinge moment, wing gust u, v, w, tail gust u, v, w, aileron, rudder).
+N_CTRL = CTRL_RUDDER + 1
 N_DIAG = len(DIAGNOSTICS)
+#: Length of the aerodynamic-parameter vector ap.
+N_AERO = len(_AP)
+
 
 
 @_jit
@@ -124,33 +132,54 @@ def _add_fuselage_point_force(rx, ry, rz, fx, fy, fz, F):
 
 
 @_inline
-def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, F):
-    """Loads of one wing half; adds its generalized forces to F and returns (alpha_w,
-    d alpha_w/d w, d alpha_w/d theta_w, lift, alpha_w*). basis: (cos, sin, cos 2, sin 2) of
-    theta_w; wind, wind_t: the wind at the wing and at the tail, fuselage axes; alpha_w* the
-    effective angle of attack with wind_t (for the downwash, see the module docstring);
-    lift_factor: compressibility factor of the lift slope (1 = incompressible)."""
+def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, F):
+    """Loads of one wing half and of its aileron; adds their generalized forces to F and returns
+    (alpha_w, d alpha_w/d w, d alpha_w/d theta_w, lift, alpha_w*, aileron hinge moment).
+    basis: (cos, sin, cos 2, sin 2) of theta_w; wind, wind_t: the wind at the wing and at the
+    tail, fuselage axes; alpha_w* the effective angle of attack with wind_t (for the downwash,
+    see the module docstring); lift_factor: compressibility factor of the lift slope (1 =
+    incompressible); flap: the half's aileron deflection (rad, trailing edge down positive; 0
+    skips the aileron) and arm (m) the flapped strip's centre along the half's y axis from its
+    ac (:func:`_aileron_loads`); lift is the half's lift without the aileron's."""
     # J: partial velocities of the ac (wing axes), sum_k JC[k] b_k; columns 7 and 8: its air
-    # velocity v and dv/dtheta_w at fixed omega and wind; T: the difference of the air velocity
-    # with the tail's wind, R^T (wind - wind_t)
+    # velocity v and dv/dtheta_w at fixed omega and wind; W: the wing rotation R (wing ->
+    # fuselage axes), whose transpose is also J's translation columns (a rigid body's point
+    # moves with the fuselage's u, v, w); T: the difference of the air velocity with the tail's
+    # wind, R^T (wind - wind_t)
     J = stack_empty(3, 9)
+    W = stack_empty(3, 3)
     T = stack_empty(1, 3)[0]
     gusty = wind[0] != 0.0 or wind[1] != 0.0 or wind[2] != 0.0
     gust_differs = wind[0] != wind_t[0] or wind[1] != wind_t[1] or wind[2] != wind_t[2]
     for i in range(3):
+        r0, d0 = at_theta_w(RC, 0, i, basis)
+        r1, d1 = at_theta_w(RC, 1, i, basis)
+        r2, d2 = at_theta_w(RC, 2, i, basis)
+        W[0, i], W[1, i], W[2, i] = r0, r1, r2
+        J[i, 0], J[i, 1], J[i, 2] = r0, r1, r2
         v = 0.0
+        v += r0 * x[7]
+        v += r1 * x[8]
+        v += r2 * x[9]
         dv = 0.0
-        for j in range(7):
+        dv += d0 * x[7]
+        dv += d1 * x[8]
+        dv += d2 * x[9]
+        for j in range(3, 7):
             J[i, j], dJ = at_theta_w(JC, i, j, basis)
             v += J[i, j] * x[7 + j]
             dv += dJ * x[7 + j]
         T[i] = 0.0
         if gusty or gust_differs:  # minus R^T wind (wing axes)
-            for j in range(3):
-                R, dR = at_theta_w(RC, j, i, basis)
-                v -= R * wind[j]
-                dv -= dR * wind[j]
-                T[i] += R * (wind[j] - wind_t[j])
+            v -= r0 * wind[0]
+            dv -= d0 * wind[0]
+            T[i] += r0 * (wind[0] - wind_t[0])
+            v -= r1 * wind[1]
+            dv -= d1 * wind[1]
+            T[i] += r1 * (wind[1] - wind_t[1])
+            v -= r2 * wind[2]
+            dv -= d2 * wind[2]
+            T[i] += r2 * (wind[2] - wind_t[2])
         J[i, 7] = v
         J[i, 8] = dv
     v0, v1, v2 = J[0, 7], J[1, 7], J[2, 7]
@@ -163,7 +192,7 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, F):
     if ap[33] != 0.0:
         omega_y = x[13]
         for i in range(3):
-            omega_y += at_theta_w(RC, i, 1, basis)[0] * x[10 + i]
+            omega_y += W[i, 1] * x[10 + i]
         alpha_q = 0.5 * ap[1] * omega_y / V
     CL = lift_factor * ap[5] * (alpha + alpha_q - ap[6])
     CD = ap[7] + ap[8] * CL * CL
@@ -176,15 +205,25 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, F):
     f0 = f_h * v0
     f1 = f_h * v1
     f2 = -k * (CL * vh + CD * v2)
+    # moment about the ac (wing axes) on the wing body: C_m_ac and the thin-airfoil pitch-rate
+    # moment -(pi/4) c omega_y / V = -(pi/2) alpha_q about the wing y axis
+    m0 = m2 = 0.0
+    m1 = qS * ap[1] * (ap[9] - 0.5 * math.pi * alpha_q)
+    hinge = 0.0
+    if flap != 0.0:
+        a0, a1, a2, am0, am1, am2 = _aileron_loads(ap, qS, k, CL, v0, v1, v2, vh, tan_alpha,
+                                                   lift_factor, flap, arm)  # fmt: skip
+        hinge = J[0, 6] * a0 + J[1, 6] * a1 + J[2, 6] * a2 + am1
+        f0 += a0
+        f1 += a1
+        f2 += a2
+        m0, m1, m2 = am0, m1 + am1, am2
     for j in range(7):
         F[j] += J[0, j] * f0 + J[1, j] * f1 + J[2, j] * f2
-    if ap[9] != 0.0 or alpha_q != 0.0:  # C_m_ac (and the thin-airfoil pitch-rate moment
-        # -(pi/4) c omega_y / V = -(pi/2) alpha_q) about the wing y axis, on the wing body:
-        # J_Omega^T (0, M, 0)
-        M = qS * ap[1] * (ap[9] - 0.5 * math.pi * alpha_q)
+    if m0 != 0.0 or m1 != 0.0 or m2 != 0.0:  # J_Omega^T m: rotated to fuselage axes, and e_7
         for i in range(3):
-            F[3 + i] += at_theta_w(RC, i, 1, basis)[0] * M
-        F[6] += M
+            F[3 + i] += W[i, 0] * m0 + W[i, 1] * m1 + W[i, 2] * m2
+        F[6] += m1
     # gradient of alpha with respect to the wing-axis air velocity
     g0 = -tan_alpha * v0 / V2
     g1 = -tan_alpha * v1 / V2
@@ -195,7 +234,29 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, F):
     if gust_differs:  # the same air velocity with the tail's wind
         t0, t1, t2 = v0 + T[0], v1 + T[1], v2 + T[2]
         alpha_t = math.atan2(t2, math.sqrt(t0 * t0 + t1 * t1))
-    return alpha, dadw, dadth, qS * CL, alpha_t + alpha_q
+    return alpha, dadw, dadth, qS * CL, alpha_t + alpha_q, hinge
+
+
+@_inline
+def _aileron_loads(ap, qS, k, CL, v0, v1, v2, vh, tan_alpha, lift_factor, flap, arm):
+    """Force (wing axes, N) and moment about the ac (wing axes, N m) of one half's aileron,
+    deflected ``flap`` rad (trailing edge down positive): the lift change Delta C_L =
+    ap[aileron_lift] flap of the half (and the induced-drag change it causes, with the half's
+    C_L including the compressibility and thin-airfoil terms) at the flapped strip's spanwise
+    centre, ``arm`` m along the half's y axis from its ac, and the section pitching moment
+    Delta C_m = ap[aileron_cm] flap on the wing body [Strip, Glauert in
+    :mod:`freewing.aerodynamics.lateral`]. The air velocity (v0, v1, v2) (|(v0, v1)| = vh),
+    qS = q S/2, k = qS / V and tan_alpha = v2 / vh are the half's, from :func:`_wing_half`;
+    lift_factor (the wing's compressibility factor) scales Delta C_L, which is proportional to
+    the wing's lift slope."""
+    dCL = lift_factor * ap[_DA_CL] * flap
+    dCD = ap[8] * (2.0 * CL + dCL) * dCL
+    f_h = k * (dCL * tan_alpha - dCD)  # directions as the half's lift and drag
+    f0 = f_h * v0
+    f1 = f_h * v1
+    f2 = -k * (dCL * vh + dCD * v2)
+    # moment about the ac of the force at the strip (arm along y_w) and the flap's C_m
+    return f0, f1, f2, arm * f2, qS * ap[1] * ap[_DA_CM] * flap, -arm * f0
 
 
 @_inline
@@ -207,74 +268,36 @@ def _compressibility(ap, b2, offset):
     return ap[offset + 2] / (2.0 + math.sqrt(4.0 + ap[offset] * (b2 + ap[offset + 1])))
 
 
-@_inline
-def _aileron_half(x, basis, JC, RC, wind, ap, rho, flap, arm, lift, lift_factor, F):
-    """Loads of one half's aileron, deflected ``flap`` rad (trailing edge down positive): the
-    lift change Delta C_L = ap[aileron_lift] flap of the half (and the induced-drag change it
-    causes) at the flapped strip's spanwise centre, ``arm`` m along the half's y axis from its
-    ac, and the section pitching moment Delta C_m = ap[aileron_cm] flap on the wing body [Strip,
-    Glauert in :mod:`freewing.aerodynamics.lateral`]. The ac's air velocity and directions are
-    those of :func:`_wing_half`; ``lift`` (N) is that half's lift from :func:`_wing_half`, so its
-    C_L (with the compressibility and thin-airfoil terms) enters the induced-drag change, and
-    ``lift_factor`` (the wing's compressibility factor) scales Delta C_L, which is proportional
-    to the wing's lift slope. Adds the generalized forces to F; returns the hinge-moment part
-    (F[6] increment, N m)."""
-    J = stack_empty(3, 7)
-    R = stack_empty(3, 3)  # wing -> fuselage axes
-    va = stack_empty(1, 3)[0]
-    for i in range(3):
-        for j in range(3):
-            R[i, j] = at_theta_w(RC, i, j, basis)[0]
-    for i in range(3):
-        v = 0.0
-        for j in range(7):
-            # the translation columns are the rotation itself (a rigid body's point moves with
-            # the fuselage's u, v, w): J[:, :3] = R^T
-            J[i, j] = R[j, i] if j < 3 else at_theta_w(JC, i, j, basis)[0]
-            v += J[i, j] * x[7 + j]
-        va[i] = v - (R[0, i] * wind[0] + R[1, i] * wind[1] + R[2, i] * wind[2])
-    v0, v1, v2 = va[0], va[1], va[2]
-    vh2 = v0 * v0 + v1 * v1
-    V2 = vh2 + v2 * v2
-    V = math.sqrt(V2)
-    vh = math.sqrt(vh2)
-    qS = 0.5 * rho * V2 * 0.5 * ap[0]
-    CL = lift / qS
-    dCL = lift_factor * ap[_DA_CL] * flap
-    dCD = ap[8] * (2.0 * CL + dCL) * dCL
-    k = qS / V
-    f_h = k * (dCL * v2 / vh - dCD)  # as in _wing_half
-    f0 = f_h * v0
-    f1 = f_h * v1
-    f2 = -k * (dCL * vh + dCD * v2)
-    hinge = 0.0
-    for j in range(7):
-        dF = J[0, j] * f0 + J[1, j] * f1 + J[2, j] * f2
-        F[j] += dF
-        if j == 6:
-            hinge += dF
-    # moment about the ac of the force at the strip (arm along y_w) and the flap's C_m, wing axes
-    m0, m1, m2 = arm * f2, qS * ap[1] * ap[_DA_CM] * flap, -arm * f0
-    for i in range(3):
-        F[3 + i] += R[i, 0] * m0 + R[i, 1] * m1 + R[i, 2] * m2
-    F[6] += m1
-    return hinge + m1
-
-
 @_jit
 def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     """Add the aerodynamic generalized forces to F (7,) and their w_dot part to F_wdot (7,).
 
-    x: state (14,); ctrl: (elevator rad, thrust N, hinge moment N m, wing gust u, v, w, tail
-    gust u, v, w[, aileron rad, rudder rad]) with gusts in m/s, NED axes (a 9-vector means no
-    aileron and rudder deflection); JRC/JLC (5,3,7): partial velocities of the right/
-    left wing ac; RRC/RLC (5,3,3): wing rotations; ap: aerodynamic parameters
-    (:data:`freewing.aerodynamics.parameters.AERO_PARAMETERS`); diag (N_DIAG,): diagnostics.
+    x: state (14,); ctrl (N_CTRL,): (elevator rad, thrust N, hinge moment N m, wing gust u, v,
+    w, tail gust u, v, w, aileron rad, rudder rad) with gusts in m/s, NED axes; JRC/JLC
+    (5,3,7): partial velocities of the right/left wing ac; RRC/RLC (5,3,3): wing rotations; ap:
+    aerodynamic parameters (:data:`freewing.aerodynamics.parameters.AERO_PARAMETERS`); diag
+    (N_DIAG,): diagnostics. Vectors of another length (x, ctrl, ap, F, F_wdot, diag) raise
+    :class:`freewing.core.checks.KernelArgumentError` (a ValueError) naming them.
     """
     x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag = (
         borrow(x), borrow(ctrl), borrow(JRC), borrow(JLC), borrow(RRC), borrow(RLC), borrow(ap),
         borrow(F), borrow(F_wdot), borrow(diag))  # fmt: skip
-    trig = state_trig(x)
+    if (x.shape[0] != 14 or ctrl.shape[0] != N_CTRL or ap.shape[0] != N_AERO
+            or F.shape[0] != 7 or F_wdot.shape[0] != 7 or diag.shape[0] != N_DIAG):
+        lengths = (x.shape[0], ctrl.shape[0], ap.shape[0], F.shape[0], F_wdot.shape[0],
+                   diag.shape[0])  # fmt: skip
+        raise ck.KernelArgumentError(ck.AERO_FORCES, lengths, (14, N_CTRL, N_AERO, 7, 7, N_DIAG))
+    add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, state_trig(x), F, F_wdot, diag)
+
+
+@_jit
+def add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag):
+    """:func:`aero_forces` without the checks, with the values of
+    :func:`freewing.core.eom.state_trig` given (the full right-hand side shares them with the
+    mechanics)."""
+    x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag = (
+        borrow(x), borrow(ctrl), borrow(JRC), borrow(JLC), borrow(RRC), borrow(RLC), borrow(ap),
+        borrow(F), borrow(F_wdot), borrow(diag))  # fmt: skip
     cw, sw = trig[6], trig[7]
     basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)
     rho, _, _, sound = isa_core(-x[2])
@@ -305,10 +328,12 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
         k_h = _compressibility(ap, b2, 38)
         k_v = _compressibility(ap, b2, 41)
 
-    # wing halves
+    # wing halves, each with its aileron: positive d_a is the right trailing edge up, the left
+    # down (rolls right)
     wind_t = (wt0, wt1, wt2)
-    res_r = _wing_half(x, basis, JRC, RRC, wind_w, wind_t, ap, rho, k_w, F)
-    res_l = _wing_half(x, basis, JLC, RLC, wind_w, wind_t, ap, rho, k_w, F)
+    d_a = ctrl[CTRL_AILERON]
+    res_r = _wing_half(x, basis, JRC, RRC, wind_w, wind_t, ap, rho, k_w, -d_a, ap[_DA_ARM], F)
+    res_l = _wing_half(x, basis, JLC, RLC, wind_w, wind_t, ap, rho, k_w, d_a, -ap[_DA_ARM], F)
     alpha_w = 0.5 * (res_r[4] + res_l[4])
     dadw = 0.5 * (res_r[1] + res_l[1])
     dadth = 0.5 * (res_r[2] + res_l[2])
@@ -340,28 +365,19 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     beta_f = math.asin(vf1 / math.sqrt(Vf2))
     # lateral: the sidewash factor (1 + d sigma/d beta) on the fin's local sideslip; rudder
     # trailing edge left (positive) is a negative fin angle (side force to +y)
-    n_ctrl = ctrl.shape[0]
-    d_r = ctrl[CTRL_RUDDER] if n_ctrl > CTRL_RUDDER else 0.0
-    beta_f = ap[_SIDEWASH] * beta_f - ap[_TAU_R] * d_r
+    beta_f = ap[_SIDEWASH] * beta_f - ap[_TAU_R] * ctrl[CTRL_RUDDER]
     Y = 0.5 * rho * Vf2 * ap[25] * ap[20] * k_v * ap[24] * beta_f
     s_f, c_f = _direction(vf1, vf0)  # side-force direction (sin beta_xy, -cos beta_xy, 0)
     _add_fuselage_point_force(rx, ry, rz, Y * s_f, -Y * c_f, 0.0, F)
 
     # lateral-directional terms of freewing.aerodynamics.lateral: body side force and Munk
-    # yawing moment, the estimated (sweep, wing-body) parts of the dihedral effect, ailerons
+    # yawing moment, the estimated (sweep, wing-body) parts of the dihedral effect
     beta = math.asin(va1 / V)
     qSb = qbar * S * ap[_B]
     CL_w = (res_r[3] + res_l[3]) / (qbar * S)
     F[1] += qbar * S * ap[_CYB_B] * beta
     F[3] += qSb * (ap[_CLB_SWEEP] * CL_w + ap[_CLB_BODY]) * beta
     F[5] += qSb * ap[_CNB_B] * beta
-    d_a = ctrl[CTRL_AILERON] if n_ctrl > CTRL_AILERON else 0.0
-    hinge_r = hinge_l = 0.0
-    if d_a != 0.0:  # positive: right trailing edge up, left down (rolls right)
-        hinge_r = _aileron_half(x, basis, JRC, RRC, wind_w, ap, rho, -d_a, ap[_DA_ARM],
-                                res_r[3], k_w, F)
-        hinge_l = _aileron_half(x, basis, JLC, RLC, wind_w, ap, rho, d_a, -ap[_DA_ARM],
-                                res_l[3], k_w, F)
 
     diag[0] = alpha
     diag[1] = V
@@ -374,5 +390,5 @@ def aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag):
     diag[8] = res_r[3] + res_l[3]
     diag[9] = rho
     diag[10] = beta
-    diag[12] = hinge_r
-    diag[13] = hinge_l
+    diag[12] = res_r[5]
+    diag[13] = res_l[5]

@@ -294,11 +294,11 @@ def gravity_direction(phi, theta, n):
 def kinematics(x, qdot):
     """qdot = B^T omega (paper Eq. 16): geodetic velocity R_f^g (u, v, w), 3-2-1 Euler rates,
     theta_w_dot = s."""
-    _kinematics(x, state_trig(x), qdot)
+    kinematics_with(x, state_trig(x), qdot)
 
 
 @_inline
-def _kinematics(x, trig, qdot):
+def kinematics_with(x, trig, qdot):
     """:func:`kinematics` with the trigonometric values of :func:`state_trig` given."""
     cf, sf, ct, st, cp, sp, _, _ = trig
     u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
@@ -326,7 +326,7 @@ def accelerations(x, F, F_wdot, MC, GC, locked, wdot):
     """
     x, F, F_wdot, MC, GC, wdot = (
         borrow(x), borrow(F), borrow(F_wdot), borrow(MC), borrow(GC), borrow(wdot))  # fmt: skip
-    _accelerations(x, F, F_wdot, MC, GC, locked, state_trig(x), wdot)
+    accelerations_with(x, F, F_wdot, MC, GC, locked, state_trig(x), wdot)
 
 
 @_inline
@@ -355,7 +355,7 @@ def _mass_products(MC, x, basis, M, h, dMw):
 
 
 @_inline
-def _accelerations(x, F, F_wdot, MC, GC, locked, trig, wdot):
+def accelerations_with(x, F, F_wdot, MC, GC, locked, trig, wdot):
     """:func:`accelerations` with the trigonometric values of :func:`state_trig` given."""
     cf, sf, ct, st, _, _, cw, sw = trig
     basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)  # cos, sin, cos 2, sin 2 of theta_w
@@ -409,11 +409,17 @@ def _any_nonzero(a, n):
 @_jit
 def state_derivative(x, F, F_wdot, MC, GC, locked, xdot):
     """xdot (14,) = (qdot, omega_dot) for generalized applied forces F + F_wdot w_dot (7,)."""
+    state_derivative_with(x, F, F_wdot, MC, GC, locked, state_trig(x), xdot)
+
+
+@_jit
+def state_derivative_with(x, F, F_wdot, MC, GC, locked, trig, xdot):
+    """:func:`state_derivative` with the values of :func:`state_trig` given (the full
+    right-hand side shares them with the loads)."""
     x, F, F_wdot, MC, GC, xdot = (
         borrow(x), borrow(F), borrow(F_wdot), borrow(MC), borrow(GC), borrow(xdot))  # fmt: skip
-    trig = state_trig(x)
-    _kinematics(x, trig, xdot[0:7])
-    _accelerations(x, F, F_wdot, MC, GC, locked, trig, xdot[7:14])
+    kinematics_with(x, trig, xdot[0:7])
+    accelerations_with(x, F, F_wdot, MC, GC, locked, trig, xdot[7:14])
     if locked:
         xdot[6] = 0.0
 

@@ -9,42 +9,60 @@ import math
 import numpy as np
 from numba import njit
 
-from .aero import aero_forces
-from .eom import borrow, stack_empty, state_derivative
+from . import checks as ck
+from .aero import N_AERO, N_CTRL, N_DIAG, add_aero_forces
+from .eom import borrow, stack_empty, state_derivative_with, state_trig
 
 _jit = njit(cache=True)
-
+_inline = njit(cache=True, inline="always")
 
 @_jit
 def free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
                   thrust_law, xdot, diag):
     """xdot (14,) of the full model.
 
-    ctrl: (elevator rad, thrust N, hinge moment N m, wing gust u, v, w, tail gust u, v, w m/s
-    NED); damping: mechanical hinge damping N m s/rad; aero_on: include aerodynamics (else only
-    gravity, thrust, hinge torque and damping); locked: wing locked (x[6] is the locked angle,
-    x[13] = 0); thrust_law: 0 = thrust ctrl[1], 1 = thrust cancels the x_f component of the
-    aerodynamic force at every instant (the paper's "thrust compensating drag", sec. IV.B;
-    never negative); diag: aerodynamic diagnostics (:data:`freewing.core.aero.DIAGNOSTICS`),
-    with the thrust applied in diag[11].
+    ctrl (N_CTRL,): (elevator rad, thrust N, hinge moment N m, wing gust u, v, w, tail gust u,
+    v, w m/s NED, aileron rad, rudder rad); damping: mechanical hinge damping N m s/rad;
+    aero_on: include aerodynamics (else only gravity, thrust, hinge torque and damping); locked:
+    wing locked (x[6] is the locked angle, x[13] = 0); thrust_law: 0 = thrust ctrl[1], 1 =
+    thrust cancels the x_f component of the aerodynamic force at every instant (the paper's
+    "thrust compensating drag", sec. IV.B; never negative); diag: aerodynamic diagnostics
+    (:data:`freewing.core.aero.DIAGNOSTICS`), with the thrust applied in diag[11]. Vectors of
+    another length (x, ctrl, ap, xdot, diag) raise
+    :class:`freewing.core.checks.KernelArgumentError` (a ValueError) naming them.
     """
     x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, xdot, diag = (
         borrow(x), borrow(ctrl), borrow(MC), borrow(GC), borrow(JRC), borrow(JLC), borrow(RRC),
         borrow(RLC), borrow(ap), borrow(xdot), borrow(diag))  # fmt: skip
+    if (x.shape[0] != 14 or ctrl.shape[0] != N_CTRL or ap.shape[0] != N_AERO
+            or xdot.shape[0] != 14 or diag.shape[0] != N_DIAG):
+        lengths = (x.shape[0], ctrl.shape[0], ap.shape[0], xdot.shape[0], diag.shape[0])
+        raise ck.KernelArgumentError(ck.FREE_WING_RHS, lengths, (14, N_CTRL, N_AERO, 14, N_DIAG))
+    _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law, xdot,
+         diag)  # fmt: skip
+
+
+@_inline
+def _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law, xdot,
+         diag):
+    """:func:`free_wing_rhs` on checked, borrowed arguments; returns the values of
+    :func:`freewing.core.eom.state_trig`, taken once for the loads and the mechanics."""
     loads = stack_empty(2, 7)  # generalized forces F and their w_dot part F_wdot
     F, F_wdot = loads[0], loads[1]
     for i in range(7):
         F[i] = 0.0
         F_wdot[i] = 0.0
+    trig = state_trig(x)
     if aero_on:
-        aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag)
+        add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag)
     T = ctrl[1] if thrust_law == 0 else max(-F[0], 0.0)
     diag[11] = T
     F[0] += T  # along x_f through the thrust point (ap[30:33])
     F[4] += ap[32] * T
     F[5] -= ap[31] * T
     F[6] += ctrl[2] - damping * x[13]
-    state_derivative(x, F, F_wdot, MC, GC, locked, xdot)
+    state_derivative_with(x, F, F_wdot, MC, GC, locked, trig, xdot)
+    return trig
 
 
 @_jit
@@ -53,6 +71,13 @@ def specific_force(x, xdot, r, g, out):
     of the fuselage: a_P - g with a_P = Vdot + w x V + wdot x r + w x (w x r) (transport
     theorem, e.g. Etkin & Reid, Dynamics of Flight, sec. 4.2), from the full
     multibody state and its derivative."""
+    _specific_force(x, xdot, r, g, math.cos(x[3]), math.sin(x[3]), math.cos(x[4]),
+                    math.sin(x[4]), out)  # fmt: skip
+
+
+@_inline
+def _specific_force(x, xdot, r, g, cf, sf, ct, st, out):
+    """:func:`specific_force` with cos, sin of phi and theta given."""
     u, v, w, p, q, r_ = x[7], x[8], x[9], x[10], x[11], x[12]
     ud, vd, wd, pd, qd, rd = xdot[7], xdot[8], xdot[9], xdot[10], xdot[11], xdot[12]
     wxr0 = q * r[2] - r_ * r[1]
@@ -61,7 +86,6 @@ def specific_force(x, xdot, r, g, out):
     a0 = ud + q * w - r_ * v + qd * r[2] - rd * r[1] + q * wxr2 - r_ * wxr1
     a1 = vd + r_ * u - p * w + rd * r[0] - pd * r[2] + r_ * wxr0 - p * wxr2
     a2 = wd + p * v - q * u + pd * r[1] - qd * r[0] + p * wxr1 - q * wxr0
-    cf, sf, ct, st = math.cos(x[3]), math.sin(x[3]), math.cos(x[4]), math.sin(x[4])
     out[0] = a0 - g * -st  # minus g n_f, n_f as in freewing.core.eom.gravity_direction
     out[1] = a1 - g * (sf * ct)
     out[2] = a2 - g * (cf * ct)
@@ -80,14 +104,24 @@ G0 = 9.80665  # standard gravity for load factors, m/s^2
 @_jit
 def free_wing_outputs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
                       thrust_law, payload, g, xdot, diag, out):
-    """Evaluate the model and fill ``out`` (:data:`OUTPUTS`) and ``xdot``."""
+    """Evaluate the model (:func:`free_wing_rhs`) and fill ``out`` (:data:`OUTPUTS`) and
+    ``xdot``; payload (3,): the payload point (m, fuselage axes from the fuselage cg). Vectors of
+    another length (also payload and out) raise
+    :class:`freewing.core.checks.KernelArgumentError`."""
     x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, payload, xdot, diag, out = (
         borrow(x), borrow(ctrl), borrow(MC), borrow(GC), borrow(JRC), borrow(JLC), borrow(RRC),
         borrow(RLC), borrow(ap), borrow(payload), borrow(xdot), borrow(diag), borrow(out))
-    free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
-                  thrust_law, xdot, diag)  # fmt: skip
+    if (x.shape[0] != 14 or ctrl.shape[0] != N_CTRL or ap.shape[0] != N_AERO
+            or payload.shape[0] != 3 or xdot.shape[0] != 14 or diag.shape[0] != N_DIAG
+            or out.shape[0] != N_OUT):  # fmt: skip
+        lengths = (x.shape[0], ctrl.shape[0], ap.shape[0], payload.shape[0], xdot.shape[0],
+                   diag.shape[0], out.shape[0])  # fmt: skip
+        raise ck.KernelArgumentError(ck.FREE_WING_OUTPUTS, lengths,
+                                     (14, N_CTRL, N_AERO, 3, 14, N_DIAG, N_OUT))  # fmt: skip
+    cf, sf, ct, st, _, _, _, _ = _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
+                                      locked, thrust_law, xdot, diag)  # fmt: skip
     f = stack_empty(1, 3)[0]
-    specific_force(x, xdot, payload, g, f)  # at the payload
+    _specific_force(x, xdot, payload, g, cf, sf, ct, st, f)  # at the payload
     if aero_on:
         out[0] = diag[0]
         out[1] = diag[1]
