@@ -119,12 +119,11 @@ def test_correct_lengths_pass_and_give_the_model_evaluation(arrays):
 
 
 def test_control_vector_length_is_one_number_everywhere():
-    """The kernels' N_CTRL is the length of Inputs.as_array and of the simulation loops'
-    control vectors (defined in modules of their own)."""
-    from freewing.scenarios import mission_kernel
+    """The kernels' N_CTRL is the length of Inputs.as_array and of the simulation loop's
+    control vectors."""
     from freewing.simulation import loop
 
-    assert len(fw.Inputs().as_array()) == N_CTRL == loop.N_CTRL == mission_kernel.N_CTRL
+    assert len(fw.Inputs().as_array()) == N_CTRL == loop.N_CTRL
     assert (aero.CTRL_AILERON, aero.CTRL_RUDDER) == (N_CTRL - 2, N_CTRL - 1)
     assert N_AERO == len(fw.FreeWing(fw.Aircraft.reference()).arrays.ap)
 

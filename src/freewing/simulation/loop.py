@@ -42,7 +42,7 @@ from ..control.kernels import (
 from ..control.lateral import LATERAL_STATES, LP, lateral_rates
 from ..control.nz_elevator import elevator_command
 from ..control.nz_elevator import rates as elevator_loop_rates
-from ..core.aero import CTRL_AILERON, CTRL_RUDDER, N_DIAG
+from ..core.aero import CTRL_AILERON, CTRL_RUDDER, N_CTRL, N_DIAG  # N_CTRL: the applied controls
 from ..core.eom import stack_empty
 from ..core.rhs import N_OUT, free_wing_outputs
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE, isa_core
@@ -63,8 +63,6 @@ N_AUG = 14 + len(AUGMENTED_CONTROLLER_STATES)
 N_LONGITUDINAL = 18  # plant and the paper's four controller states
 SERVO = 15  # index of the elevator servo in the augmented state
 FW_INTEGRAL, LATERAL0 = 18, 19  # indices of the elevator n_z integral and the lateral states
-#: Length of the applied-control vector (:meth:`freewing.model.Inputs.as_array`).
-N_CTRL = 11
 #: Stored controls per sample: elevator (rad), thrust applied (N), hinge moment (N m),
 #: aileron, rudder (rad).
 N_C = 5
