@@ -43,10 +43,9 @@ from machine import cpu_model  # noqa: E402
 from freewing.scenarios import run_scenario, setup  # noqa: E402
 from freewing.simulation import (  # noqa: E402
     DEFAULT_DT,
-    loop,  # noqa: E402
     simulate,
 )
-from freewing.simulation.simulate import _buffers, _tolerances, prepare  # noqa: E402
+from freewing.simulation.simulate import _tolerances, integrate, prepare  # noqa: E402
 
 T_FINAL = 30.0
 SIGNALS = ("w", "q", "theta_w", "n_z")
@@ -200,10 +199,7 @@ def main():
     rt, at = _tolerances(None, None)
     for exact in (True, False):
         def dopri(exact=exact):
-            T, Y, D, C, Out = _buffers(run.n_steps + 1)
-            stats = np.zeros(3, np.int64)
-            loop.dopri5_run(run.y0, run.dt, run.n_steps, rt, at, 0.0, run.max_steps, run.cfg,
-                            run.ev, T, Y, D, C, Out, stats, exact)  # fmt: skip
+            T, Y, _, _, Out, _, stats = integrate(run, "dopri5", rt, at, exact)
             return T, Y, Out, stats
 
         dopri()
@@ -211,17 +207,18 @@ def main():
         label = "exact servo" if exact else "servo through the RK stages"
         rows.append((f"  simulate dopri5 rtol 1e-6, {label}", med, best, int(stats[2]),
                      range_error_arrays(T, Y, Out, ref)))
-    for hz in (800, 120, 80):
-        def rk4(hz=hz):
+    for hz, exact in ((800, False), (120, False), (80, False), (100, True), (50, True)):
+        def rk4(hz=hz, exact=exact):
             return simulate(sc.model, sc.x0, T_FINAL, dt=1 / hz, controllers=ctr,
-                            inputs=sc.inputs, method="rk4")  # fmt: skip
+                            inputs=sc.inputs, method="rk4", exact_servo=exact)  # fmt: skip
 
         rk4()
         med, best, res = timed(rk4, args.reps)
         err = (range_error(res, ref) if 800 % hz == 0 else
                range_error(res, simulate(sc.model, sc.x0, T_FINAL, dt=1 / hz, controllers=ctr,
                                          inputs=sc.inputs, method="adaptive")))
-        rows.append((f"  simulate rk4 1/{hz} s", med, best, res.steps["evaluations"], err))
+        label = f"  simulate rk4 1/{hz} s" + (", servo integrated exactly" if exact else "")
+        rows.append((label, med, best, res.steps["evaluations"], err))
     jsbsim_bare(1 / 120, 2.0)  # warm
     walls = [jsbsim_bare(1 / 120, T_FINAL) for _ in range(args.reps)]
     ref_j = jsbsim_samples(4800, T_FINAL)
