@@ -348,6 +348,7 @@ def summarize(spec: WeatherSpec, rows) -> dict:
     out = {"threshold_s": spec.threshold_s, "tolerance_g": spec.tolerance, "level": spec.level,
            "runs": spec.runs, "sigmas": list(spec.sigmas), "target_g": spec.mission.target_g,
            "errors": int(rows["error"].notna().sum()), "bands": {},
+           "components": "u, v and w" if spec.mission.lateral else "u and w",
            "vector_bands": {}}  # fmt: skip
     for tol, vector in ((t, v) for v in (False, True) for t in BANDS):
         cases = {}

@@ -26,7 +26,8 @@ def plot_availability(summary: dict, path) -> Path:
     axes = fig.subplots(2, 1, sharex=True)
     for ax, (band, cases) in zip(axes, summary["bands"].items(), strict=True):
         _panel(ax, summary, float(band), cases)
-    axes[-1].set_xlabel("turbulence intensity sigma (Dryden u and w) [m/s]")
+    gusts = summary.get("components", "u and w")  # summaries before the lateral loops: u, w
+    axes[-1].set_xlabel(f"turbulence intensity sigma (Dryden {gusts}) [m/s]")
     fig.suptitle(f"Weather availability, target {summary['target_g']:g} g, "
                  f"{summary['runs']} runs per point (95 % Clopper-Pearson intervals)",
                  fontsize=10)  # fmt: skip

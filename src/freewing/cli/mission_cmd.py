@@ -75,8 +75,8 @@ def mission(
                               "beside the free wing."),
     floor: float | None = FLOOR,
     jerk: float = JERK,
-    sigma: float = typer.Option(0.0, "--sigma", help="Dryden u and w intensity [m/s] (0 = "
-                                "calm air)."),
+    sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
+                                "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
     out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
@@ -206,8 +206,8 @@ def weather_cmd(
     target: str = TARGET,
     runs: int = typer.Option(50, "--runs", help="Turbulence realisations per sigma and case "
                              "(more runs later extend a campaign)."),
-    sigmas: str = typer.Option("0.05,0.1,0.25,0.5,1,2,3", "--sigmas", help="Dryden u and w "
-                               "intensities [m/s], comma-separated."),
+    sigmas: str = typer.Option("0.05,0.1,0.25,0.5,1,2,3", "--sigmas", help="Dryden u, v and "
+                               "w intensities [m/s], comma-separated."),
     cases: str = typer.Option("all", "--cases", help="all, or some of none, alpha, alpha+nz, "
                               "fixed (comma-separated)."),
     threshold_s: float = typer.Option(10.0, "--threshold-s", help="Time within the band a run "
