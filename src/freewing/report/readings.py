@@ -288,41 +288,61 @@ class ReadingsOutcome:
     timings: list
 
 
+def _reading_value(key: str, aircraft, options: dict, baseline: dict,
+                   stage_data: dict | None) -> dict:
+    """{"result", "figures"} of reading ``key`` (:func:`run_reading` and, where it changes a
+    verdict, its comparison figure): what :func:`run_readings` caches per reading; a
+    function of its arguments alone, so that a second process can compute it."""
+    from .stages import _options, _rendered
+
+    res = run_reading(READINGS[key], Variant(aircraft, _options(options)), baseline, stage_data)
+    figs = {}
+    if res["changed"]:
+        figs = _rendered({f"reading_{key}": comparison_figure(res, judge_all(baseline))})
+    return {"result": res, "figures": figs}
+
+
 def run_readings(aircraft, options: dict, baseline: dict, claims: list[dict],
                  cache_for: Callable | None = None, listener=None,
                  readings: dict | None = None,
-                 stage_data: dict | None = None) -> ReadingsOutcome:
+                 stage_data: dict | None = None, pool=None) -> ReadingsOutcome:
     """Change each reading of ``readings`` (default :data:`READINGS`) from the baseline
     (``aircraft``, stage ``options``; its results tree ``baseline`` and claim rows ``claims``,
     :func:`freewing.report.verdicts.claim_rows`) and tabulate every claim's verdict.
     ``cache_for(aircraft) -> StageCache`` caches each reading's outcome (None: no cache);
     ``listener`` gets start/finish per reading (:class:`freewing.report.reproduce.Listener`);
-    ``stage_data``: {stage name: (params, data)} of the baseline's stages (:func:`run_reading`)."""
+    ``stage_data``: {stage name: (params, data)} of the baseline's stages (:func:`run_reading`).
+    ``pool``: a process pool (``concurrent.futures``) that computes every other reading the
+    cache does not hold while this process computes the rest (None: all here)."""
     from .reproduce import StageRecord
-    from .stages import _options, _rendered, model_of
+    from .stages import _options, model_of
 
     options = _options(options)
-    base = Variant(aircraft, options)
+    chosen = list((READINGS if readings is None else readings).values())
+    params = {r.key: {"options": model_of(aircraft, options), "reading": r.key} for r in chosen}
+    futures = {}
+    if pool is not None and cache_for is not None:
+        for reading in chosen[1::2]:
+            if not cache_for(aircraft).load(f"reading-{reading.key}", params[reading.key])[0]:
+                futures[reading.key] = pool.submit(_reading_value, reading.key, aircraft,
+                                                   options, baseline, stage_data)  # fmt: skip
     base_judged = judge_all(baseline)
     out, figures, timings = [], {}, []
-    for reading in (READINGS if readings is None else readings).values():
+    for reading in chosen:
         name, title = f"reading-{reading.key}", f"reading: {reading.question}"
         if listener is not None:
             listener.start(name, title)
         t0 = time.perf_counter()
 
         def compute(reading=reading):
-            res = run_reading(reading, base, baseline, stage_data)
-            figs = {}
-            if res["changed"]:
-                figs = _rendered({f"reading_{reading.key}": comparison_figure(res, base_judged)})
-            return {"result": res, "figures": figs}
+            if reading.key in futures:
+                return futures[reading.key].result()
+            return _reading_value(reading.key, aircraft, options, baseline, stage_data)
 
-        params = {"options": model_of(aircraft, options), "reading": reading.key}
         if cache_for is None:
             value, hit = compute(), False
         else:
-            value, hit = cache_for(aircraft).get(name, params, compute)
+            value, hit = cache_for(aircraft).get(name, params[reading.key], compute)
         out.append(value["result"])
         figures.update(value["figures"])
         record = StageRecord(name, title, hit, time.perf_counter() - t0)

@@ -18,10 +18,11 @@ written into a staging folder beside ``<out>`` (``.<name>.staging-<pid>-*``) tog
 atomic rename, so a run killed at any moment leaves the old complete set or the new one, never
 a mix; the next run removes what a killed run left behind.
 
-On a machine with a second core, the stages that read no other stage's result and take the
-longest beyond the paper (:data:`BESIDE`: the three-axis turbulence and the whole mission)
-are computed in a second process while this one computes the paper's stages
-(:func:`_beside`); their results are the same (the same code, the same inputs), only the
+On a machine with a second core, stages that read no other stage's result (:data:`BESIDE`:
+the three-axis turbulence, the whole mission and the free-wing concept's three stages) are
+computed in a second process while this one computes the paper's stages
+(:func:`_beside`), and then every other reading (:func:`freewing.report.readings.
+run_readings`); their results are the same (the same code, the same inputs), only the
 wall time changes. The second process writes nothing: this one caches and publishes.
 """
 
@@ -38,7 +39,7 @@ from ..errors import FreewingError
 
 DEFAULT_OUT = Path("freewing-results")
 #: Stages computed in a second process when one more core is free (module docstring).
-BESIDE: tuple[str, ...] = ("three-axis", "mission")
+BESIDE: tuple[str, ...] = ("three-axis", "mission", "settling", "torque-lift", "payload")
 
 
 def _cores() -> int:
@@ -215,19 +216,24 @@ def reproduce(config: Path | None = None, out: Path = DEFAULT_OUT, fresh: bool =
                                                   lambda st=st: st.compute(aircraft, **st.params))
             records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
             listener.finish(records[-1])
-    finally:
+    except BaseException:
         if pool is not None:
             pool.shutdown(wait=False, cancel_futures=True)
+        raise
     meta = _meta(aircraft, config, src)
     results = results_mod.build(meta, {k: v.data for k, v in outputs.items()})
     results["model"] = model_of(aircraft)
     results["paper"] = _paper()
     results["comparison"] = compare(results)
     done = {st.name: (st.params, outputs[st.name].data) for st in stages()}
-    readings = run_readings(aircraft, {}, results, results["comparison"]["claims"],
-                            lambda ac: StageCache(out / ".cache", {**cache.base, "aircraft":
-                                                                   ac.content_hash()}, fresh),
-                            listener, stage_data=done)  # fmt: skip
+    try:  # the second process, if there is one, computes every other reading
+        readings = run_readings(aircraft, {}, results, results["comparison"]["claims"],
+                                lambda ac: StageCache(out / ".cache", {**cache.base, "aircraft":
+                                                                       ac.content_hash()}, fresh),
+                                listener, stage_data=done, pool=pool)  # fmt: skip
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
     results["robustness"] = readings.table
     outputs["readings"] = StageResult({}, readings.figures)
     records.extend(readings.timings)
