@@ -243,6 +243,7 @@ def comparison_figure(reading: dict, base_judged: dict):
         shown = [v if v is not None else float("nan") for v in values]
         colours = ["tab:green" if j["verdict"] == "agrees" else "tab:red" for j in (b, a)]
         ax.barh([1, 0], shown, color=colours, height=0.6)
+        ax.set_ylim(-0.6, 1.6)  # both rows inside the frame, a missing bar's note included
         for y, v in zip([1, 0], values, strict=True):
             if v is None:
                 ax.text(0.0, y, "  not defined (never)", va="center", fontsize=8)
