@@ -52,10 +52,16 @@ CLOCK = time.process_time
 SPEC = CampaignSpec("level", runs=40, seed=99, cases=("none",), dt=1 / 50, gust_dt=1 / 800)
 
 
+def _kernel(s: CampaignSetup):
+    """(the campaign's discretised Dryden filter at gust_dt, samples per record)."""
+    return (s.turbulence.kernel_arrays(s.spec.gust_dt),
+            len(Dryden.sample_times(s.spec.t_final, s.spec.gust_dt)))
+
+
 def _old_gust_ned(self, seed, psi, out=None):
     """The record as the campaign made it before: sample_times per run, the dense filter, the
     NumPy rotation into a fresh array of its own (``out`` is not used)."""
-    k = self._gust_kernel()[0]
+    k = _kernel(self)[0]
     n = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
     noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
     return dryden_ned(dryden_sample_core(k.P_chol, k.Ad, k.Q_chol, k.C, noise), psi)
@@ -89,7 +95,7 @@ def per_run(fn, seeds, keep: bool, n: int) -> float:
 def parts(s: CampaignSetup, reps: int) -> dict[str, tuple[float, float]]:
     """{part: (before ms, after ms)} per run, medians over ``reps``."""
     seeds = [it.seed for it in SPEC.items()]
-    k, n = s._gust_kernel()
+    k, n = _kernel(s)
     f = s.flights["none", "free"]
     psi, v, h = float(f.x0[5]), float(np.linalg.norm(f.x0[7:10])), -float(f.x0[2])
     noises = {sd: np.random.default_rng(sd).standard_normal((n, 5)) for sd in seeds}
@@ -268,7 +274,7 @@ def main(argv=None):
         print(f"| {name} | {b:.3f} | {a:.3f} | {b / a:.1f} |")
     print("| drawing a record's normals (not changed) | CPU ms per run | same numbers |")
     print("|---|---:|---|")
-    for name, (t, same) in draw_alternatives(s._gust_kernel()[1], args.reps).items():
+    for name, (t, same) in draw_alternatives(_kernel(s)[1], args.reps).items():
         print(f"| {name} | {t:.3f} | {'yes' if same else 'no'} |")
     print(f"speed of sound, isa_core against ambiance over the envelope's altitudes: largest "
           f"relative difference {speed_of_sound_agreement():.2g}")

@@ -7,10 +7,10 @@ Run from the repository root: ``python scripts/lateral_figures.py``.
 
 from __future__ import annotations
 
-import control
 import numpy as np
 
-from freewing.analysis.linearize import linearize, subsystem
+from freewing.analysis.lateral_modes import closed_lateral_loop
+from freewing.analysis.linearize import linearize
 from freewing.analysis.study import free_and_fixed
 from freewing.config import Aircraft
 from freewing.control.lateral import SideForceController, WingsLevelController
@@ -28,16 +28,7 @@ def settled(run, limit: float = 0.01) -> float:
 
 def main() -> None:
     (free, t_free), (fixed, t_fixed) = free_and_fixed(Aircraft.reference(), 150.0)
-    lat = subsystem(linearize(free, t_free), ["v", "p", "r", "phi"],
-                    ["aileron", "rudder", "v_gust"], ["n_y"])  # fmt: skip
-    plant = control.ss(lat.A, lat.B, np.vstack([lat.C, np.eye(4)[1:]]),
-                       np.vstack([lat.D, np.zeros((3, 3))]),
-                       inputs=["aileron", "rudder", "v_gust"],
-                       outputs=["n_y", "p", "r", "phi"], states=["v", "p", "r", "phi"],
-                       name="plant")  # fmt: skip
-    side, roll = (c.state_space() for c in LATERAL)
-    closed = control.interconnect([plant, side, roll], inputs=["v_gust"], outputs=["n_y"],
-                                  check_unused=False)  # fmt: skip
+    closed, lat = closed_lateral_loop(linearize(free, t_free), *LATERAL)
     print("closed-loop roots (1/s):", np.round(np.linalg.eigvals(closed.A), 3))
     print("open lateral modes (1/s):", np.round(np.linalg.eigvals(lat.A), 3))
 

@@ -9,7 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from freewing.analysis.linearize import linearize, subsystem
+from freewing.analysis.lateral_modes import closed_lateral_loop
+from freewing.analysis.linearize import linearize
 from freewing.analysis.study import free_and_fixed
 from freewing.config import Aircraft
 from freewing.control import AlphaController, NzController
@@ -74,19 +75,8 @@ def test_ny_nulled_in_calm_level_flight(which):
 def test_linear_closed_loop_is_stable_and_faster_than_the_open_dutch_roll():
     """The controllers' python-control StateSpace closed around the linear lateral model (free
     wing): every root in the left half plane, the slowest faster than the open dutch roll."""
-    import control
-
     (free, t_free), _ = free_and_fixed(Aircraft.reference(), 150.0)
-    lin = linearize(free, t_free)
-    lat = subsystem(lin, ["v", "p", "r", "phi"], ["aileron", "rudder", "v_gust"], ["n_y"])
-    plant = control.ss(lat.A, lat.B, np.vstack([lat.C, np.eye(4)[1:]]),
-                       np.vstack([lat.D, np.zeros((3, 3))]),
-                       inputs=["aileron", "rudder", "v_gust"],
-                       outputs=["n_y", "p", "r", "phi"], states=["v", "p", "r", "phi"],
-                       name="plant")  # fmt: skip
-    side, roll = (c.state_space() for c in LATERAL)
-    loop = control.interconnect([plant, side, roll], inputs=["v_gust"], outputs=["n_y"],
-                                check_unused=False)  # fmt: skip
+    loop, lat = closed_lateral_loop(linearize(free, t_free), *LATERAL)
     closed = np.linalg.eigvals(loop.A)
     open_ = np.linalg.eigvals(lat.A)
     assert closed.real.max() < 0.0

@@ -79,3 +79,23 @@ def free_and_fixed_approximations(aircraft, airspeed: float = 150.0, altitude: f
 
     return {k: approximations(linearize(m, t)) for k, (m, t) in
             zip(("free", "fixed"), free_and_fixed(aircraft, airspeed, altitude), strict=True)}
+
+
+def closed_lateral_loop(lin: control.StateSpace, side, roll) -> tuple[control.StateSpace,
+                                                                      control.StateSpace]:
+    """(closed loop, open lateral plant): the lateral block of ``lin``
+    (:func:`freewing.analysis.linearize.linearize`; states :data:`LATERAL_STATES`, inputs
+    aileron, rudder and the side gust, output n_y, plus p, r, phi for the controllers) closed
+    with the python-control models of a :class:`freewing.control.lateral.SideForceController`
+    and a :class:`~freewing.control.lateral.WingsLevelController` (their ``state_space()``),
+    input v_gust, output n_y."""
+    from .linearize import subsystem
+
+    lat = subsystem(lin, list(LATERAL_STATES), ["aileron", "rudder", "v_gust"], ["n_y"])
+    plant = control.ss(lat.A, lat.B, np.vstack([lat.C, np.eye(4)[1:]]),
+                       np.vstack([lat.D, np.zeros((3, 3))]),
+                       inputs=["aileron", "rudder", "v_gust"], outputs=["n_y", "p", "r", "phi"],
+                       states=list(LATERAL_STATES), name="plant")  # fmt: skip
+    closed = control.interconnect([plant, side.state_space(), roll.state_space()],
+                                  inputs=["v_gust"], outputs=["n_y"], check_unused=False)
+    return closed, lat

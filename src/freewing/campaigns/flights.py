@@ -46,7 +46,7 @@ from ..analysis.study import free_and_fixed
 from ..analysis.trim import TrimError, trim_state
 from ..control import with_wing_damping
 from ..core.rhs import OUTPUTS
-from ..environment.turbulence import Dryden, dryden_ned_core, dryden_record
+from ..environment.turbulence import Dryden, dryden_ned_core
 from ..errors import FreewingError
 from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
@@ -198,7 +198,8 @@ class CampaignSetup:
         rows, preps, ok = {}, [], []
         # the runs' gust records in one block: one large allocation (huge pages) instead of
         # one fresh 4 kB page fault per 512 samples (docs/performance.md, "Per-run overheads")
-        records = np.empty((len(group), self._gust_kernel()[1], 3))
+        n_gust = len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt))
+        records = np.empty((len(group), n_gust, 3))
         for it, record in zip(group, records, strict=True):
             row = rows[it.key] = self._new_row(it)
             try:
@@ -237,20 +238,10 @@ class CampaignSetup:
                 rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"
         return rows
 
-    def _gust_kernel(self):
-        """(the Dryden filter's kernel arrays at gust_dt, samples per record), computed once
-        (the discretisation is a matrix exponential)."""
-        if getattr(self, "_kernel", None) is None:
-            self._kernel = (self.turbulence.kernel_arrays(self.spec.gust_dt),
-                            len(Dryden.sample_times(self.spec.t_final, self.spec.gust_dt)))
-        return self._kernel
-
     def _dryden(self, seed) -> np.ndarray:
-        """``self.turbulence.sample(t_final, gust_dt, seed)`` bit for bit: the same draws and
-        the same record (:func:`freewing.environment.turbulence.dryden_record`)."""
-        k, n = self._gust_kernel()
-        noise = np.random.default_rng(seed).standard_normal((n, k.Ad.shape[0]))
-        return dryden_record(k, noise)
+        """The run's Dryden record, ``self.turbulence.sample(t_final, gust_dt, seed)`` (its
+        discretisation computed once, :meth:`~freewing.environment.Dryden.kernel_arrays`)."""
+        return self.turbulence.sample(self.spec.t_final, self.spec.gust_dt, seed)
 
     def _gust_ned(self, seed, psi: float, out=None) -> np.ndarray:
         """``dryden_ned(self._dryden(seed), psi)`` bit for bit: the NED record ``simulate`` flies

@@ -142,6 +142,10 @@ class DrydenKernelArrays(NamedTuple):
     C: np.ndarray
 
 
+#: Discretised filters by (airspeed, length scales, sigmas, dt): :meth:`Dryden.kernel_arrays`.
+_KERNELS: dict = {}
+
+
 class Dryden:
     """Dryden turbulence of length scale L (m), intensity sigma (m/s) at airspeed V (m/s).
 
@@ -301,10 +305,23 @@ class Dryden:
         return Ad, 0.5 * (Qd + Qd.T), C
 
     def kernel_arrays(self, dt):
-        """:class:`DrydenKernelArrays` for the compiled kernels at step ``dt`` (s)."""
-        Ad, Qd, C = self.discretize(dt)
-        return DrydenKernelArrays(*(np.ascontiguousarray(x, dtype=np.float64) for x in (
-            _psd_cholesky(self.stationary_covariance()), Ad, _psd_cholesky(Qd), C)))
+        """:class:`DrydenKernelArrays` for the compiled kernels at step ``dt`` (s). The
+        discretisation (a matrix exponential and two Cholesky factors, most of a short
+        record's cost) is computed once per set of filter parameters and step and shared: the
+        arrays must not be modified."""
+        dt = _parameter("dt", dt, positive=True)
+        key = (self.airspeed, tuple(self.length_scales.values()), tuple(self.sigmas.values()),
+               dt)  # fmt: skip
+        k = _KERNELS.get(key)
+        if k is None:
+            if len(_KERNELS) >= 256:
+                _KERNELS.clear()
+            Ad, Qd, C = self.discretize(dt)
+            k = _KERNELS[key] = DrydenKernelArrays(*(np.ascontiguousarray(x, dtype=np.float64)
+                                                     for x in (_psd_cholesky(
+                                                         self.stationary_covariance()), Ad,
+                                                         _psd_cholesky(Qd), C)))  # fmt: skip
+        return k
 
     # ---------------------------------------------------------------------------- sampling
     @staticmethod

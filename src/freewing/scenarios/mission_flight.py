@@ -6,7 +6,6 @@ and the result."""
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, field
 
@@ -19,7 +18,7 @@ from ..control.lateral import SideForceController, WingsLevelController
 from ..control.nz_elevator import NzElevatorController
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import isa
-from ..environment.turbulence import Dryden, dryden_record
+from ..environment.turbulence import Dryden
 from ..model import STATE_NAMES, FreeWing
 from ..simulation import loop
 from ..simulation import maneuver as mv
@@ -184,14 +183,10 @@ class MissionSetup:
         s = self.spec
         if s.sigma == 0.0:
             return np.zeros((0, 3))
-        # Dryden.sample(max_time + 1, gust_dt, seed) with the filter's discretisation (a
-        # matrix exponential, the larger part of a short record's cost) computed once
-        k = _kernel(s.length_scale, s.sigma, s.airspeed, s.sigma if s.lateral else 0.0,
-                    s.gust_dt)  # fmt: skip
-        n = len(Dryden.sample_times(s.max_time + 1.0, s.gust_dt))
-        noise = np.random.default_rng(s.seed if seed is None else seed).standard_normal(
-            (n, k.Ad.shape[0]))  # fmt: skip
-        return np.ascontiguousarray(dryden_record(k, noise))
+        turb = Dryden(length_scale=s.length_scale, sigma=s.sigma, airspeed=s.airspeed,
+                      sigma_v=s.sigma if s.lateral else 0.0)  # fmt: skip
+        rec = turb.sample(s.max_time + 1.0, s.gust_dt, s.seed if seed is None else seed)
+        return np.ascontiguousarray(rec)
 
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
         """Fly the mission (turbulence of ``seed``, default the spec's). ``start``: "level"
@@ -237,13 +232,6 @@ class MissionSetup:
             outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
             extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
             end_reason=end, trim=self.trim)  # fmt: skip
-
-
-@functools.lru_cache(maxsize=64)
-def _kernel(length_scale, sigma, airspeed, sigma_v, gust_dt):
-    """The discretised Dryden filter (:meth:`Dryden.kernel_arrays`) of a mission's turbulence."""
-    return Dryden(length_scale=length_scale, sigma=sigma, airspeed=airspeed,
-                  sigma_v=sigma_v).kernel_arrays(gust_dt)  # fmt: skip
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:
