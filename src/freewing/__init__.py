@@ -9,6 +9,7 @@ The workflow, one call each (``import freewing as fw``)::
     fw.modes(lin)                         # modes: eigenmotions, named (fw.Mode)
     fw.step_response(model, tr)           # steps: nonlinear and linear (paper Figs. 4, 5)
     fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, compiled RK4 (fw.SimulationResult)
+    fw.Stepper(model, tr).step(1 / 400)   # stepper: one step at a time, with sensors (SITL)
     fw.run_scenario("zero-g")             # scenarios: the paper's reduced-g trajectories
     fw.fly_mission(fw.MissionSpec())      # mission: a whole parabola from level flight and back
     fw.gust_encounter()                   # gusts: one fw.Dryden turbulence field, three aircraft
@@ -28,7 +29,7 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
 
     errors -> io -> progress -> plotting -> environment -> validation -> config -> equations
     -> aerodynamics -> core -> model -> control -> simulation -> analysis -> scenarios
-    -> campaigns -> report -> design -> cli -> __main__
+    -> campaigns -> report -> design -> bridges -> cli -> __main__
 
 The package itself (this file) holds only ``__version__`` and the lazy exports; any room may
 read ``__version__`` from it.
@@ -62,6 +63,7 @@ _EXPORTS = {
     "simulate": "freewing.simulation",
     "SimulationResult": "freewing.simulation",
     "EndConditions": "freewing.simulation",
+    "Stepper": "freewing.simulation.stepper",
     # analysis
     "trim": "freewing.analysis",
     "TrimResult": "freewing.analysis",
