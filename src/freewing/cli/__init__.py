@@ -17,6 +17,7 @@ from . import (  # noqa: F401  (each registers)
     gust_cmd,
     reproduce_cmd,
     simulate_cmd,  # noqa: F401
+    sitl_cmd,  # noqa: F401
 )
 from .app import app
 

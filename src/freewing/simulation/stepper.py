@@ -166,7 +166,7 @@ class Stepper:
         self._base = np.concatenate([self.wind, self.wind])
         self._gust_setup()
         self._out = np.empty(sk.N_SAMPLE)
-        return self._evaluate()
+        return self.sample()
 
     def _commands(self, controls, held):
         """The commands (5,) of ``controls`` (mapping by name, or 5 values), the others held."""
@@ -218,8 +218,8 @@ class Stepper:
         self._steps += 1
         return StepSample(out.copy())
 
-    def _evaluate(self) -> StepSample:
-        """The sample at the current state and commands, without advancing (a zero step)."""
+    def sample(self) -> StepSample:
+        """The sample at the current state and commands, without advancing."""
         x = self.x.copy()
         r = sk.step_kernel(x, self.cmd, self.t, 0.0, 0, self._plant, *self._scalars,
                            self.lo, self.hi, self._base, self._rec, self._gdt, self._t_rec,
