@@ -173,7 +173,8 @@ class ArduPilotBackend:
                 try:
                     data, addr = self.sock.recvfrom(4096)
                 except TimeoutError:
-                    if idle_timeout is not None and time.perf_counter() - last_packet > idle_timeout:
+                    idle = time.perf_counter() - last_packet
+                    if idle_timeout is not None and idle > idle_timeout:
                         break
                     continue
                 last_packet = time.perf_counter()

@@ -69,11 +69,12 @@ def sitl(
     cmap = ChannelMap(spec, trim_cmd, str(channels or "default channel map"))
     gust = fw.Dryden(sigma=sigma, airspeed=airspeed) if sigma > 0.0 else None
     stepper = fw.Stepper(model, tr, max_step=max_step, gust=gust, seed=seed)
+    air = f"Dryden sigma {sigma:g} m/s" if gust else "calm air"
     with ArduPilotBackend(stepper, cmap, host, port, max_dt=max_dt,
                           log=lambda line: con.print(line, markup=False)) as backend:
         con.print(f"freewing sitl: ArduPilot JSON backend on udp {backend.host}:{backend.port}; "
                   f"trimmed level flight at {airspeed:g} m/s, {altitude:g} m "
-                  f"({'Dryden sigma %g m/s' % sigma if gust else 'calm air'}); channels "
+                  f"({air}); channels "
                   + ", ".join(f"{n} {c}" for n, c in cmap.channels.items()), markup=False)
         con.print("start ArduPlane: sim_vehicle.py -v ArduPlane --model JSON:127.0.0.1 "
                   "(docs/sitl.md); Ctrl-C stops", markup=False)
