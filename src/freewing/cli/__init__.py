@@ -14,6 +14,7 @@ from . import (  # noqa: F401  (each registers)
     config_cmd,
     design_cmd,
     equations_cmd,
+    fgfs_cmd,
     gust_cmd,
     reproduce_cmd,
     simulate_cmd,  # noqa: F401

@@ -78,8 +78,11 @@ def mission(
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
-    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
+    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures and the "
+                             "time series (mission.parquet, every sample; freewing fgfs "
+                             "replays it)."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures and "
+                                 "the time series."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Fly one whole mission on the full nonlinear model and report every phase, what ended
@@ -96,19 +99,23 @@ def mission(
     others = {}
     if twin and control != "fixed":
         others["fixed wing"] = fly(spec.replace(control="fixed"))
-    paths = []
+    paths, series = [], None
     if figures:
         if not out.is_dir():
             raise ConfigError(f"--out {out}: folder does not exist")
+        from ..scenarios.mission_series import write_mission_series
+
         paths = [plot_mission(res, out / "mission.png", others),
                  plot_controls(res, out / "mission-controls.png")]
+        series = write_mission_series(res, out / "mission.parquet")
     if json_out:
         print_json({"spec": spec.as_dict(), "end_reason": res.end_reason,
                     "metrics": res.metrics, "trim": res.trim,
                     "twin": {k: r.metrics for k, r in others.items()},
-                    "figures": [str(p) for p in paths]})  # fmt: skip
+                    "figures": [str(p) for p in paths],
+                    "series": None if series is None else str(series)})  # fmt: skip
         return
-    _print_run(res, others, paths)
+    _print_run(res, others, paths + ([series] if series else []))
 
 
 def _print_run(res, others, paths):
