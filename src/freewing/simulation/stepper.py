@@ -147,9 +147,16 @@ class Stepper:
         if gust is not None and seed is None:
             raise ConfigError("Stepper: a Dryden gust needs a seed (int or numpy Generator)")
         self.pace = None if pace is None else _positive("pace", pace)
-        self._plant = m.arrays.rhs_args()
-        self._scalars = (m.damping, m.aerodynamics, m.locked, int(m.thrust_cancels_drag),
-                         m.payload, m.g)  # fmt: skip
+        self._plant = sk.pack_plant(m.arrays.rhs_args())
+        par = np.zeros(sk.N_PAR)
+        par[[sk.P_DAMPING, sk.P_AERO, sk.P_LOCKED, sk.P_LAW, sk.P_G]] = (
+            m.damping, m.aerodynamics, m.locked, int(m.thrust_cancels_drag), m.g)
+        par[sk.P_PAYLOAD:sk.P_PAYLOAD + 3] = m.payload
+        par[sk.P_LO:sk.P_LO + 5], par[sk.P_HI:sk.P_HI + 5] = self.lo, self.hi
+        par[sk.P_BASE:sk.P_BASE + 6] = np.tile(self.wind, 2)
+        par[sk.P_MOUNTS:sk.P_MOUNTS + 6] = self._mounts
+        par[sk.P_DELAY], par[sk.P_LEAD] = self.tail_delay, self.lead
+        self._par = par
         self.reset()
 
     # ------------------------------------------------------------------ state and commands
@@ -163,7 +170,6 @@ class Stepper:
         self.max_lag = 0.0
         self._wall0 = None
         self._steps = 0
-        self._base = np.concatenate([self.wind, self.wind])
         self._gust_setup()
         self._out = np.empty(sk.N_SAMPLE)
         return self.sample()
@@ -206,9 +212,8 @@ class Stepper:
         if self.pace is not None:
             self._wait(dt)
         out = self._out
-        r = sk.step_kernel(self.x, self.cmd, self.t, dt, n_sub, self._plant, *self._scalars,
-                           self.lo, self.hi, self._base, self._rec, self._gdt, self._t_rec,
-                           self.tail_delay, self.lead, self._mounts, out)  # fmt: skip
+        r = sk.step_kernel(self.x, self.cmd, self.t, dt, n_sub, self._plant, self._par,
+                           self._rec, out)  # fmt: skip
         if r != 0:
             if r == sk.BAD_COMMAND:
                 raise ConfigError(f"Stepper controls must be finite, got {self.cmd.tolist()}")
@@ -221,9 +226,8 @@ class Stepper:
     def sample(self) -> StepSample:
         """The sample at the current state and commands, without advancing."""
         x = self.x.copy()
-        r = sk.step_kernel(x, self.cmd, self.t, 0.0, 0, self._plant, *self._scalars,
-                           self.lo, self.hi, self._base, self._rec, self._gdt, self._t_rec,
-                           self.tail_delay, self.lead, self._mounts, self._out)  # fmt: skip
+        r = sk.step_kernel(x, self.cmd, self.t, 0.0, 0, self._plant, self._par, self._rec,
+                           self._out)  # fmt: skip
         if r != 0:
             raise StepperError(f"Stepper: the state cannot be evaluated ({REASONS[r]})")
         return StepSample(self._out.copy())
@@ -245,8 +249,8 @@ class Stepper:
     # --------------------------------------------------------------------------- gusts
     def _gust_setup(self):
         """An empty record (no gust) or the first chunk of the running Dryden record."""
-        self._gdt = self.max_step
-        self._t_rec = 0.0
+        self._gdt = self._par[sk.P_GDT] = self.max_step
+        self._t_rec = self._par[sk.P_TREC] = 0.0
         self._rec = np.zeros((0, 3))
         self._gust_end = math.inf
         if self.gust is None:
@@ -275,6 +279,7 @@ class Stepper:
                        self._rng.standard_normal((n_new, k.Ad.shape[0])), *self._heading, new)
         self._rec = np.ascontiguousarray(np.concatenate([self._rec[drop:], new]))
         self._t_rec += drop * self._gdt
+        self._par[sk.P_TREC] = self._t_rec
         self._gust_end = self._t_rec + (len(self._rec) - 1) * self._gdt
 
     def __repr__(self):

@@ -99,25 +99,69 @@ def _bad_state(x, ctrl, aero_on):
     return 0
 
 
+#: Layout of the parameter vector ``par`` of :func:`step_kernel` (first index of each group).
+P_DAMPING, P_AERO, P_LOCKED, P_LAW, P_G = 0, 1, 2, 3, 4  # the model's (aero_on, locked: 0/1)
+P_PAYLOAD = 5  # 3: payload point of the n_* outputs (m, fuselage axes)
+P_LO, P_HI = 8, 13  # 5 each: command limits (CONTROL_NAMES order)
+P_BASE = 18  # 6: held wind at wing and tail (NED m/s)
+P_MOUNTS = 24  # 6: IMU position, then air-data position (m, fuselage axes)
+P_GDT, P_TREC, P_DELAY, P_LEAD = 30, 31, 32, 33  # gust spacing, time of its first sample,
+#: tail delay, air-data lead (s)
+N_PAR = 34
+#: Shapes of the model arrays (``model.arrays.rhs_args()``) packed one after the other in the
+#: flat ``plant`` vector of :func:`step_kernel`; the last, ap, takes the rest.
+PLANT_SHAPES = ((5, 7, 7), (5, 7, 3), (5, 3, 7), (5, 3, 7), (5, 3, 3), (5, 3, 3))
+
+
+def pack_plant(arrays) -> np.ndarray:
+    """``model.arrays.rhs_args()`` as one flat vector (one argument instead of seven: a
+    compiled call from Python costs per argument); ValueError if a shape differs from
+    :data:`PLANT_SHAPES`."""
+    *mats, ap = arrays
+    shapes = tuple(m.shape for m in mats)
+    if shapes != PLANT_SHAPES:
+        raise ValueError(f"model arrays of shapes {shapes}, the stepper packs {PLANT_SHAPES}")
+    return np.concatenate([np.ravel(a) for a in (*mats, ap)]).astype(np.float64)
+
+
 @_jit
-def step_kernel(x, cmd, t, dt, n_sub, plant, damping, aero_on, locked, law, payload, g, lo, hi,
-                base, gust, gdt, t_rec, delay, lead, mounts, out):
+def _unpack_plant(flat):
+    """The seven model arrays of :func:`pack_plant`'s vector (views)."""
+    o1 = 245
+    o2 = o1 + 105
+    o3 = o2 + 105
+    o4 = o3 + 105
+    o5 = o4 + 45
+    o6 = o5 + 45
+    return (flat[0:o1].reshape((5, 7, 7)), flat[o1:o2].reshape((5, 7, 3)),
+            flat[o2:o3].reshape((5, 3, 7)), flat[o3:o4].reshape((5, 3, 7)),
+            flat[o4:o5].reshape((5, 3, 3)), flat[o5:o6].reshape((5, 3, 3)), flat[o6:])
+
+
+@_jit
+def step_kernel(x, cmd, t, dt, n_sub, plant, par, gust, out):
     """Advance x (14,) in place from time t over dt (s) in n_sub RK4 substeps with the commands
     cmd (5,) held, and fill ``out`` (:data:`N_SAMPLE`,) at the end (n_sub = 0, dt = 0: only
     the sample at x).
 
-    plant: ``model.arrays.rhs_args()``; damping, aero_on, locked, law (thrust law), payload,
-    g: the model's (:func:`freewing.core.rhs.free_wing_outputs`); lo, hi (5,): command limits;
-    base (6,): held wind at wing and tail (NED m/s); gust (k, 3): NED gust record at spacing
-    gdt (s), its first sample at time t_rec (s); delay: the tail's lag behind the wing (s); lead:
-    the air-data point's lead ahead of the wing (s; frozen field); mounts (6,): IMU position,
-    then air-data position (m, fuselage axes from the fuselage cg).
+    plant: :func:`pack_plant` of ``model.arrays.rhs_args()``; par (:data:`N_PAR`,): the
+    model's damping, aero_on, locked, thrust law, g and payload point
+    (:func:`freewing.core.rhs.free_wing_outputs`), the command limits, the held wind at wing
+    and tail (NED m/s), the IMU and air-data mounting points (m, fuselage axes from the
+    fuselage cg), the gust record's spacing and the time of its first sample (s), the tail's
+    lag behind the wing and the air-data point's lead ahead of it (s; frozen field); gust
+    (k, 3): the NED gust record (m/s).
 
     Returns 0, :data:`BAD_COMMAND`, or the reason code (:data:`freewing.simulation.events.
     REASONS`) of the first stage the model cannot be evaluated at: x and out are then left as
     they were.
     """
-    MC, GC, JRC, JLC, RRC, RLC, ap = plant
+    MC, GC, JRC, JLC, RRC, RLC, ap = _unpack_plant(plant)
+    damping, g = par[P_DAMPING], par[P_G]
+    aero_on, locked, law = par[P_AERO] != 0.0, par[P_LOCKED] != 0.0, int(par[P_LAW])
+    payload, lo, hi = par[P_PAYLOAD:P_PAYLOAD + 3], par[P_LO:P_LO + 5], par[P_HI:P_HI + 5]
+    base, mounts = par[P_BASE:P_BASE + 6], par[P_MOUNTS:P_MOUNTS + 6]
+    gdt, t_rec, delay, lead = par[P_GDT], par[P_TREC], par[P_DELAY], par[P_LEAD]
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     o = np.empty(N_OUT)
