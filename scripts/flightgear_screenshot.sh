@@ -26,12 +26,14 @@ trap cleanup EXIT
 sleep 2
 
 # chase view (view 1) from behind, noon, no sound, no AI traffic, no splash
-DISPLAY=$DISPLAY_NUM "$FGFS" --fdm=null --native-fdm=socket,in,60,,5502,udp \
+# (a session bus of its own: without one FlightGear 2020.3 aborts in D-Bus)
+DISPLAY=$DISPLAY_NUM dbus-run-session -- "$FGFS" --fdm=null --native-fdm=socket,in,60,,5502,udp \
     --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=1280x800 \
     --disable-sound --disable-ai-traffic --disable-splash-screen --disable-real-weather-fetch \
     --prop:/sim/current-view/view-number=1 --prop:/sim/menubar/visibility=false \
     --launcher=false > "$WORK/fgfs.log" 2>&1 &
 FG=$!
+echo "FlightGear log: $WORK/fgfs.log"
 
 # FlightGear starts slowly under software rendering: feed the first frame of the mission until
 # its window shows the scene, then replay the whole mission
