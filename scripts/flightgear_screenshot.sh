@@ -35,8 +35,8 @@ DISPLAY=$DISPLAY_NUM dbus-run-session -- "$FGFS" --fdm=null --native-fdm=socket,
 FG=$!
 echo "FlightGear log: $WORK/fgfs.log"
 
-# FlightGear starts slowly under software rendering: feed the first frame of the mission until
-# its window shows the scene, then replay the whole mission
+# FlightGear starts slowly under software rendering (minutes): feed the first frame of the
+# mission until its window has shown the scene for 30 s, then replay the whole mission
 python - "$WORK" "$LAT" "$LON" "$OUT" "$DISPLAY_NUM" <<'EOF'
 import socket, sys, threading, time
 from pathlib import Path
@@ -53,9 +53,15 @@ packer = FdmPacker(fw.Aircraft.reference().limits, (lat, lon))
 sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 target = ("127.0.0.1", 5502)
 t0 = time.time()
-while time.time() - t0 < float(__import__("os").environ.get("FG_WARMUP", "240")):
-    sock.sendto(packer.pack_result_row(res, 0), target)
-    time.sleep(1 / 30)
+limit = float(__import__("os").environ.get("FG_WARMUP", "1200"))
+drawn = 0
+while time.time() - t0 < limit and drawn < 30:  # the scene drawn for 30 s in a row
+    for _ in range(30):
+        sock.sendto(packer.pack_result_row(res, 0), target)
+        time.sleep(1 / 30)
+    colours = ImageGrab.grab(xdisplay=display).convert("RGB").getcolors(1 << 16)
+    drawn = drawn + 1 if colours is None or len(colours) > 200 else 0  # not the splash
+print(f"scene up after {time.time() - t0:.0f} s", flush=True)
 # screenshots at the pull-up, in the zero-g arc and at the pull-out (mission times, s)
 phases = {p.split(" ")[0]: p for p in res.end_message.split(": ", 1)[1].split("; ")}
 shots = {}

@@ -122,6 +122,10 @@ class Stepper:
                  tail_delay: float | None = None, pace: float | None = None):
         self.model = model if isinstance(model, FreeWing) else FreeWing(model)
         m = self.model
+        if getattr(m, "n_states", 14) != 14:
+            raise ConfigError(f"Stepper: the model has {m.n_states} states (aero_model "
+                              f"{getattr(m, 'aero_model', '?')!r}); the stepper flies the 14 "
+                              f"plant states of the quasi-steady reading so far")  # fmt: skip
         trim_inputs = getattr(start, "inputs", None)
         self.x0 = m.state(getattr(start, "state", start))
         self.dt = _positive("dt", dt)
