@@ -27,6 +27,7 @@ import numpy as np
 import tomli_w
 from pydantic import AfterValidator, Field, ValidationError
 
+from freewing.config.actuators import Actuators
 from freewing.config.aero_sections import (
     AerodynamicModel,
     Body,
@@ -48,6 +49,7 @@ from freewing.config.base import (
     _readonly,
 )
 from freewing.config.envelope import Envelope
+from freewing.config.sensors import Sensors
 from freewing.errors import ConfigError
 from freewing.validation import shown
 
@@ -134,6 +136,8 @@ class Aircraft(ConfigModel):
     aerodynamic_model: AerodynamicModel = AerodynamicModel()
     envelope: Envelope = Envelope()
     lateral: Lateral = Lateral()
+    actuators: Actuators = Actuators()
+    sensors: Sensors = Sensors()
 
     def require_aerodynamics(self, source: str = "aircraft") -> None:
         """Raise ConfigError naming the missing sections the aerodynamic model needs."""
