@@ -58,6 +58,9 @@ _EXPORTS = {
     "AlphaController": "freewing.control",
     "NzController": "freewing.control",
     "with_wing_damping": "freewing.control",
+    "StateSpaceController": "freewing.control",
+    "DesignPoint": "freewing.control",
+    "ControllerError": "freewing.control",
     # simulation
     "simulate": "freewing.simulation",
     "SimulationResult": "freewing.simulation",
