@@ -21,7 +21,7 @@ from pathlib import Path
 from .. import validation
 from ..io import atomic_write_text
 from ..progress import progress_bar
-from .engines import make_engine
+from .engines import RK4_STEP_COST_S, make_engine
 from .flights import fly_items, warm_up
 from .spec import CampaignSpec, code_version
 from .storage import CampaignStore, load_rows
@@ -106,25 +106,26 @@ def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = N
         todo = [it for it in spec.items() if it.key not in done]
         if todo:
             timing["warm_up_s"] = warm_up(spec)
-            eng = make_engine(engine, workers, scheduler)
+            eng = make_engine(engine, workers, scheduler, work_s=len(todo) * spec.t_final
+                              / spec.dt * RK4_STEP_COST_S)  # fmt: skip
             code = code_version()
             tasks = ((spec, [tuple(it) for it in todo[i:i + batch]], code)
                      for i in range(0, len(todo), batch))  # fmt: skip
             store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
             buffer, last, outcome = [], time.monotonic(), "aborted"  # by an error or 2nd signal
-            with stop, progress_bar("runs", spec.total, progress, len(done)) as advance:
+            # the engine first: a forked pool must start before the progress bar's thread
+            with eng, stop, progress_bar("runs", spec.total, progress, len(done)) as advance:
                 try:
-                    with eng:
-                        timing.update(engine=eng.name, workers=eng.workers)
-                        for rows in eng.imap(fly_items, tasks, stop.requested):
-                            buffer += rows
-                            computed += len(rows)
-                            advance(len(rows))
-                            if on_progress is not None:
-                                on_progress(len(done) + computed, spec.total)
-                            if time.monotonic() - last >= flush_seconds:
-                                store.write(buffer)
-                                buffer, last = [], time.monotonic()
+                    timing.update(engine=eng.name, workers=eng.workers)
+                    for rows in eng.imap(fly_items, tasks, stop.requested):
+                        buffer += rows
+                        computed += len(rows)
+                        advance(len(rows))
+                        if on_progress is not None:
+                            on_progress(len(done) + computed, spec.total)
+                        if time.monotonic() - last >= flush_seconds:
+                            store.write(buffer)
+                            buffer, last = [], time.monotonic()
                     outcome = "interrupted" if stop.flag else "finished"
                 finally:
                     if buffer:

@@ -8,11 +8,15 @@ simulation loop, and the per-run Python around it (set-up, gust record, metrics)
 in parallel too.
 
 - :class:`SerialEngine`: one task after another in this process.
-- :class:`ProcessEngine`: ``concurrent.futures.ProcessPoolExecutor`` (spawn start method: clean
-  workers that import freewing and load the Numba kernels from the on-disk cache). Workers
-  ignore SIGINT, so that Ctrl-C reaches only the coordinator, which drains them. A worker that
-  dies breaks the pool: a new pool is started and the tasks in flight are submitted again
-  (``retries`` times at most).
+- :class:`ProcessEngine`: ``concurrent.futures.ProcessPoolExecutor``. On Linux its workers are
+  forked from the coordinator once it has warmed up (the campaign's set-up built and its Numba
+  kernels loaded), so that a worker starts in milliseconds instead of the ~2 s a fresh
+  interpreter needs to import freewing and load the kernels; the pool is started before the
+  progress bar's thread exists. Elsewhere (or ``start_method="spawn"``) workers are clean
+  interpreters that import freewing and load the kernels from the on-disk cache. Workers
+  ignore SIGINT and take SIGTERM's default action, so that Ctrl-C reaches only the
+  coordinator, which drains them. A worker that dies breaks the pool: a new pool is started
+  and the tasks in flight are submitted again (``retries`` times at most).
 - :class:`DaskEngine`: ``distributed``: a ``LocalCluster`` on 127.0.0.1 (``workers`` worker
   processes with one thread each, dashboard off, started with SIGINT ignored so that Ctrl-C
   reaches only the coordinator) or an existing scheduler (``address``,
@@ -31,6 +35,7 @@ from __future__ import annotations
 import logging
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
@@ -114,21 +119,30 @@ class ProcessEngine(_Windowed):
 
     name = "processes"
 
-    def __init__(self, workers: int | None = None):
+    def __init__(self, workers: int | None = None, start_method: str | None = None):
         self.workers = int(workers or available_cores())
         if self.workers < 1:
             raise FreewingError(f"workers = {workers} must be >= 1")
+        if start_method is None:
+            start_method = "fork" if sys.platform.startswith("linux") else "spawn"
+        if start_method not in ("fork", "spawn"):
+            raise FreewingError(f"start_method {start_method!r} is unknown: expected fork or "
+                                "spawn")  # fmt: skip
+        self.start_method = start_method
         self._pool = None
 
     def _start(self):
         import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures import ProcessPoolExecutor, wait
 
         from .lifetime import pool_worker_init  # workers die with this process
 
         self._pool = ProcessPoolExecutor(self.workers, initializer=pool_worker_init,
                                          initargs=(os.getpid(),),
-                                         mp_context=multiprocessing.get_context("spawn"))
+                                         mp_context=multiprocessing.get_context(
+                                             self.start_method))  # fmt: skip
+        # every worker now, while this process has no other thread than the pool's own
+        wait([self._pool.submit(os.getpid) for _ in range(self.workers)])
 
     def __enter__(self):
         self._start()
@@ -243,20 +257,36 @@ class DaskEngine(_Windowed):
         return {self._submit(fn, args): (args, tries)}
 
 
-def make_engine(engine="auto", workers: int | None = None, scheduler: str | None = None):
+#: CPU time of one closed-loop RK4 step (s): four evaluations of the ~1 us right-hand side and
+#: the loop around them (docs/performance.md), for the work estimate of "auto".
+RK4_STEP_COST_S = 5e-6
+#: Estimated work (CPU seconds) below which "auto" runs a campaign in this process: a pool's
+#: start, its task traffic and its shutdown then cost more than the second core saves.
+SERIAL_WORK_S = 1.0
+
+
+def make_engine(engine="auto", workers: int | None = None, scheduler: str | None = None,
+                work_s: float | None = None):
     """An engine from a name: "serial", "processes", "dask" (LocalCluster, or ``scheduler``),
-    "auto" (Dask if installed, else processes); an engine object is returned as is."""
+    "auto"; an engine object is returned as is.
+
+    "auto" sizes the engine to the work: Dask if a ``scheduler`` is given; else this process
+    ("serial") when the estimated work ``work_s`` (CPU seconds, None = unknown) is below
+    :data:`SERIAL_WORK_S` or one worker is asked for; else the local process pool, whose forked
+    workers start in milliseconds (a Dask LocalCluster costs seconds to start and stop and
+    buys nothing on one machine: ask for it with engine "dask")."""
     if not isinstance(engine, str):
         return engine
     if scheduler is not None and engine not in ("auto", "dask"):
         raise FreewingError(f"a scheduler address needs the Dask engine, not {engine!r}")
     if engine == "auto":
-        try:
-            import distributed  # noqa: F401
-        except ImportError:
-            engine = "processes"
-        else:
+        if scheduler is not None:
             engine = "dask"
+        elif (work_s is not None and work_s < SERIAL_WORK_S) or (workers or
+                                                                 available_cores()) == 1:
+            engine = "serial"
+        else:
+            engine = "processes"
     if engine == "serial":
         return SerialEngine()
     if engine == "processes":

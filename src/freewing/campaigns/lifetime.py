@@ -33,6 +33,9 @@ def die_with_parent(parent: int | None = None) -> bool:
 
 def pool_worker_init(parent: int) -> None:
     """Initializer of process-pool workers: SIGINT ignored (Ctrl-C reaches only the
-    coordinator, which drains them) and death with the coordinator ``parent``."""
+    coordinator, which drains them), SIGTERM's default action (a forked worker would otherwise
+    inherit the coordinator's drain-on-SIGTERM handler) and death with the coordinator
+    ``parent``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     die_with_parent(parent)

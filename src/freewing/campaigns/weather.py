@@ -64,6 +64,9 @@ WEATHER_DT = 1.0 / 50.0
 #: turbulence record is drawn for this long, so a shorter cap makes each run cheaper (a
 #: mission still flying then ends with "duration limit", and does not deliver).
 WEATHER_MAX_TIME = 120.0
+#: Estimated CPU time of one campaign mission (s; ~14 ms measured, docs/performance.md), for
+#: the engine's choice (:func:`freewing.campaigns.make_engine`).
+MISSION_WORK_S = 0.015
 
 
 class WeatherItem(NamedTuple):
@@ -79,6 +82,16 @@ class WeatherItem(NamedTuple):
         return self.sigma_index, self.run, self.case
 
 
+def campaign_mission(**fields) -> MissionSpec:
+    """The mission a weather campaign flies by default, with ``fields`` of
+    :class:`~freewing.scenarios.mission.MissionSpec` changed: RK4 at :data:`WEATHER_DT` (servo
+    exact), capped at :data:`WEATHER_MAX_TIME`, 0.5 s of level flight before the pull-up and
+    1 s of recovery after the pull-out (the arc, not the cruise, is what a campaign measures).
+    The one definition of these defaults, for the API and ``freewing mission weather``."""
+    return MissionSpec(**{"method": "rk4", "dt": WEATHER_DT, "level_time": 0.5,
+                          "recovery_time": 1.0, "max_time": WEATHER_MAX_TIME, **fields})
+
+
 @dataclass(frozen=True, eq=False)
 class WeatherSpec:
     """Arguments of a weather-availability campaign.
@@ -89,9 +102,7 @@ class WeatherSpec:
     give to deliver; level: the probability the facility must reach (0.95).
     """
 
-    mission: MissionSpec = field(default_factory=lambda: MissionSpec(
-        method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0,
-        max_time=WEATHER_MAX_TIME))
+    mission: MissionSpec = field(default_factory=lambda: campaign_mission())
     sigmas: tuple[float, ...] = DEFAULT_SIGMAS
     runs: int = 50
     seed: int = 0
@@ -267,22 +278,22 @@ def run_weather(spec: WeatherSpec, out, engine="auto", workers: int | None = Non
         todo = [it for it in spec.items() if it.key not in done]
         if todo:
             _setup(spec, spec.cases[0])  # compiles or loads the kernels before the workers
-            eng = make_engine(engine, workers, scheduler)
+            eng = make_engine(engine, workers, scheduler, work_s=len(todo) * MISSION_WORK_S)
             code = code_version()
             tasks = ((spec, [tuple(it) for it in todo[i:i + int(batch)]], code)
                      for i in range(0, len(todo), int(batch)))  # fmt: skip
             buffer, last = [], time.monotonic()
-            with progress_bar("missions", spec.total, progress, len(done)) as advance:
+            # the engine first: a forked pool must start before the progress bar's thread
+            with eng, progress_bar("missions", spec.total, progress, len(done)) as advance:
                 try:
-                    with eng:
-                        timing.update(engine=eng.name, workers=eng.workers)
-                        for rows in eng.imap(fly_items, tasks, stop):
-                            buffer += rows
-                            computed += len(rows)
-                            advance(len(rows))
-                            if time.monotonic() - last >= flush_seconds:
-                                store.write(buffer)
-                                buffer, last = [], time.monotonic()
+                    timing.update(engine=eng.name, workers=eng.workers)
+                    for rows in eng.imap(fly_items, tasks, stop):
+                        buffer += rows
+                        computed += len(rows)
+                        advance(len(rows))
+                        if time.monotonic() - last >= flush_seconds:
+                            store.write(buffer)
+                            buffer, last = [], time.monotonic()
                 finally:
                     if buffer:
                         store.write(buffer)

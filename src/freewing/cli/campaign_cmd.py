@@ -62,10 +62,11 @@ def montecarlo(
     scheduler: str | None = typer.Option(None, "--scheduler", help="Existing Dask scheduler, "
                                          "tcp://HOST:PORT."),
     local_cluster: bool = typer.Option(False, "--local-cluster", help="Dask LocalCluster on "
-                                       "127.0.0.1 (the default when Dask is installed)."),
-    serial: bool = typer.Option(False, "--serial", help="Everything in this process."),
+                                       "127.0.0.1."),
+    serial: bool = typer.Option(False, "--serial", help="Everything in this process (the "
+                                "default for a campaign of under ~1 s of work)."),
     processes: bool = typer.Option(False, "--processes", help="Local process pool without "
-                                   "Dask (the default when Dask is not installed)."),
+                                   "Dask (the default for larger campaigns)."),
     workers: int | None = typer.Option(None, "--workers", help="Worker processes of the pool "
                                        "or LocalCluster (default: the available cores)."),
     sigma: float = typer.Option(1.0, "--sigma", help="Dryden gust intensity [m/s]."),
@@ -74,11 +75,14 @@ def montecarlo(
                                  "and w only, as the paper."),
     t_final: float | None = typer.Option(None, "--t-final", help="Simulated time per run [s] "
                                          "(default 30, level 60)."),
-    dt: float = typer.Option(1.0 / 800.0, "--dt", help="RK4 step [s] (default 1/800; see "
-                             "docs/performance.md for coarser steps)."),
-    gust_dt: float = typer.Option(1.0 / 800.0, "--gust-dt", help="Spacing of the Dryden "
-                                  "record [s]; independent of --dt, so that a run flies the "
-                                  "same turbulence at any step."),
+    dt: float | None = typer.Option(None, "--dt", help="RK4 step [s] (default: the API's, "
+                                    "CampaignSpec.dt = 1/50, the elevator servo integrated "
+                                    "exactly; variances within ~1 % of 1/800 s, peaks -6 %: "
+                                    "fly 1/800 for peak statistics, docs/performance.md)."),
+    gust_dt: float | None = typer.Option(None, "--gust-dt", help="Spacing of the Dryden record "
+                                         "[s] (default: the API's, CampaignSpec.gust_dt = "
+                                         "1/800); independent of --dt, so that a run flies "
+                                         "the same turbulence at any step."),
     transient: float = typer.Option(10.0, "--transient", help="Level flight: start discarded "
                                     "from the statistics [s]."),
     tolerance: float = typer.Option(0.01, "--tolerance", help="Settling band about the "
@@ -118,8 +122,8 @@ def montecarlo(
     cases = CASES if control == "all" else tuple(c.strip() for c in control.split(","))
     spec = CampaignSpec(scenario=scenario, runs=runs, seed=seed, g=g, cases=cases,
                         compare_fixed=compare_fixed, sigma=sigma, length_scale=length_scale,
-                        lateral=lateral, t_final=t_final, dt=dt, gust_dt=gust_dt,
-                        transient=transient,
+                        lateral=lateral, t_final=t_final, transient=transient,
+                        **{k: v for k, v in (("dt", dt), ("gust_dt", gust_dt)) if v is not None},
                         tolerance=tolerance, damping_factor=damping_factor,
                         dispersions=_dispersions(disperse), series_dt=series_dt,
                         aircraft=load_aircraft(config))  # fmt: skip

@@ -233,20 +233,15 @@ def weather_cmd(
     """Weather availability: P(>= T s within the band) against sigma for the free wing in its
     three control cases and the fixed-wing twin, with 95 % intervals, and the largest sigma at
     which it stays >= 0.95."""
-    from ..campaigns.weather import WeatherSpec, run_weather
-    from ..scenarios.mission import MissionSpec
+    from ..campaigns.weather import WeatherSpec, campaign_mission, run_weather
 
     if sum((serial, processes, scheduler is not None)) > 1:
         raise ConfigError("choose one of --serial, --processes, --scheduler")
     engine = ("serial" if serial else "processes" if processes
               else "dask" if scheduler is not None else "auto")  # fmt: skip
-    from ..campaigns.weather import WEATHER_DT, WEATHER_MAX_TIME
-
-    mission = MissionSpec(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
-                          gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
-                          altitude=altitude, method="rk4", dt=WEATHER_DT,
-                          max_time=WEATHER_MAX_TIME, level_time=0.5,
-                          recovery_time=1.0)  # fmt: skip
+    mission = campaign_mission(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
+                               gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
+                               altitude=altitude)  # fmt: skip
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
                        tolerance=tolerance)  # fmt: skip
