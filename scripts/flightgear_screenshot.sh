@@ -21,13 +21,13 @@ python -m freewing mission --out "$WORK" --json > "$WORK/mission.json"
 
 Xvfb "$DISPLAY_NUM" -screen 0 1280x800x24 -nolisten tcp &
 XVFB=$!
-cleanup() { kill "$FG" 2>/dev/null || true; kill "$XVFB" 2>/dev/null || true; }
+cleanup() { kill -- -"$FG" 2>/dev/null || true; kill "$XVFB" 2>/dev/null || true; }
 trap cleanup EXIT
 sleep 2
 
 # chase view (view 1) from behind, noon, no sound, no AI traffic, no splash
 # (a session bus of its own: without one FlightGear 2020.3 aborts in D-Bus)
-DISPLAY=$DISPLAY_NUM dbus-run-session -- "$FGFS" --fdm=null --native-fdm=socket,in,60,,5502,udp \
+DISPLAY=$DISPLAY_NUM setsid dbus-run-session -- "$FGFS" --fdm=null --native-fdm=socket,in,60,,5502,udp \
     --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=1280x800 \
     --disable-sound --disable-ai-traffic --disable-splash-screen --disable-real-weather-fetch \
     --prop:/sim/current-view/view-number=1 --prop:/sim/menubar/visibility=false \
