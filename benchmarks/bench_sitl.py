@@ -36,10 +36,13 @@ from freewing.simulation.simulate import integrate, prepare
 DT = 1.0 / 400.0
 
 
-def per_step(fn, n, reps=5):
-    """Median and best per-call time (us) of fn() over reps rounds of n calls."""
+def per_step(fn, n, reps=5, reset=None):
+    """Median and best per-call time (us) of fn() over reps rounds of n calls (``reset()``
+    before each round, not timed)."""
     walls = []
     for _ in range(reps):
+        if reset is not None:
+            reset()
         t0 = time.perf_counter()
         for _ in range(n):
             fn()
@@ -52,7 +55,7 @@ def bench_stepper(n):
     tr = fw.trim(model, airspeed=100.0, altitude=1500.0)
     st = fw.Stepper(model, tr)
     st.step(DT)
-    rows = {"held": per_step(lambda: st.step(DT), n)}
+    rows = {"held": per_step(lambda: st.step(DT), n, reset=st.reset)}
     cmd = np.array([tr.elevator, tr.thrust, tr.hinge_moment, 0.0, 0.0])
     k = [0]
 
@@ -61,10 +64,9 @@ def bench_stepper(n):
         cmd[0] = tr.elevator + 1e-4 * (k[0] & 7)
         st.step(DT, cmd)
 
-    st.reset()
-    rows["new commands"] = per_step(changing, n)
+    rows["new commands"] = per_step(changing, n, reset=st.reset)
     gusty = fw.Stepper(model, tr, gust=fw.Dryden(sigma=2.0, airspeed=100.0), seed=1)
-    rows["Dryden gusts"] = per_step(lambda: gusty.step(DT), n)
+    rows["Dryden gusts"] = per_step(lambda: gusty.step(DT), n, reset=gusty.reset)
     run = prepare(model, tr.state, n * DT, dt=DT, inputs=tr.inputs, method="rk4")
     integrate(run, "rk4")
     walls = []
@@ -82,7 +84,9 @@ def bench_stepper(n):
         k4 = model.derivatives(x + DT * k3, tr.inputs)
         x[:] = x + DT / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
-    rows["baseline: RK4 in Python"] = per_step(python_rk4, max(n // 20, 200))
+    rows["baseline: RK4 in Python"] = per_step(python_rk4, max(n // 20, 200),
+                                               reset=lambda: x.__setitem__(slice(None),
+                                                                           tr.state))
     return rows
 
 

@@ -25,20 +25,24 @@ cleanup() { kill -- -"$FG" 2>/dev/null || true; kill "$XVFB" 2>/dev/null || true
 trap cleanup EXIT
 sleep 2
 
-# chase view (view 1) from behind, noon, no sound, no AI traffic, no splash
-# (a session bus of its own: without one FlightGear 2020.3 aborts in D-Bus)
-DISPLAY=$DISPLAY_NUM setsid dbus-run-session -- "$FGFS" --fdm=null --native-fdm=socket,in,60,,5502,udp \
-    --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=1280x800 \
+# small window, cheap rendering (software OpenGL under Xvfb renders a frame in seconds), no
+# sound, no AI traffic; the property server on 5401 to pick the chase view and read back the pose
+DISPLAY=$DISPLAY_NUM setsid dbus-run-session -- "$FGFS" --fdm=null \
+    --native-fdm=socket,in,60,,5502,udp --props=5401 \
+    --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=960x600 \
     --disable-sound --disable-ai-traffic --disable-splash-screen --disable-real-weather-fetch \
-    --prop:/sim/current-view/view-number=1 --prop:/sim/menubar/visibility=false \
-    --launcher=false > "$WORK/fgfs.log" 2>&1 &
+    --disable-clouds --disable-random-objects --disable-random-vegetation \
+    --disable-random-buildings --fog-fastest --visibility=20000 \
+    --prop:/sim/menubar/visibility=false --launcher=false > "$WORK/fgfs.log" 2>&1 &
 FG=$!
 echo "FlightGear log: $WORK/fgfs.log"
 
 # FlightGear starts slowly under software rendering (minutes): feed the first frame of the
-# mission until its window has shown the scene for 30 s, then replay the whole mission
-python - "$WORK" "$LAT" "$LON" "$OUT" "$DISPLAY_NUM" <<'EOF'
-import socket, sys, threading, time
+# mission until its window has shown the scene for 30 s. Then replay the mission at real time
+# into it, and at the middle of the pull-up, the zero-g arc and the pull-out hold that frame
+# until FlightGear reports the pose (property server) and has drawn it, and grab the display.
+python - "$WORK" "$LAT" "$LON" "$OUT" "$DISPLAY_NUM" <<'PYEOF'
+import math, os, socket, sys, time
 from pathlib import Path
 
 from PIL import ImageGrab
@@ -52,34 +56,55 @@ res = read_result(Path(work) / "mission.parquet")
 packer = FdmPacker(fw.Aircraft.reference().limits, (lat, lon))
 sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 target = ("127.0.0.1", 5502)
+
+
+def prop(cmd):
+    """One command to FlightGear's property server: its reply, or why there is none (the
+    server answers from FlightGear's main loop, which software rendering makes slow)."""
+    try:
+        with socket.create_connection(("127.0.0.1", 5401), timeout=120) as c:
+            c.sendall(cmd.encode() + b"\r\n")
+            return c.recv(4096).decode(errors="replace").strip()
+    except OSError as exc:
+        return f"no answer ({exc})"
+
+
+def hold(i, seconds):
+    t0 = time.time()
+    while time.time() - t0 < seconds:
+        sock.sendto(packer.pack_result_row(res, i), target)
+        time.sleep(1 / 30)
+
+
 t0 = time.time()
-limit = float(__import__("os").environ.get("FG_WARMUP", "1200"))
+limit = float(os.environ.get("FG_WARMUP", "1500"))
 drawn = 0
 while time.time() - t0 < limit and drawn < 30:  # the scene drawn for 30 s in a row
-    for _ in range(30):
-        sock.sendto(packer.pack_result_row(res, 0), target)
-        time.sleep(1 / 30)
+    hold(0, 1.0)
     colours = ImageGrab.grab(xdisplay=display).convert("RGB").getcolors(1 << 16)
     drawn = drawn + 1 if colours is None or len(colours) > 200 else 0  # not the splash
 print(f"scene up after {time.time() - t0:.0f} s", flush=True)
-# screenshots at the pull-up, in the zero-g arc and at the pull-out (mission times, s)
-phases = {p.split(" ")[0]: p for p in res.end_message.split(": ", 1)[1].split("; ")}
-shots = {}
-for line in phases.values():
-    name, span = line.split(" ")[0], line.split(" ")[1]
-    start, end = (float(v) for v in span.split("-"))
-    shots[name] = 0.5 * (start + end)
-wanted = {k: v for k, v in shots.items() if k in ("pull-up", "arc", "pull-out")}
+print(prop("set /sim/current-view/view-number 1"), flush=True)  # the chase view
+spans = {}
+for part in res.end_message.split(": ", 1)[1].split("; "):
+    name, span = part.split(" ")[0], part.split(" ")[1]
+    a, b = (float(v) for v in span.split("-"))
+    spans[name] = 0.5 * (a + b)
+wanted = {k: spans[k] for k in ("pull-up", "arc", "pull-out")}
 print("shots at", wanted, flush=True)
 taken = set()
 for t, i, f in paced(res.time, 1.0, 30.0):
     sock.sendto(packer.pack_result_row(res, i, f), target)
     for name, ts in wanted.items():
         if name not in taken and t >= ts:
-            time.sleep(0.5)  # let FlightGear draw the frame
-            img = ImageGrab.grab(xdisplay=display)
+            hold(i, 40.0)
+            pose = {p: prop(f"get {p}") for p in ("/position/altitude-ft",
+                                                 "/orientation/pitch-deg",
+                                                 "/surface-positions/left-flap-pos-norm")}
             path = Path(out) / f"flightgear-zero-g-{name}.png"
-            img.save(path)
+            ImageGrab.grab(xdisplay=display).save(path)
             taken.add(name)
-            print("saved", path, f"t = {t:.1f} s", flush=True)
-EOF
+            print("saved", path, f"t = {res.time[i]:.2f} s: altitude {-res.states[i, 2]:.0f} m, "
+                  f"pitch {math.degrees(res.states[i, 4]):.1f} deg, theta_w "
+                  f"{math.degrees(res.states[i, 6]):.2f} deg; FlightGear: {pose}", flush=True)
+PYEOF

@@ -42,6 +42,7 @@ from ..simulation.stepper import Stepper, StepperError
 MAGIC_16, MAGIC_32 = 18458, 29569
 SERVO_16 = struct.Struct("<HHI16H")  # 40 bytes
 SERVO_32 = struct.Struct("<HHI32H")  # 72 bytes
+_HEADER = struct.Struct("<HHI")  # magic, frame_rate, frame_count
 DEFAULT_HOST, DEFAULT_PORT = "127.0.0.1", 9002
 
 #: The reply line: the fields SIM_JSON.cpp reads, in the layout its parser needs.
@@ -58,11 +59,12 @@ class PacketError(FreewingError):
 
 @dataclass(frozen=True)
 class ServoPacket:
-    """One decoded servo packet: frame_rate (Hz), frame_count, pwm (16 or 32 values, us)."""
+    """One decoded servo packet: frame_rate (Hz), frame_count, pwm (16 or 32 values, us; a
+    read-only uint16 array over the datagram)."""
 
     frame_rate: int
     frame_count: int
-    pwm: tuple[int, ...]
+    pwm: np.ndarray
 
 
 def decode_servo_packet(data: bytes) -> ServoPacket:
@@ -78,10 +80,10 @@ def decode_servo_packet(data: bytes) -> ServoPacket:
     if len(data) != layout.size:
         raise PacketError(f"malformed servo packet: magic {magic} with {len(data)} bytes "
                           f"(expected {layout.size})")  # fmt: skip
-    _, rate, count, *pwm = layout.unpack(data)
+    _, rate, count = _HEADER.unpack_from(data)
     if rate == 0:
         raise PacketError(f"frame rate 0 in frame {count} (SIM_RATE_HZ must be > 0)")
-    return ServoPacket(rate, count, tuple(pwm))
+    return ServoPacket(rate, count, np.frombuffer(data, "<u2", offset=_HEADER.size))
 
 
 def encode_servo_packet(frame_rate: int, frame_count: int, pwm) -> bytes:

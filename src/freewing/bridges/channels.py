@@ -28,6 +28,7 @@ import tomllib
 from typing import Literal
 
 import numpy as np
+from numba import njit
 from pydantic import Field, ValidationError, model_validator
 
 from ..config.aircraft import _describe
@@ -116,6 +117,7 @@ class ChannelMap:
                          -1.0 if ch.reversed else 1.0, lo, center, hi))  # fmt: skip
         self.names = tuple(CONTROL_NAMES[r[0]] for r in rows)
         a = np.array(rows, dtype=np.float64).reshape(-1, 9)
+        self._table = np.ascontiguousarray(a)
         (self._slot, self._chan, self._pmin, self._ptrim, self._pmax, self._sign, self._lo,
          self._center, self._hi) = a.T  # fmt: skip
         self._slot, self._chan = self._slot.astype(int), self._chan.astype(int)
@@ -136,18 +138,10 @@ class ChannelMap:
 
     def commands(self, pwm, out: np.ndarray) -> np.ndarray:
         """Fill ``out`` (5,) with the trim, then the mapped controls from ``pwm`` (the packet's
-        channels, us); returns out."""
-        out[:] = self.trim
-        if not len(self._slot):
-            return out
-        p = np.asarray(pwm, dtype=np.float64)[self._chan]
-        live = p > 0.0
-        p = np.clip(self._ptrim + self._sign * (p - self._ptrim), self._pmin, self._pmax)
-        up = p >= self._ptrim
-        frac = np.where(up, (p - self._ptrim) / (self._pmax - self._ptrim),
-                        (p - self._ptrim) / (self._ptrim - self._pmin))  # fmt: skip
-        span = np.where(up, self._hi - self._center, self._center - self._lo)
-        out[self._slot] = np.where(live, self._center + frac * span, self._center)
+        channels, us; an array, or a sequence); returns out."""
+        if not isinstance(pwm, np.ndarray):
+            pwm = np.asarray(pwm, dtype=np.float64)
+        _map_pwm(pwm, self._table, self.trim, out)
         return out
 
     def pwm_of(self, commands) -> np.ndarray:
@@ -159,6 +153,28 @@ class ChannelMap:
         width = np.where(up, self._pmax - self._ptrim, self._ptrim - self._pmin)
         frac = np.divide(c - self._center, span, out=np.zeros_like(c), where=span != 0.0)
         return self._ptrim + self._sign * frac * width
+
+
+@njit(cache=True)
+def _map_pwm(pwm, table, trim, out):
+    """out (5,) = trim, then for each row of table (slot, channel index, pwm_min, pwm_trim,
+    pwm_max, sign, lo, centre, hi) the piecewise-linear map of the module docstring (compiled:
+    one call per servo packet)."""
+    for i in range(5):
+        out[i] = trim[i]
+    for r in range(table.shape[0]):
+        slot, chan = int(table[r, 0]), int(table[r, 1])
+        pmin, ptrim, pmax, sign = table[r, 2], table[r, 3], table[r, 4], table[r, 5]
+        lo, center, hi = table[r, 6], table[r, 7], table[r, 8]
+        p = float(pwm[chan])
+        if p <= 0.0:  # not driven (yet): the centre
+            out[slot] = center
+            continue
+        p = min(max(ptrim + sign * (p - ptrim), pmin), pmax)
+        if p >= ptrim:
+            out[slot] = center + (p - ptrim) / (pmax - ptrim) * (hi - center)
+        else:
+            out[slot] = center + (p - ptrim) / (ptrim - pmin) * (center - lo)
 
 
 def default_channel_file(aircraft) -> ChannelFile:

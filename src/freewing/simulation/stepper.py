@@ -206,10 +206,10 @@ class Stepper:
         if not 0.0 < dt <= 10.0:
             raise ConfigError(f"Stepper.step: dt must be in (0, 10] s, got {dt!r}")
         if controls is not None:
-            if isinstance(controls, Mapping) or np.shape(controls) != (5,):
+            if type(controls) is np.ndarray and controls.shape == (5,):
+                self.cmd[:] = controls  # the fast path (the kernel rejects non-finite values)
+            else:
                 self.cmd = self._commands(controls, self.cmd)
-            else:  # the fast path: 5 values (the kernel rejects non-finite ones)
-                self.cmd[:] = controls
         if self._gust_end < self.t + dt + self.lead:
             self._extend_gust(self.t + dt + self.lead)
         n_sub = max(1, math.ceil(dt / self.max_step - 1e-9))
