@@ -37,17 +37,19 @@ DT = 1.0 / 400.0
 
 
 def per_step(fn, n, reps=5, reset=None):
-    """Median and best per-call time (us) of fn() over reps rounds of n calls (``reset()``
-    before each round, not timed)."""
-    walls = []
+    """Median wall, best wall and median CPU time (us, the process's CPU time: what the
+    call costs when the machine is shared) per call of fn() over reps rounds of n calls
+    (``reset()`` before each round, not timed)."""
+    walls, cpus = [], []
     for _ in range(reps):
         if reset is not None:
             reset()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(n):
             fn()
         walls.append((time.perf_counter() - t0) / n * 1e6)
-    return statistics.median(walls), min(walls)
+        cpus.append((time.process_time() - c0) / n * 1e6)
+    return statistics.median(walls), min(walls), statistics.median(cpus)
 
 
 def bench_stepper(n):
@@ -69,12 +71,8 @@ def bench_stepper(n):
     rows["Dryden gusts"] = per_step(lambda: gusty.step(DT), n, reset=gusty.reset)
     run = prepare(model, tr.state, n * DT, dt=DT, inputs=tr.inputs, method="rk4")
     integrate(run, "rk4")
-    walls = []
-    for _ in range(5):
-        t0 = time.perf_counter()
-        integrate(run, "rk4")
-        walls.append((time.perf_counter() - t0) / n * 1e6)
-    rows["baseline: fw.simulate rk4 loop"] = (statistics.median(walls), min(walls))
+    rows["baseline: fw.simulate rk4 loop"] = tuple(v / n for v in per_step(
+        lambda: integrate(run, "rk4"), 1))
     x = tr.state.copy()
 
     def python_rk4():
@@ -106,8 +104,16 @@ def free_port():
         return s.getsockname()[1]
 
 
-def lockstep(port, frames, warm=200):
-    """Frames per second of a lockstep client (the first ``warm`` frames not timed)."""
+def cpu_seconds(pid) -> float:
+    """User + system CPU time (s) of process pid so far (Linux /proc/<pid>/stat)."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def lockstep(port, frames, warm=200, pid=None, cpu=None):
+    """Frames per second of a lockstep client (the first ``warm`` frames not timed); with pid,
+    cpu (a dict) gets the server's CPU time per timed frame (us)."""
     pkt = [struct.pack("<HHI16H", 18458, 400, k, *([1500] * 5 + [0] * 11))
            for k in range(frames + warm)]
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as c:
@@ -125,10 +131,14 @@ def lockstep(port, frames, warm=200):
             c.sendto(pkt[k], ("127.0.0.1", port))
             c.recv(65536)
         t0 = time.perf_counter()
+        c0 = cpu_seconds(pid) if pid else 0.0
         for k in range(warm, warm + frames):
             c.sendto(pkt[k], ("127.0.0.1", port))
             c.recv(65536)
-        return frames / (time.perf_counter() - t0)
+        rate = frames / (time.perf_counter() - t0)
+        if pid:
+            cpu["us"] = (cpu_seconds(pid) - c0) / frames * 1e6
+        return rate
 
 
 def bench_backend(frames):
@@ -138,19 +148,21 @@ def bench_backend(frames):
     server = subprocess.Popen([sys.executable, "-m", "freewing", "sitl", "--ardupilot",
                                "--port", str(port), "--idle", "20"], env=env,
                               stdout=subprocess.DEVNULL)  # fmt: skip
+    cpu = {}
     try:
-        rows["freewing sitl --ardupilot"] = lockstep(port, frames)
+        rows["freewing sitl --ardupilot"] = lockstep(port, frames, pid=server.pid, cpu=cpu)
     finally:
         server.terminate()
         server.wait(timeout=10)
     port = free_port()
     echo = subprocess.Popen([sys.executable, "-c", ECHO, str(port)])
+    cpu_echo = {}
     try:
-        rows["baseline: UDP echo process"] = lockstep(port, frames)
+        rows["baseline: UDP echo process"] = lockstep(port, frames, pid=echo.pid, cpu=cpu_echo)
     finally:
         echo.terminate()
         echo.wait(timeout=10)
-    return rows
+    return rows, cpu["us"], cpu_echo["us"]
 
 
 def main():
@@ -159,12 +171,14 @@ def main():
     ap.add_argument("--frames", type=int, default=5000)
     args = ap.parse_args()
     print(f"# {cpu_model()}, {os.cpu_count()} cores, {time.strftime('%Y-%m-%d %H:%M')}")
-    print("\n| Stepper.step(1/400 s), sensors included | median us | best us |\n|---|---|---|")
-    for name, (med, best) in bench_stepper(args.steps).items():
-        print(f"| {name} | {med:.1f} | {best:.1f} |")
-    print("\n| lockstep over loopback | frames/s |\n|---|---|")
-    for name, rate in bench_backend(args.frames).items():
-        print(f"| {name} | {rate:.0f} |")
+    print("\n| Stepper.step(1/400 s), sensors included | median us | best us | CPU us |\n"
+          "|---|---|---|---|")
+    for name, (med, best, cpu) in bench_stepper(args.steps).items():
+        print(f"| {name} | {med:.1f} | {best:.1f} | {cpu:.1f} |")
+    rows, cpu, cpu_echo = bench_backend(args.frames)
+    print("\n| lockstep over loopback | frames/s | server CPU us per frame |\n|---|---|---|")
+    for (name, rate), us in zip(rows.items(), (cpu, cpu_echo), strict=True):
+        print(f"| {name} | {rate:.0f} | {us:.0f} |")
 
 
 if __name__ == "__main__":
