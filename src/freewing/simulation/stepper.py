@@ -166,7 +166,7 @@ class Stepper:
     # ------------------------------------------------------------------ state and commands
     def reset(self, state=None) -> StepSample:
         """Back to the start (or to ``state`` (14,)) at time 0 with the initial commands, a new
-        turbulence draw from the same seed; returns the sample there."""
+        turbulence record again (the same seed); returns the sample there."""
         self.x = self.x0.copy() if state is None else self.model.state(state)
         self.t = 0.0
         self.cmd = self._cmd0.copy()
