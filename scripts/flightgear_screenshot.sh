@@ -25,22 +25,25 @@ cleanup() { kill -- -"$FG" 2>/dev/null || true; kill "$XVFB" 2>/dev/null || true
 trap cleanup EXIT
 sleep 2
 
-# small window, cheap rendering (software OpenGL under Xvfb renders a frame in seconds), no
-# sound, no AI traffic; the property server on 5401 to pick the chase view and read back the pose
+# small window, the cheapest rendering (software OpenGL under Xvfb on a shared machine takes
+# seconds per frame), the cockpit view (the horizon shows the fuselage's attitude), no sound,
+# no AI traffic
 DISPLAY=$DISPLAY_NUM setsid dbus-run-session -- "$FGFS" --fdm=null \
-    --native-fdm=socket,in,60,,5502,udp --props=5401 \
-    --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=960x600 \
+    --native-fdm=socket,in,60,,5502,udp \
+    --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=800x500 \
     --disable-sound --disable-ai-traffic --disable-splash-screen --disable-real-weather-fetch \
-    --disable-clouds --disable-random-objects --disable-random-vegetation \
-    --disable-random-buildings --fog-fastest --visibility=20000 \
+    --disable-clouds --disable-clouds3d --disable-random-objects --disable-random-vegetation \
+    --disable-random-buildings --disable-horizon-effect --disable-enhanced-lighting \
+    --disable-specular-highlight --fog-fastest --visibility=20000 \
+    --prop:/sim/rendering/shaders/quality-level=0 \
     --prop:/sim/menubar/visibility=false --launcher=false > "$WORK/fgfs.log" 2>&1 &
 FG=$!
 echo "FlightGear log: $WORK/fgfs.log"
 
-# FlightGear starts slowly under software rendering (minutes): feed the first frame of the
-# mission until its window has shown the scene for 30 s. Then replay the mission at real time
-# into it, and at the middle of the pull-up, the zero-g arc and the pull-out hold that frame
-# until FlightGear reports the pose (property server) and has drawn it, and grab the display.
+# FlightGear starts slowly (minutes): feed the first frame of the mission until its window has
+# shown the scene for 30 s. Then replay the mission at real time into it; at the middle of the
+# pull-up, the zero-g arc and the pull-out hold that frame until FlightGear has read its UDP
+# queue empty twice (it reads once per drawn frame; /proc/net/udp), and grab the display.
 python - "$WORK" "$LAT" "$LON" "$OUT" "$DISPLAY_NUM" <<'PYEOF'
 import math, os, socket, sys, time
 from pathlib import Path
@@ -58,22 +61,32 @@ sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 target = ("127.0.0.1", 5502)
 
 
-def prop(cmd):
-    """One command to FlightGear's property server: its reply, or why there is none (the
-    server answers from FlightGear's main loop, which software rendering makes slow)."""
-    try:
-        with socket.create_connection(("127.0.0.1", 5401), timeout=120) as c:
-            c.sendall(cmd.encode() + b"\r\n")
-            return c.recv(4096).decode(errors="replace").strip()
-    except OSError as exc:
-        return f"no answer ({exc})"
+def queued() -> int:
+    """Bytes waiting in FlightGear's UDP socket on port 5502."""
+    with open("/proc/net/udp") as f:
+        for line in f.readlines()[1:]:
+            cols = line.split()
+            if cols[1].endswith(":157E"):
+                return int(cols[4].split(":")[1], 16)
+    return 0
 
 
-def hold(i, seconds):
-    t0 = time.time()
-    while time.time() - t0 < seconds:
+def hold(i, seconds=None, reads=0):
+    """Send frame i at 30 Hz for ``seconds``, or until FlightGear drained its queue ``reads``
+    times (at most 600 s)."""
+    t0, seen, full = time.time(), 0, False
+    while True:
         sock.sendto(packer.pack_result_row(res, i), target)
         time.sleep(1 / 30)
+        q = queued()
+        if q > 4096:
+            full = True
+        elif full and q < 1024:
+            seen, full = seen + 1, False
+        if seconds is not None and time.time() - t0 >= seconds:
+            return
+        if seconds is None and (seen >= reads or time.time() - t0 > 600):
+            return
 
 
 t0 = time.time()
@@ -84,7 +97,6 @@ while time.time() - t0 < limit and drawn < 30:  # the scene drawn for 30 s in a 
     colours = ImageGrab.grab(xdisplay=display).convert("RGB").getcolors(1 << 16)
     drawn = drawn + 1 if colours is None or len(colours) > 200 else 0  # not the splash
 print(f"scene up after {time.time() - t0:.0f} s", flush=True)
-print(prop("set /sim/current-view/view-number 1"), flush=True)  # the chase view
 spans = {}
 for part in res.end_message.split(": ", 1)[1].split("; "):
     name, span = part.split(" ")[0], part.split(" ")[1]
@@ -97,14 +109,13 @@ for t, i, f in paced(res.time, 1.0, 30.0):
     sock.sendto(packer.pack_result_row(res, i, f), target)
     for name, ts in wanted.items():
         if name not in taken and t >= ts:
-            hold(i, 40.0)
-            pose = {p: prop(f"get {p}") for p in ("/position/altitude-ft",
-                                                 "/orientation/pitch-deg",
-                                                 "/surface-positions/left-flap-pos-norm")}
+            t_hold = time.time()
+            hold(i, reads=3)
             path = Path(out) / f"flightgear-zero-g-{name}.png"
             ImageGrab.grab(xdisplay=display).save(path)
             taken.add(name)
             print("saved", path, f"t = {res.time[i]:.2f} s: altitude {-res.states[i, 2]:.0f} m, "
                   f"pitch {math.degrees(res.states[i, 4]):.1f} deg, theta_w "
-                  f"{math.degrees(res.states[i, 6]):.2f} deg; FlightGear: {pose}", flush=True)
+                  f"{math.degrees(res.states[i, 6]):.2f} deg (held {time.time() - t_hold:.0f} s)",
+                  flush=True)
 PYEOF
