@@ -90,7 +90,7 @@ def bench_stepper(n):
 
 ECHO = """
 import socket, sys
-s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1])))
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[-1])))
 line = b"\\n" + b"x" * 400 + b"\\n"
 while True:
     data, addr = s.recvfrom(4096)
@@ -141,28 +141,25 @@ def lockstep(port, frames, warm=200, pid=None, cpu=None):
         return rate
 
 
-def bench_backend(frames):
-    rows = {}
+def served(args, frames):
+    """(frames/s, server CPU us per frame) of a lockstep client against the server process
+    ``args`` (given the port as its last argument)."""
     port = free_port()
-    env = dict(os.environ)
-    server = subprocess.Popen([sys.executable, "-m", "freewing", "sitl", "--ardupilot",
-                               "--port", str(port), "--idle", "20"], env=env,
-                              stdout=subprocess.DEVNULL)  # fmt: skip
+    server = subprocess.Popen([*args, str(port)], stdout=subprocess.DEVNULL)
     cpu = {}
     try:
-        rows["freewing sitl --ardupilot"] = lockstep(port, frames, pid=server.pid, cpu=cpu)
+        return lockstep(port, frames, pid=server.pid, cpu=cpu), cpu["us"]
     finally:
         server.terminate()
         server.wait(timeout=10)
-    port = free_port()
-    echo = subprocess.Popen([sys.executable, "-c", ECHO, str(port)])
-    cpu_echo = {}
-    try:
-        rows["baseline: UDP echo process"] = lockstep(port, frames, pid=echo.pid, cpu=cpu_echo)
-    finally:
-        echo.terminate()
-        echo.wait(timeout=10)
-    return rows, cpu["us"], cpu_echo["us"]
+
+
+def bench_backend(frames):
+    """{name: (frames/s, server CPU us per frame)}: the backend and the echo baseline."""
+    return {"freewing sitl --ardupilot": served([sys.executable, "-m", "freewing", "sitl",
+                                                 "--ardupilot", "--idle", "20", "--port"],
+                                                frames),
+            "baseline: UDP echo process": served([sys.executable, "-c", ECHO], frames)}
 
 
 def main():
@@ -175,9 +172,8 @@ def main():
           "|---|---|---|---|")
     for name, (med, best, cpu) in bench_stepper(args.steps).items():
         print(f"| {name} | {med:.1f} | {best:.1f} | {cpu:.1f} |")
-    rows, cpu, cpu_echo = bench_backend(args.frames)
     print("\n| lockstep over loopback | frames/s | server CPU us per frame |\n|---|---|---|")
-    for (name, rate), us in zip(rows.items(), (cpu, cpu_echo), strict=True):
+    for name, (rate, us) in bench_backend(args.frames).items():
         print(f"| {name} | {rate:.0f} | {us:.0f} |")
 
 
