@@ -27,9 +27,9 @@ from pathlib import Path
 
 import freewing.config
 from freewing.analysis.calibrate import calibrate
+from freewing.claims.paper import TRIM
 from freewing.config.aircraft import REFERENCE_AIRCRAFT, Aircraft
 from freewing.io import atomic_write_text
-from freewing.report.paper import TRIM
 
 #: Lines rewritten: (section, key) -> the calibrated aircraft's value.
 FIELDS = (("wing", "mac"), ("hinge", "position"), ("wing_half", "cg"), ("wing", "ac"),

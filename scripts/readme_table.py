@@ -2,7 +2,7 @@
 
 Usage: python scripts/readme_table.py [RESULTS_JSON]   (default freewing-results/results.json)
 
-Every number comes from the file's "comparison" section (:mod:`freewing.report.verdicts`).
+Every number comes from the file's "comparison" section (:mod:`freewing.claims.paper_criteria`).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def markdown(results: dict) -> str:
     lines += [f"| {r['claim']} | {r['ref']} | {r['criterion']} | {r['measured']} | "
               f"**{r['verdict']}** |" for r in comp["claims"]]  # fmt: skip
     robustness = results.get("robustness")
-    if robustness:  # the readings the paper leaves open (freewing.report.readings)
+    if robustness:  # the readings the paper leaves open (freewing.study.readings)
         lines += ["", "Under the readings the paper leaves open (docs/against-the-paper.md): "
                   + robustness["headline"]["text"]]
     return "\n".join(lines)

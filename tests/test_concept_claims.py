@@ -7,12 +7,13 @@ from __future__ import annotations
 import pytest
 
 import freewing as fw
-from freewing.report.concept_stages import concept_stages, results_tree
-from freewing.report.paper import CLAIMS, CONCEPT_CLAIMS
-from freewing.report.verdicts import CRITERIA, Judgement
+from freewing.claims import CRITERIA, Judgement
+from freewing.claims.paper import CLAIMS, CONCEPT_CLAIMS
+from freewing.study.concept_results import results_tree
+from freewing.study.concept_stages import concept_stages
 
 REF = fw.Aircraft.reference()
-#: numbers only, as the readings run them (freewing.report.readings)
+#: numbers only, as the readings run them (freewing.study.readings)
 STAGES = {s.name: s for s in concept_stages(figures=False)}
 KEYS = [c.key for c in CONCEPT_CLAIMS]
 

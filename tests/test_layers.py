@@ -118,3 +118,108 @@ def test_the_checker_sees_upward_imports(tmp_path):
     assert len(bad) == 5, bad
     assert sorted(b.split(":")[1] for b in bad[:4]) == ["5", "6", "7", "8"]
     assert "newroom" in bad[4]
+
+
+# --- issue 23: no import circle between two files of the package, inside a room or not -------
+
+#: Circles left for their owner to break, each a set of files (relative to the package). Issue
+#: 24's owner (helper H3) rewrites the weather store and removes this one; drop it at the merge.
+KNOWN_CIRCLES: tuple[frozenset[str], ...] = (
+    frozenset({"campaigns/weather.py", "campaigns/weather_store.py"}),
+)
+
+
+def _file_of(module: str, root: Path) -> Path | None:
+    """The file of module ``freewing.a.b`` in the package in folder ``root`` (a/b.py or
+    a/b/__init__.py), None if it is not one of the package's modules."""
+    parts = module.split(".")
+    if parts[0] != "freewing":
+        return None
+    base = root.joinpath(*parts[1:])
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if len(parts) > 1 and path.exists():
+            return path
+    return root / "__init__.py" if len(parts) == 1 else None
+
+
+def import_graph(root: Path = PACKAGE) -> dict[str, set[str]]:
+    """file -> the files it imports (every import statement, also inside functions; a name
+    imported from a package counts as its submodule where there is one), paths relative to
+    ``root``."""
+    graph: dict[str, set[str]] = {}
+    for path in sorted(root.rglob("*.py")):
+        targets = set()
+        for _, module, names in imports_of(path, root):
+            subs = [_file_of(f"{module}.{n}", root) for n in names]
+            found = [s for s in subs if s is not None]
+            if len(found) < len(names) or not names:
+                found.append(_file_of(module, root))
+            targets |= {f for f in found if f is not None and f != path}
+        graph[path.relative_to(root).as_posix()] = {t.relative_to(root).as_posix()
+                                                    for t in targets}
+    return graph
+
+
+def import_circles(root: Path = PACKAGE) -> list[frozenset[str]]:
+    """The strongly connected sets of two or more files of the import graph (Tarjan)."""
+    graph = import_graph(root)
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out = []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            part = set()
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                part.add(w)
+                if w == v:
+                    break
+            if len(part) > 1:
+                out.append(frozenset(part))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_two_files_import_each_other():
+    circles = [sorted(c) for c in import_circles() if c not in KNOWN_CIRCLES]
+    assert circles == [], circles
+
+
+def test_the_checker_sees_import_circles(tmp_path):
+    """A circle through a function-level import, one of three files, and one through a name
+    imported from a room's __init__ are found; a chain and a room's __init__ importing its
+    own modules are not."""
+    root = tmp_path / "freewing"
+    room = root / "room"
+    room.mkdir(parents=True)
+    (root / "__init__.py").write_text("")
+    files = {
+        "__init__.py": "from . import a\n",
+        "a.py": "from .b import x\n",
+        "b.py": "def f():\n    from .a import y\n",
+        "c.py": "from freewing.room import d\n",
+        "d.py": "import freewing.room.e\n",
+        "e.py": "from ..room.c import z\n",
+        "f.py": "from .g import x\n",
+        "g.py": "import numpy\n",
+    }
+    for name, text in files.items():
+        (room / name).write_text(text)
+    found = {frozenset(p.removeprefix("room/") for p in c) for c in import_circles(root)}
+    assert found == {frozenset({"a.py", "b.py"}), frozenset({"c.py", "d.py", "e.py"})}

@@ -6,14 +6,15 @@ from __future__ import annotations
 import pytest
 
 import freewing as fw
-from freewing.report import paper, readings, verdicts
-from freewing.report.readings import READINGS, Variant, evaluate, headline
+from freewing.claims import comparison, paper, registry
+from freewing.study import readings
+from freewing.study.readings import READINGS, Variant, evaluate, headline
 
 
 def _table(aircraft, keys=("alpha",)):
     base = Variant(aircraft, {"damping_factor": 20.0, "alpha_measurement": "inertial"})
     tree = evaluate(base, {"aircraft": {"name": aircraft.name}})
-    claims = verdicts.claim_rows(tree)
+    claims = comparison.claim_rows(tree)
     return readings.run_readings(aircraft, base.options, tree, claims,
                                  readings={k: READINGS[k] for k in keys}).table
 
@@ -65,11 +66,11 @@ def test_a_registered_claim_is_judged_under_every_reading(monkeypatch):
     claim = paper.Claim("dummy_fast_wing", "The wing mode is faster than 20 rad/s.", "test")
     monkeypatch.setattr(paper, "CLAIMS", (*paper.CLAIMS, claim))
 
-    @verdicts.criterion("dummy_fast_wing", ("modes",))
+    @registry.criterion("dummy_fast_wing", ("modes",))
     def _fast(r):
         w = next(m for m in r["modes"]["free"] if m["name"] == "wing")
         f = w["natural_frequency"]["value"]
-        return verdicts.Judgement(f > 20.0, "ω0,wing > 20 rad/s", f"{f:.3g} rad/s", f,
+        return registry.Judgement(f > 20.0, "ω0,wing > 20 rad/s", f"{f:.3g} rad/s", f,
                                   "ω0,wing", "rad/s", 20.0)
 
     try:
@@ -77,25 +78,25 @@ def test_a_registered_claim_is_judged_under_every_reading(monkeypatch):
         for claims in (table["baseline"]["claims"], table["readings"][0]["claims"]):
             assert claims["dummy_fast_wing"]["verdict"] == "agrees"
             assert claims["dummy_fast_wing"]["number"] > 20.0
-        assert readings.needed_stages({"d": verdicts.CRITERIA["dummy_fast_wing"]}) == ["modes"]
+        assert readings.needed_stages({"d": registry.CRITERIA["dummy_fast_wing"]}) == ["modes"]
     finally:
-        verdicts.CRITERIA.pop("dummy_fast_wing")
+        registry.CRITERIA.pop("dummy_fast_wing")
 
 
 def test_every_claim_has_a_registered_criterion_reading_known_stages():
-    from freewing.report.stages import stages
+    from freewing.study.stages import stages
 
     names = {s.name for s in stages()}
-    assert {c.key for c in paper.CLAIMS} == set(verdicts.CRITERIA)
-    for c in verdicts.CRITERIA.values():
+    assert {c.key for c in paper.CLAIMS} == set(registry.CRITERIA)
+    for c in registry.CRITERIA.values():
         assert c.needs and set(c.needs) <= names, c.key
 
 
 def test_a_reading_reuses_only_a_stage_of_the_same_aircraft_and_parameters(monkeypatch):
     """A numbers-only stage takes the baseline's data when its parameters equal the baseline
     stage's (``figures`` aside), and runs when any other parameter differs."""
-    from freewing.report import results
-    from freewing.report.stages import stages
+    from freewing.study import results
+    from freewing.study.stages import stages
 
     monkeypatch.setattr(results, "build", lambda meta, data: {"data": data})
     ac = fw.Aircraft.reference()

@@ -8,9 +8,9 @@ import pytest
 
 import freewing as fw
 from freewing.analysis.calibrate import CalibrationError, calibrate, trim_values, with_chord
+from freewing.claims.paper import TRIM, TRIM_TOLERANCE
 from freewing.cli import main
-from freewing.report.paper import TRIM, TRIM_TOLERANCE
-from freewing.report.readings import chord_from_hinge_balance
+from freewing.study.readings import chord_from_hinge_balance
 
 PAPER = {p.key: p.value for p in TRIM}
 

@@ -20,8 +20,8 @@ from freewing.campaigns import CampaignSpec, load_rows, run_campaign
 from freewing.campaigns.storage import MANIFEST, SEEDS, read_manifest, seal
 from freewing.errors import FreewingError
 from freewing.report import publish
-from freewing.report.cache import StageCache
-from freewing.report.stages import StageResult
+from freewing.study.cache import StageCache
+from freewing.study.stage import StageResult
 
 BASE = {"aircraft": "a", "version": "v", "source": "s"}
 

@@ -19,7 +19,7 @@ import subprocess
 
 import pytest
 
-from freewing.report.markup import NOISE_FLOOR
+from freewing.rendering.markup import NOISE_FLOOR
 from freewing.report.reproduce import reproduce
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")

@@ -26,15 +26,15 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv", "lateral_psd.cs
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
         "settling.csv", "payload_psd.csv")  # fmt: skip
 #: 10 stages (three-axis, then the mission last), the 3 of the free-wing concept
-#: (freewing.report.concept_stages) and one cached outcome per reading
-#: (freewing.report.readings.READINGS)
+#: (freewing.study.concept_stages) and one cached outcome per reading
+#: (freewing.study.readings.READINGS)
 N_STAGES = 10 + 3 + 4
-#: 14 claims of freewing.report.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
+#: 14 claims of freewing.claims.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
 N_CLAIMS = 14 + 3
-#: PNG-only figures of the "whole parabola" section (freewing.report.mission_stage).
+#: PNG-only figures of the "whole parabola" section (freewing.study.mission_stage).
 MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
 
-#: The verdict of every scored claim of "Against the paper" (freewing.report.verdicts) on the
+#: The verdict of every scored claim of "Against the paper" (freewing.claims) on the
 #: reference aircraft, pinned: a verdict that flips fails here and must be updated in the same
 #: commit that explains why. Measured with `freewing reproduce` on the reference aircraft.
 EXPECTED_VERDICTS = {
@@ -193,7 +193,7 @@ def interrupted_exit_code(argv) -> int:
 
 
 def test_interrupt_in_a_stage_leaves_no_report(tmp_path, monkeypatch, capsys):
-    from freewing.report import stages
+    from freewing.study import stages
 
     monkeypatch.setattr(stages, "_modes", interrupt)
     out = tmp_path / "out"
@@ -204,7 +204,7 @@ def test_interrupt_in_a_stage_leaves_no_report(tmp_path, monkeypatch, capsys):
 
 
 def test_interrupt_while_writing_keeps_the_old_report(cold, tmp_path, monkeypatch):
-    from freewing.report import html
+    from freewing.rendering import html
 
     out = tmp_path / "out"
     shutil.copytree(cold[0], out)
@@ -231,7 +231,7 @@ def test_sigterm_leaves_no_half_written_files(tmp_path):
 
 
 def test_stage_cache_keys_misses_and_replacement(tmp_path):
-    from freewing.report.cache import StageCache
+    from freewing.study.cache import StageCache
 
     cache = StageCache(tmp_path, {"aircraft": "a", "version": "v", "source": "s"})
     calls = []

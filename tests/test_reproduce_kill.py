@@ -24,7 +24,7 @@ import pytest
 
 from freewing.config import Aircraft
 from freewing.report import publish
-from freewing.report.cache import StageCache
+from freewing.study.cache import StageCache
 
 MARK = b"\n<!-- B -->\n"
 
@@ -46,7 +46,7 @@ def template(tmp_path_factory):
     b = Aircraft.from_toml(b_file)
     a_cache = StageCache(out / ".cache", {})
     entries = {}
-    from freewing.report.stages import stages
+    from freewing.study.stages import stages
 
     manifest = json.loads((out / "results.json").read_text())["meta"]
     a_base = {"aircraft": manifest["aircraft"]["content_hash"],
@@ -59,18 +59,19 @@ def template(tmp_path_factory):
                          for n, fm in value.figures.items()}  # fmt: skip
         value.files = {n: blob + MARK for n, blob in value.files.items()}
         entries[st.name] = (st.params, value)
-    # the readings' cached outcomes (freewing.report.readings.run_readings), figures marked
-    from freewing.report.readings import READINGS
-    from freewing.report.stages import _options, model_of
+    # the readings' cached outcomes (freewing.study.readings.run_readings), figures marked
+    from freewing.study.readings import READINGS
+    from freewing.study.stage import model_of, resolve_options
 
     a = Aircraft.reference()
     for key in READINGS:
         name = f"reading-{key}"
-        hit, value = a_cache.load(name, {"options": model_of(a, _options({})), "reading": key})
+        hit, value = a_cache.load(name, {"options": model_of(a, resolve_options({})),
+                                       "reading": key})
         assert hit, name
         value["figures"] = {n: {f: blob + MARK for f, blob in fm.items()}
                             for n, fm in value["figures"].items()}  # fmt: skip
-        entries[name] = ({"options": model_of(b, _options({})), "reading": key}, value)
+        entries[name] = ({"options": model_of(b, resolve_options({})), "reading": key}, value)
     b_cache = StageCache(out / ".cache", {**a_base, "aircraft": b.content_hash()})
     for name, (params, value) in entries.items():
         b_cache.store(name, params, value)

@@ -28,7 +28,12 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
 
     errors -> io -> progress -> plotting -> environment -> validation -> config -> equations
     -> aerodynamics -> core -> model -> control -> simulation -> analysis -> scenarios
-    -> campaigns -> report -> design -> cli -> __main__
+    -> campaigns -> claims -> rendering -> study -> report -> design -> cli -> __main__
+
+The report is four rooms, one job each: ``claims`` (what the paper says and how each claim is
+judged: a new claim touches only this room), ``rendering`` (the HTML page and the figures),
+``study`` (the stages with their cache, the results tree, the readings) and ``report`` (one
+run of ``freewing reproduce``, written into its folder in one step).
 
 The package itself (this file) holds only ``__version__`` and the lazy exports; any room may
 read ``__version__`` from it.

@@ -15,6 +15,7 @@ from . import (  # noqa: F401  (each registers)
     design_cmd,
     equations_cmd,
     gust_cmd,
+    mission_cmd,
     reproduce_cmd,
     simulate_cmd,  # noqa: F401
 )

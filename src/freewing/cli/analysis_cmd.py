@@ -93,7 +93,7 @@ def modes(
     result = free_and_fixed_modes(load_aircraft(config), airspeed=airspeed, altitude=altitude)
     written = []
     if out is not None:
-        from ..report.figures import modes_figure, save
+        from ..rendering.figures import modes_figure, save
 
         written = save(modes_figure(result), out / "modes", ("png", "svg"))
     if json_out:
@@ -159,7 +159,7 @@ def step(
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);
     the table: how far the nonlinear response departs from the linear one."""
     from ..analysis import step_responses
-    from ..report.figures import save, step_figure
+    from ..rendering.figures import save, step_figure
     from ..validation import MAX_T_FINAL, number
 
     name = "hinge_moment" if input is StepInput.hinge_moment else "elevator"

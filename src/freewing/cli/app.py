@@ -50,4 +50,3 @@ def _root(
                                  help="Print the version and exit."),
 ) -> None:
     """Flight dynamics of free-wing aircraft."""
-from . import mission_cmd  # noqa: E402,F401  (registers ``freewing mission``)

@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from ..errors import ConfigError
-from ..report.markup import NOISE_FLOOR
+from ..rendering.markup import NOISE_FLOOR
 from ..validation import MAX_RUNS
 from .app import app
 from .common import CONFIG_OPTION, console, load_aircraft, out_option, print_json, writable_folder

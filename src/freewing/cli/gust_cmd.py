@@ -52,7 +52,7 @@ def psd(
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
     gust transfer functions [g/(m/s)], four configurations (paper Fig. 10)."""
-    from ..report.figures import psd_figure, save, transfer_figure
+    from ..rendering.figures import psd_figure, save, transfer_figure
 
     models, _ = _models(config, damping_factor)
     formats = ("png", "svg")

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import typer
 
-from ..report.reproduce import DEFAULT_OUT, Listener
+from ..report.reproduce import DEFAULT_OUT
+from ..study.progress import Listener
 from .app import app
 from .common import CONFIG_OPTION, console, load_aircraft, out_option, table
 
@@ -52,10 +53,10 @@ class _RichListener(Listener):
     """One rich progress task per stage, finished with "cached" or its time."""
 
     def __init__(self, progress):
-        from ..report.stages import stages
+        from ..study.stages import stages
 
         self.progress = progress
-        from ..report.readings import READINGS
+        from ..study.readings import READINGS
 
         self.tasks = {s.name: progress.add_task(s.title, total=1, start=False)
                       for s in stages()}  # fmt: skip

@@ -4,8 +4,9 @@ a results tree with units, verdicts against the paper, figures and one self-cont
     from freewing.report import reproduce
     summary = reproduce(out="freewing-results")   # summary.report: the report.html path
 
-:mod:`.stages` (what is computed), :mod:`.results` (the results tree), :mod:`.verdicts` (the
-comparison with the paper), :mod:`.figures`, :mod:`.html` (the page).
+This room only runs the study and writes the folder (:mod:`.reproduce`, :mod:`.publish`). The
+claims and how each is judged are :mod:`freewing.claims`; what is computed, with its cache,
+:mod:`freewing.study`; the page and its figures :mod:`freewing.rendering`.
 """
 
 from .reproduce import DEFAULT_OUT, Listener, Summary, prepare, reproduce

@@ -1,6 +1,6 @@
 """The report section on the free-wing concept's three claims: automatic settling, constant
 torque -> constant n_z, the wing's effect on the payload (figures and tables from the results
-tree only, :func:`freewing.report.concept_stages.results_tree`)."""
+tree only, :func:`freewing.study.concept_results.results_tree`)."""
 
 from __future__ import annotations
 

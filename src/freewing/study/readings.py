@@ -2,8 +2,8 @@
 
 A *reading* (:data:`READINGS`) is one open choice with the study's baseline answer and an
 alternative the paper's text also admits. :func:`run_readings` changes one reading at a time,
-evaluates every registered criterion (:data:`freewing.report.verdicts.CRITERIA`) on the results
-of the stages they need (:func:`freewing.report.stages.stages` with ``figures=False``) and
+evaluates every registered criterion (:data:`freewing.claims.registry.CRITERIA`) on the results
+of the stages they need (:func:`freewing.study.stages.stages` with ``figures=False``) and
 returns the robustness table: claim x reading -> verdict with its headline number, and the
 headline "N of M claims agree under every reading; these depend on ...". A claim is a function
 of the stage results, so a claim added to the registry is evaluated under every reading with no
@@ -35,7 +35,9 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-#: The model options of the stages (:data:`freewing.report.stages.OPTIONS`) a study runs with.
+from ..claims import judge_all
+
+#: The model options of the stages (:data:`freewing.study.stage.OPTIONS`) a study runs with.
 Options = dict
 
 
@@ -112,7 +114,7 @@ def _alpha(v: Variant, target: dict):
 
 
 def _hinge_damping(v: Variant, target: dict):
-    from .paper import CONDITIONS
+    from ..claims.paper import CONDITIONS
 
     k = v.options["damping_factor"]
     ac = v.aircraft
@@ -145,8 +147,8 @@ READINGS: dict[str, Reading] = {r.key: r for r in (
 
 def needed_stages(criteria=None) -> list[str]:
     """Names of the stages (in run order) that the registered criteria read."""
+    from ..claims import CRITERIA
     from .stages import stages
-    from .verdicts import CRITERIA
 
     criteria = CRITERIA if criteria is None else criteria
     need = {s for c in criteria.values() for s in c.needs}
@@ -162,13 +164,14 @@ def _same_work(a: dict, b: dict) -> bool:
 
 
 def evaluate(variant: Variant, meta: dict, stage_names=None, reuse: dict | None = None) -> dict:
-    """The results tree (:mod:`freewing.report.results`) of ``variant`` from the stages that
+    """The results tree (:mod:`freewing.study.results`) of ``variant`` from the stages that
     the criteria need, numbers only, with its ``model``. ``reuse``: {stage name: (params,
     data)} already computed for the variant's aircraft; a stage whose parameters equal those
     (``figures`` aside: a stage's numbers do not depend on it) takes that data instead of
     running again."""
     from . import results as results_mod
-    from .stages import model_of, stages
+    from .stage import model_of
+    from .stages import stages
 
     names = needed_stages() if stage_names is None else stage_names
     reuse = reuse or {}
@@ -184,21 +187,6 @@ def evaluate(variant: Variant, meta: dict, stage_names=None, reuse: dict | None 
     tree = results_mod.build(meta, data)
     tree["model"] = model_of(variant.aircraft, variant.options)
     return tree
-
-
-def judge_all(tree: dict) -> dict:
-    """{claim key: {"verdict", "number", "unit", "label", "threshold", "measured"}} of every
-    registered criterion on a results tree."""
-    from .paper import CLAIMS
-    from .verdicts import CRITERIA
-
-    out = {}
-    for c in CLAIMS:
-        j = CRITERIA[c.key].judge(tree)
-        out[c.key] = {"verdict": "agrees" if j.ok else "disagrees", "number": j.number,
-                      "unit": j.unit, "label": j.label, "threshold": j.threshold,
-                      "measured": j.measured}  # fmt: skip
-    return out
 
 
 def _target(baseline: dict) -> dict:
@@ -223,44 +211,6 @@ def run_reading(reading: Reading, base: Variant, baseline: dict,
     return {"key": reading.key, "question": reading.question, "where": reading.where,
             "baseline": said, "alternative": alt, "model": tree["model"],
             "aircraft": variant.aircraft.to_dict(), "claims": judged, "changed": changed}
-
-
-def comparison_figure(reading: dict, base_judged: dict):
-    """The compact figure of a reading that changes verdicts: per changed claim, its headline
-    number under the baseline and under the reading (bars), the value where the verdict turns
-    (dashed), log scale for ratios."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    keys = reading["changed"]
-    fig, axes = plt.subplots(len(keys), 1, figsize=(7.5, 0.9 + 1.25 * len(keys)), squeeze=False)
-    for ax, key in zip(axes[:, 0], keys, strict=True):
-        b, a = base_judged[key], reading["claims"][key]
-        values = [b["number"], a["number"]]
-        labels = [f"baseline: {b['verdict']}", f"reading: {a['verdict']}"]
-        shown = [v if v is not None else float("nan") for v in values]
-        colours = ["tab:green" if j["verdict"] == "agrees" else "tab:red" for j in (b, a)]
-        ax.barh([1, 0], shown, color=colours, height=0.6)
-        ax.set_ylim(-0.6, 1.6)  # both rows inside the frame, a missing bar's note included
-        for y, v in zip([1, 0], values, strict=True):
-            if v is None:
-                ax.text(0.0, y, "  not defined (never)", va="center", fontsize=8)
-        finite = [v for v in values if v is not None and v > 0]
-        if b["threshold"] is not None:
-            ax.axvline(b["threshold"], color="k", ls="--", lw=1)
-            finite.append(b["threshold"])
-        if b["unit"] == "-" and finite and max(finite) / min(finite) > 20:
-            ax.set_xscale("log")
-        ax.set_yticks([1, 0], labels, fontsize=8)
-        ax.set_title(f"{key}: {b['label']}" + (f" [{b['unit']}]" if b["unit"] != "-" else ""),
-                     fontsize=9, loc="left")
-    fig.suptitle(f"Reading '{reading['key']}', {reading['question']}: the claims it changes\n"
-                 f"baseline {reading['baseline']}; reading {reading['alternative']}",
-                 fontsize=9)
-    fig.tight_layout()
-    return fig
 
 
 def headline(rows: list[dict], readings: list[dict]) -> dict:
@@ -294,12 +244,14 @@ def _reading_value(key: str, aircraft, options: dict, baseline: dict,
     """{"result", "figures"} of reading ``key`` (:func:`run_reading` and, where it changes a
     verdict, its comparison figure): what :func:`run_readings` caches per reading; a
     function of its arguments alone, so that a second process can compute it."""
-    from .stages import _options, _rendered
+    from ..rendering.reading_figure import comparison_figure
+    from .stage import rendered, resolve_options
 
-    res = run_reading(READINGS[key], Variant(aircraft, _options(options)), baseline, stage_data)
+    res = run_reading(READINGS[key], Variant(aircraft, resolve_options(options)), baseline,
+                      stage_data)
     figs = {}
     if res["changed"]:
-        figs = _rendered({f"reading_{key}": comparison_figure(res, judge_all(baseline))})
+        figs = rendered({f"reading_{key}": comparison_figure(res, judge_all(baseline))})
     return {"result": res, "figures": figs}
 
 
@@ -309,16 +261,16 @@ def run_readings(aircraft, options: dict, baseline: dict, claims: list[dict],
                  stage_data: dict | None = None, pool=None) -> ReadingsOutcome:
     """Change each reading of ``readings`` (default :data:`READINGS`) from the baseline
     (``aircraft``, stage ``options``; its results tree ``baseline`` and claim rows ``claims``,
-    :func:`freewing.report.verdicts.claim_rows`) and tabulate every claim's verdict.
+    :func:`freewing.claims.comparison.claim_rows`) and tabulate every claim's verdict.
     ``cache_for(aircraft) -> StageCache`` caches each reading's outcome (None: no cache);
-    ``listener`` gets start/finish per reading (:class:`freewing.report.reproduce.Listener`);
+    ``listener`` gets start/finish per reading (:class:`freewing.study.progress.Listener`);
     ``stage_data``: {stage name: (params, data)} of the baseline's stages (:func:`run_reading`).
     ``pool``: a process pool (``concurrent.futures``) that computes every other reading the
     cache does not hold while this process computes the rest (None: all here)."""
-    from .reproduce import StageRecord
-    from .stages import _options, model_of
+    from .progress import StageRecord
+    from .stage import model_of, resolve_options
 
-    options = _options(options)
+    options = resolve_options(options)
     chosen = list((READINGS if readings is None else readings).values())
     params = {r.key: {"options": model_of(aircraft, options), "reading": r.key} for r in chosen}
     futures = {}

@@ -4,7 +4,7 @@ Source: *Free-Wing Unmanned Aerial Vehicle as a Microgravity Facility* (the pape
 this package). Three kinds of content: the conditions of its study (:data:`CONDITIONS`, used as
 the parameters of ``freewing reproduce``), its four trim values (:data:`TRIM`) and its
 qualitative claims (:data:`CLAIMS`). Nothing here is computed; the comparison with the computed
-results is :mod:`freewing.report.verdicts`.
+results is :mod:`freewing.claims.paper_criteria`.
 """
 
 from __future__ import annotations
@@ -29,8 +29,8 @@ class Value:
 @dataclass(frozen=True)
 class Claim:
     """A qualitative statement of the paper; ``key`` names its criterion in
-    :data:`freewing.report.verdicts.CRITERIA` (registered with
-    :func:`freewing.report.verdicts.criterion`)."""
+    :data:`freewing.claims.registry.CRITERIA` (registered with
+    :func:`freewing.claims.registry.criterion`)."""
 
     key: str
     text: str
@@ -98,8 +98,8 @@ CLAIMS: tuple[Claim, ...] = (
           "sec. IV.C, Fig. 10 (its last sentence)"),
 )  # fmt: skip
 
-#: The free-wing concept's own claims, scored by :mod:`freewing.report.concept_verdicts` on the
-#: stages of :mod:`freewing.report.concept_stages`.
+#: The free-wing concept's own claims, scored by :mod:`freewing.claims.concept_criteria` on the
+#: stages of :mod:`freewing.study.concept_stages`.
 CONCEPT_CLAIMS: tuple[Claim, ...] = (
     Claim("settling", "Without any controller the free wing settles by itself to the g "
           "set-point that the hinge moment selects (zero-g and 0.38 g arcs).",

@@ -68,7 +68,7 @@ _TAG = "$"
 
 def _registered() -> dict:
     """Dataclasses an entry may hold, by name (only these are rebuilt)."""
-    from .stages import StageResult
+    from .stage import StageResult
 
     return {"StageResult": StageResult}
 

@@ -1,6 +1,6 @@
 """The study sections of the HTML report: trim and modes, step responses, trajectories, the
 flight through turbulence, gust spectra. Each reads only the results tree
-(:mod:`freewing.report.results`)."""
+(:mod:`freewing.study.results`)."""
 
 from __future__ import annotations
 
@@ -213,7 +213,7 @@ def robustness(r: dict, fig) -> str:
 
 
 def mission(r: dict, fig) -> str:
-    """Beyond the paper: the whole parabola (:mod:`freewing.report.mission_stage`) --
+    """Beyond the paper: the whole parabola (:mod:`freewing.study.mission_stage`) --
     phases, payload metrics per control case, target levels, the plan, weather availability,
     and the published anchors beside them."""
     m = r["mission"]

@@ -1,8 +1,8 @@
-"""Verdicts on the free-wing concept's three claims (:data:`freewing.report.paper.CONCEPT_CLAIMS`),
+"""Verdicts on the free-wing concept's three claims (:data:`freewing.claims.paper.CONCEPT_CLAIMS`),
 each a function of the results tree (the ``settling``, ``torque_lift``, ``payload`` parts of
-:func:`freewing.report.concept_stages.results_tree`, and the trajectories), so that it can be
-evaluated for any aircraft and under every reading (:mod:`freewing.report.readings`). Each is
-registered in the claims registry of :mod:`freewing.report.verdicts` (:func:`criterion`, with
+:func:`freewing.study.concept_results.results_tree`, and the trajectories), so that it can be
+evaluated for any aircraft and under every reading (:mod:`freewing.study.readings`). Each is
+registered in the claims registry of :mod:`freewing.claims.registry` (:func:`criterion`, with
 the stages it reads) and returns a :class:`Judgement` with its headline number: the slower
 arc's settling time of the uncontrolled free wing (s, undefined if it never settles), the
 largest |n_z - M/M0| of the steady sweep (g; the verdict turns at the band), and the larger
@@ -24,11 +24,9 @@ Thresholds the paper's words leave open:
 
 from __future__ import annotations
 
-from .verdicts import Judgement, criterion, hinge_words
-
-
-def _v(leaf):
-    return None if leaf is None else leaf["value"]
+from .registry import Judgement, criterion
+from .registry import value as _v
+from .words import hinge_words
 
 
 def _fmt(x, unit: str = "", digits: int = 3, sign: bool = False) -> str:

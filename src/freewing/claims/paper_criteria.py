@@ -1,27 +1,20 @@
-"""The section "Against the paper": our trim and modes beside the paper's, and a verdict on each
-of its claims (:data:`freewing.report.paper.CLAIMS`) computed from the results tree
-(:mod:`freewing.report.results`) by a stated criterion.
+"""The criteria of the paper's claims (:data:`freewing.claims.paper.CLAIMS`, sec. IV), each
+registered in :data:`freewing.claims.registry.CRITERIA` with the stages it reads and judged
+from the results tree alone. A new claim needs nothing but its entry in CLAIMS and its
+registered function here.
 
-The claims registry: each claim key of :data:`freewing.report.paper.CLAIMS` has a
-:class:`Criterion` in :data:`CRITERIA`, registered with :func:`criterion`: the names of the
-stages whose results it reads (``needs``, :func:`freewing.report.stages.stages`) and a function
-of the results tree returning a :class:`Judgement` (verdict, the criterion in words, the
-numbers it was decided on, and one headline number). :mod:`freewing.report.readings` evaluates
-every registered criterion under every reading from the same tree, so a new claim needs nothing
-but its entry in CLAIMS and its registered function.
-
-Every criterion names the model it was computed with (:func:`model_words`: the hinge damping,
-what the alpha controller measures), read from ``results["model"]``
-(:func:`freewing.report.stages.model_of`).
+Every criterion names the model it was computed with (:func:`freewing.claims.words.model_words`:
+the hinge damping, what the alpha controller measures), read from ``results["model"]``
+(:func:`freewing.study.stage.model_of`).
 
 Thresholds that the paper's words leave open:
 
 - "hardly excites" / "excites" the phugoid (Figs. 4, 5): the phugoid's part of the airspeed
-  response over the figures' 0-30 s (:mod:`freewing.report.modal`) is below / at least
+  response over the figures' 0-30 s (:mod:`freewing.study.modal`) is below / at least
   :data:`PHUGOID_VISIBLE` times that of the fixed wing under the elevator step, the response
   the paper says "shows the phugoid";
 - "poorly damped" wing mode: damping ratio below :data:`POOR_DAMPING`;
-- gust frequency bands (Fig. 10, :data:`freewing.report.stages.SHORT_PERIOD_BAND` and its
+- gust frequency bands (Fig. 10, :data:`freewing.study.stages.SHORT_PERIOD_BAND` and its
   neighbours): "low" is below a tenth of the lower short-period frequency (quasi-steady); the
   higher-frequency disadvantage "because of the higher short-period frequency" is judged where
   that mechanism acts, on 0.8-1.25 x the free wing's short-period frequency; the last sentence
@@ -38,99 +31,20 @@ Thresholds that the paper's words leave open:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass
 
-from .paper import CONDITIONS, TRIM, TRIM_TOLERANCE
+from .registry import Judgement, criterion
+from .registry import mode_of as _mode
+from .registry import value as _v
+from .words import model_words
 
 PHUGOID_VISIBLE = 0.25
 POOR_DAMPING = 0.1
-
-
-@dataclass(frozen=True)
-class Judgement:
-    """The outcome of a criterion: ``ok`` (the claim agrees), ``criterion`` and ``measured`` in
-    words, and the headline ``number`` (None: not defined, e.g. never settled) with its ``unit``
-    and ``label``; ``threshold``: the value of ``number`` where the verdict changes, if one
-    number decides it."""
-
-    ok: bool
-    criterion: str
-    measured: str
-    number: float | None
-    label: str
-    unit: str = "-"
-    threshold: float | None = None
-
-
-@dataclass(frozen=True)
-class Criterion:
-    """A registered criterion: the stages it reads and its judge (results tree -> Judgement)."""
-
-    key: str
-    needs: tuple[str, ...]
-    judge: Callable[[dict], Judgement]
-
-
-#: claim key -> Criterion (filled by :func:`criterion`).
-CRITERIA: dict[str, Criterion] = {}
-
-
-def criterion(key: str, needs: tuple[str, ...]):
-    """Register the decorated function (results tree -> :class:`Judgement`) as the criterion
-    of the claim ``key``, reading the results of the stages ``needs``."""
-
-    def register(judge):
-        CRITERIA[key] = Criterion(key, tuple(needs), judge)
-        return judge
-
-    return register
-
-
-def _v(leaf) -> float:
-    return leaf["value"]
-
-
-def _mode(results: dict, kind: str, name: str) -> dict | None:
-    return next((m for m in results["modes"][kind] if m["name"] == name), None)
 
 
 def _fmt(x, unit: str = "", digits: int = 3) -> str:
     if x is None:
         return "never"
     return f"{x:.{digits}g}" + (f" {unit}" if unit else "")
-
-
-def _model(r) -> dict:
-    return r.get("model", {})
-
-
-def hinge_words(r, added: bool = True) -> str:
-    """The wing's hinge damping in words: its aerodynamic model and, if ``added``, the factor."""
-    m = _model(r)
-    aero = ("quasi-steady thin-airfoil wing damping" if m.get("wing_pitch_damping") ==
-            "thin-airfoil" else "the wing's own aerodynamic (ac plunge) damping")  # fmt: skip
-    k = m.get("damping_factor")
-    if not added or not k:
-        return f"hinge damping: {aero} only, none added"
-    return f"hinge damping: {aero} + {k:g} × it added mechanically"
-
-
-def alpha_words(r) -> str:
-    """What the alpha controller measures, in words."""
-    m = _model(r).get("alpha_measurement", "inertial")
-    return ("α measured inertially, atan(w/u) of the inertial velocity" if m == "inertial"
-            else "α measured by air data (vane), gusts included")  # fmt: skip
-
-
-def model_words(r, alpha: bool = True, added: bool = True) -> str:
-    """"[model: ...]" naming the hinge damping and (if ``alpha``) the alpha measurement."""
-    parts = [hinge_words(r, added)] + ([alpha_words(r)] if alpha else [])
-    return " [model: " + "; ".join(parts) + "]"
-
-
-def _ratio(a, b):
-    return None if a is None or b is None or b == 0 else a / b
 
 
 @criterion("short_period", ("modes",))
@@ -375,89 +289,3 @@ def _gust_high(r):
                      "σ²_nz free / fixed above the wing mode (smaller of u, w)",
                      threshold=1.0)  # fmt: skip
 
-
-def _verdict(ok: bool) -> str:
-    return "agrees" if ok else "disagrees"
-
-
-def trim_rows(results: dict) -> list[dict]:
-    """Our free-wing trim beside the paper's (sec. IV.B)."""
-    rows = []
-    for p in TRIM:
-        ours = _v(results["trim"]["free"][p.key])
-        rel = ours / p.value - 1.0
-        rows.append({"quantity": p.key, "symbol": p.symbol, "ref": p.ref,
-                     "ours": {"value": ours, "unit": p.unit},
-                     "paper": {"value": p.value, "unit": p.unit},
-                     "relative_difference": {"value": rel, "unit": "-"},
-                     "criterion": f"|relative difference| ≤ {TRIM_TOLERANCE:g}",
-                     "verdict": _verdict(abs(rel) <= TRIM_TOLERANCE)})  # fmt: skip
-    return rows
-
-
-def claim_rows(results: dict) -> list[dict]:
-    """One row per claim: text, reference, criterion, measured numbers, verdict."""
-    from . import paper  # read at call time: the registry may grow after import
-
-    rows = []
-    for c in paper.CLAIMS:
-        j = CRITERIA[c.key].judge(results)
-        rows.append({"key": c.key, "claim": c.text, "ref": c.ref, "criterion": j.criterion,
-                     "measured": j.measured, "verdict": _verdict(j.ok),
-                     "number": {"value": j.number, "unit": j.unit}, "number_label": j.label})
-    return rows
-
-
-#: The modes of sec. IV.A and the claim that states the paper's view of each.
-MODE_CLAIMS = {"short_period": "short_period", "phugoid": "elevator_phugoid",
-               "wing": "wing_mode"}  # fmt: skip
-
-
-def mode_rows(results: dict, claims: list[dict]) -> list[dict]:
-    """Damping and frequency of the paper's modes, free and fixed wing, beside the paper's
-    statement about them and that claim's verdict (None where a wing has no such mode)."""
-    by_key = {c["key"]: c for c in claims}
-    rows = []
-    for name, key in MODE_CLAIMS.items():
-        row = {"mode": name, "paper": by_key[key]["claim"], "ref": by_key[key]["ref"],
-               "verdict": by_key[key]["verdict"]}  # fmt: skip
-        for kind in ("free", "fixed"):
-            m = _mode(results, kind, name)
-            row[kind] = None if m is None else {k: m[k] for k in ("damping", "natural_frequency",
-                                                                  "period")}  # fmt: skip
-        rows.append(row)
-    return rows
-
-
-def condition_rows(results: dict) -> list[dict]:
-    """The conditions of our run beside the paper's (:data:`freewing.report.paper.CONDITIONS`)."""
-    traj = results["trajectories"]
-    used = {
-        "airspeed": results["trim"]["free"]["airspeed"],
-        "altitude": results["trim"]["free"]["altitude"],
-        "elevator_step": results["steps"]["elevator"]["amplitude"],
-        "hinge_step": results["steps"]["hinge_moment"]["amplitude"],
-        "step_duration": results["steps"]["elevator"]["t_final"],
-        "damping_factor": results["gust"]["damping_factor"],
-        "zero_g_pitch": traj["zero-g"]["cases"]["none"]["theta0"],
-        "partial_g_level": traj["partial-g"]["g_level"],
-        "partial_g_pitch": traj["partial-g"]["cases"]["none"]["theta0"],
-        "gust_length": results["gust"]["length"],
-        "gust_sigma": results["gust"]["sigma"],
-    }  # fmt: skip
-    return [{"quantity": k, "symbol": CONDITIONS[k].symbol, "ours": leaf,
-             "paper": {"value": CONDITIONS[k].value, "unit": CONDITIONS[k].unit},
-             "ref": CONDITIONS[k].ref} for k, leaf in used.items()]  # fmt: skip
-
-
-def compare(results: dict) -> dict:
-    """{"conditions", "trim", "modes", "claims"}: the rows of the section "Against the
-    paper"."""
-    claims = claim_rows(results)
-    return {"conditions": condition_rows(results), "trim": trim_rows(results),
-            "modes": mode_rows(results, claims), "claims": claims}
-
-
-# The free-wing concept's claims (settling, torque_lift, payload_interaction) register their
-# criteria here, so that CRITERIA covers every claim of paper.CLAIMS once this module is loaded.
-from . import concept_verdicts  # noqa: E402, F401

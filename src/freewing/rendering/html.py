@@ -1,20 +1,20 @@
 """The report as ONE self-contained HTML page: inline CSS, figures embedded as base64 PNG data
-URIs (:mod:`freewing.report.markup`), no script and no network access needed.
+URIs (:mod:`freewing.rendering.markup`), no script and no network access needed.
 
-Every number on the page is read from the results tree (:mod:`freewing.report.results`, the
+Every number on the page is read from the results tree (:mod:`freewing.study.results`, the
 content of ``results.json``) at render time; the page's text holds none of its own. The study
-sections are :mod:`freewing.report.sections`; this module adds "Against the paper".
+sections are :mod:`freewing.rendering.sections`; this module adds "Against the paper".
 """
 
 from __future__ import annotations
 
 from html import escape
 
+from ..claims.paper import SOURCE
 from ..simulation.result import KEPT_RATE
 from ..simulation.simulate import DEFAULT_DT
 from . import concept_sections, sections
 from .markup import NOISE_FLOOR, Figures, num, table, verdict
-from .paper import SOURCE
 
 _CSS = """
 body{font:15px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;margin:0 auto;max-width:1100px;

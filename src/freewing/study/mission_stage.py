@@ -2,7 +2,7 @@
 of the aircraft in calm air (every control case, the target levels), a small planning grid
 and a small weather-availability campaign. :func:`mission_study` returns the data as results
 leaves ``{"value", "unit"}``, the figures (PNG bytes) and no data files; the report stage
-(:mod:`freewing.report.stages`) wraps it.
+(:mod:`freewing.study.stages`) wraps it.
 
 The published anchors the results are set beside (:data:`ANCHORS`) are quoted with their
 sources in docs/mission.md.

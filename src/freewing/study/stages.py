@@ -1,35 +1,32 @@
 """The stages of ``freewing reproduce``: each computes one part of the paper's study and renders
 its figures and time series, so that a cached stage needs nothing recomputed.
 
-Stages (:func:`stages`), all at the paper's conditions (:data:`freewing.report.paper.CONDITIONS`):
+Stages (:func:`stages`), all at the paper's conditions (:data:`freewing.claims.paper.CONDITIONS`):
 trim (free and fixed wing), modes (free vs fixed), the elevator and the hinge-moment step
 (Figs. 4, 5), the zero-g and the 0.38 g trajectory with the three control cases (Figs. 7, 8,
 :mod:`freewing.scenarios`), the flight through one turbulence field (Fig. 9,
 :mod:`freewing.scenarios.turbulence`) and the gust spectra and variances (Fig. 10,
 :mod:`freewing.analysis.spectra`), then the free-wing concept's three (settling, constant
-torque, payload: :mod:`freewing.report.concept_stages`). A stage's ``compute(aircraft,
+torque, payload: :mod:`freewing.study.concept_stages`). A stage's ``compute(aircraft,
 **params)`` returns a :class:`StageResult`; its ``params`` are part of its cache key.
 
 :func:`stages` takes the model options that are not part of the aircraft (:data:`OPTIONS`: the
 hinge damping factor, what the alpha controller measures) and ``figures``: False computes only
 the numbers (no figures, time series or spectra files, no Lyapunov cross-check of the
-variances), which is all the verdicts read; :mod:`freewing.report.readings` runs the stages so.
+variances), which is all the verdicts read; :mod:`freewing.study.readings` runs the stages so.
 """
 
 from __future__ import annotations
 
 import tempfile
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from ..claims.paper import CONDITIONS
 from ..simulation.result import KEPT_RATE
-from .paper import CONDITIONS
+from .stage import TRAJECTORY_DURATION, Stage, StageResult, rendered, resolve_options
 
-#: Simulated time of each reduced-gravity case (s; the paper's Figs. 7, 8 span about 30 s).
-TRAJECTORY_DURATION = 30.0
 #: Flight time through the turbulence field (s) and the seed of its one realisation (Fig. 9).
 ENCOUNTER_DURATION = 60.0
 ENCOUNTER_SEED = 1
@@ -56,70 +53,14 @@ PSD_GRID = (-3.0, 2.5, 2000)
 LOW_BAND = 0.1
 SHORT_PERIOD_BAND = (0.8, 1.25)
 ABOVE_WING_MODE_BAND = (1.0, 10.0)
-#: Model options of a study that are not part of the aircraft file, with their defaults (the
-#: paper's; None: from :data:`freewing.report.paper.CONDITIONS`): hinge damping added as a
-#: multiple of the wing's aerodynamic damping (sec. IV.B), and the alpha controller's
-#: measurement ("inertial" or "air", :class:`freewing.control.AlphaController`).
-OPTIONS = {"damping_factor": None, "alpha_measurement": "inertial"}
 #: Realisations and flight time of the three-axis turbulence encounter
 #: (:mod:`freewing.scenarios.three_axis`).
 THREE_AXIS_SEEDS = tuple(range(1, 9))
 THREE_AXIS_DURATION = 60.0
 
 
-@dataclass
-class StageResult:
-    """data: picklable numbers and arrays; figures: name -> {"png": bytes, "svg": bytes} (the
-    Fig. 9 figure comes from :func:`freewing.scenarios.turbulence.plot_gust_encounter`, PNG only);
-    files: name (under ``data/``) -> bytes of a time-series or spectrum file."""
-
-    data: dict
-    figures: dict = field(default_factory=dict)
-    files: dict = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Stage:
-    """One cached unit of work: ``title`` is shown in the progress display."""
-
-    name: str
-    title: str
-    params: dict
-    compute: Callable[..., StageResult]
-
-
 def _c(key: str) -> float:
     return CONDITIONS[key].value
-
-
-def _rendered(figures: dict) -> dict:
-    """{name: {"png": bytes, "svg": bytes}} of matplotlib figures (closed afterwards)."""
-    from .figures import save
-
-    out = {}
-    with tempfile.TemporaryDirectory() as tmp:
-        for name, fig in figures.items():
-            paths = save(fig, Path(tmp) / name, formats=("png", "svg"))
-            out[name] = {p.suffix[1:]: p.read_bytes() for p in paths}
-    return out
-
-
-def model_of(aircraft, options: dict | None = None) -> dict:
-    """What a study's model is, in the words its criteria and captions use: the options of
-    :func:`stages` and the aircraft's aerodynamic-model options."""
-    o = _options(options)
-    return {"damping_factor": o["damping_factor"], "alpha_measurement": o["alpha_measurement"],
-            "wing_pitch_damping": aircraft.aerodynamic_model.wing_pitch_damping,
-            "compressibility": aircraft.aerodynamic_model.compressibility,
-            "sweep_deg": aircraft.hinge.sweep_deg, "mac": aircraft.wing.mac,
-            "body_cm0": aircraft.body.cm0}  # fmt: skip
-
-
-def _options(options: dict | None) -> dict:
-    unknown = set(options or {}) - set(OPTIONS)
-    if unknown:
-        raise ValueError(f"stages: unknown option(s) {sorted(unknown)}; known: {list(OPTIONS)}")
-    return {**OPTIONS, "damping_factor": _c("damping_factor"), **(options or {})}
 
 
 def _trim(aircraft, airspeed, altitude, figures=True) -> StageResult:
@@ -139,9 +80,9 @@ def _modes(aircraft, airspeed, altitude, figures=True) -> StageResult:
             for k, v in m.items()}
     if not figures:
         return StageResult(data)
-    from .figures import modes_figure
+    from ..rendering.figures import modes_figure
 
-    return StageResult(data, _rendered({"modes": modes_figure(m)}))
+    return StageResult(data, rendered({"modes": modes_figure(m)}))
 
 
 def _step_csv(responses: dict) -> bytes:
@@ -178,7 +119,7 @@ def _step(aircraft, input, amplitude, t_final, airspeed, altitude, figures=True)
             "agreement": {}, "peak": {}}  # fmt: skip
     if not figures:
         return StageResult(data)
-    from .figures import step_figure
+    from ..rendering.figures import step_figure
 
     resp = step_responses(aircraft, input, amplitude, t_final, airspeed)
     if tuple(resp) != kinds or not np.array_equal(resp["free"].time, time):
@@ -188,7 +129,7 @@ def _step(aircraft, input, amplitude, t_final, airspeed, altitude, figures=True)
                     for k, r in resp.items()}  # fmt: skip
     unit = "rad" if input == "elevator" else "N m"
     fig = step_figure(resp, f"{input.replace('_', '-')} step {amplitude:+g} {unit}")
-    return StageResult(data, _rendered({f"step_{input}": fig}),
+    return StageResult(data, rendered({f"step_{input}": fig}),
                        {f"step_{input}.csv": _step_csv(resp)})
 
 
@@ -205,7 +146,7 @@ def _trajectory(aircraft, scenario, g_level, t_final, damping_factor, alpha_meas
             "quasi_steady_window": QUASI_STEADY_WINDOW}
     if not figures:
         return StageResult(data)
-    from .figures import reduced_g_figure
+    from ..rendering.figures import reduced_g_figure
 
     files = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -213,7 +154,7 @@ def _trajectory(aircraft, scenario, g_level, t_final, damping_factor, alpha_meas
             name = f"{scenario}-{case}.parquet"
             files[name] = r.to_parquet(Path(tmp) / name, rate=KEPT_RATE).read_bytes()
     fig = reduced_g_figure(runs, g_level, f"{scenario} trajectory, set-point {g_level:g} g")
-    return StageResult(data, _rendered({scenario: fig}), files)
+    return StageResult(data, rendered({scenario: fig}), files)
 
 
 def _encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor,
@@ -230,7 +171,7 @@ def _encounter(aircraft, t_final, seed, sigma, length, airspeed, damping_factor,
         for case, r in runs.items():
             name = f"gust-encounter-{case}.parquet"
             files[name] = r.to_parquet(Path(tmp) / name, rate=KEPT_RATE).read_bytes()
-    return StageResult(data, _rendered({"gust_encounter": gust_encounter_figure(runs)}), files)
+    return StageResult(data, rendered({"gust_encounter": gust_encounter_figure(runs)}), files)
 
 
 def _short_periods(models_by_kind: dict) -> dict:
@@ -292,7 +233,7 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, le
         return StageResult(data)
     import pandas as pd
 
-    from .figures import psd_figure, transfer_figure
+    from ..rendering.figures import psd_figure, transfer_figure
 
     data["variances"] = spectra.variance_table(models)
     omega = np.logspace(*PSD_GRID)
@@ -301,14 +242,14 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, le
         for gust in spectra.GUSTS:
             for resp in spectra.RESPONSES:
                 cols[f"S_{resp}_{gust}gust_{conf}"] = models.psd(conf, gust, resp, omega)
-    figs = _rendered({"psd": psd_figure(models, omega), "transfer": transfer_figure(models)})
+    figs = rendered({"psd": psd_figure(models, omega), "transfer": transfer_figure(models)})
     csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
     return StageResult(data, figs, {"psd.csv": csv})
 
 
 def _mission(aircraft, figures=True, **params) -> StageResult:
     """Beyond the paper: whole missions, planning and weather availability
-    (:func:`freewing.report.mission_stage.mission_study`; always with its figures: no
+    (:func:`freewing.study.mission_stage.mission_study`; always with its figures: no
     claim reads it, so the readings never run it)."""
     from .mission_stage import mission_study
 
@@ -336,17 +277,17 @@ def _three_axis(aircraft, t_final, seeds, sigma, length, airspeed, damping_facto
     cols = {"omega": lin["omega"], **{f"S_{k}_vgust_{c}": lin[c][k]
                                       for c in ("free", "fixed") for k in ta.LATERAL_OUTPUTS}}
     csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
-    return StageResult(data, _rendered({"lateral_psd": ta.lateral_psd_figure(lin, enc)}),
+    return StageResult(data, rendered({"lateral_psd": ta.lateral_psd_figure(lin, enc)}),
                        {"lateral_psd.csv": csv})
 
 
 def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
     """The stages in the order they run, with the model ``options`` (:data:`OPTIONS`; None:
     the paper's) and ``figures`` (False: numbers only); the free-wing concept's stages
-    (:func:`freewing.report.concept_stages.concept_stages`) last."""
+    (:func:`freewing.study.concept_stages.concept_stages`) last."""
     from .concept_stages import concept_stages
 
-    o = _options(options)
+    o = resolve_options(options)
     flight = {"airspeed": _c("airspeed"), "altitude": _c("altitude")}
     step = {"t_final": _c("step_duration"), **flight}
     k = {"damping_factor": o["damping_factor"], "alpha_measurement": o["alpha_measurement"]}

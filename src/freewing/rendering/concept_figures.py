@@ -1,6 +1,6 @@
-"""Figures of the free-wing concept's three claims (:mod:`freewing.report.concept_stages`):
+"""Figures of the free-wing concept's three claims (:mod:`freewing.study.concept_stages`):
 automatic settling, constant torque -> constant n_z, and the wing's effect on the payload's
-acceleration. Matplotlib via :mod:`freewing.report.figures` (Agg backend, shared colours)."""
+acceleration. Matplotlib via :mod:`freewing.rendering.figures` (Agg backend, shared colours)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """Stages of ``freewing reproduce`` for the free-wing concept's three claims, appended to those
-of :mod:`freewing.report.stages` and cached the same way:
+of :mod:`freewing.study.stages` and cached the same way:
 
 - ``settling``: the uncontrolled free wing and its fixed-wing twin in the zero-g and partial-g
   arcs (paper sec. IV.B, :mod:`freewing.scenarios.settling`);
@@ -9,23 +9,22 @@ of :mod:`freewing.report.stages` and cached the same way:
 - ``payload``: the payload's n_z spectrum in the arcs with and without the wing mode, and
   along the fuselage (:mod:`freewing.analysis.payload_spectrum`).
 
-:func:`results_tree` turns their data into the ``settling``, ``torque_lift`` and ``payload``
-parts of results.json (every number with its unit).
+:func:`freewing.study.concept_results.results_tree` turns their data into the ``settling``,
+``torque_lift`` and ``payload`` parts of results.json (every number with its unit).
 
-Like the stages of :func:`freewing.report.stages.stages`, :func:`concept_stages` takes the
-model ``options`` (:data:`freewing.report.stages.OPTIONS`: the hinge damping factor of the
+Like the stages of :func:`freewing.study.stages.stages`, :func:`concept_stages` takes the
+model ``options`` (:data:`freewing.study.stage.OPTIONS`: the hinge damping factor of the
 settling runs and of the payload's free wing; none of the three runs a controller, so the alpha
 measurement does not enter) and ``figures`` (False: numbers only, no figures or data files,
-which is what :mod:`freewing.report.readings` runs). A stage's data is the same either way.
+which is what :mod:`freewing.study.readings` runs). A stage's data is the same either way.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .paper import CONDITIONS
-from .results import q, quantities
-from .stages import TRAJECTORY_DURATION, Stage, StageResult, _rendered
+from ..claims.paper import CONDITIONS
+from .stage import TRAJECTORY_DURATION, Stage, StageResult, rendered, resolve_options
 
 #: Keys of each settling run's metrics kept in the results.
 SETTLING_METRICS = ("settling_time_s", "quasi_steady_time_s", "tolerance_g", "late_start_s",
@@ -63,12 +62,12 @@ def _settling(aircraft, arcs, t_final, damping_factor, tolerance, figures=True) 
         return StageResult(data)
     import pandas as pd
 
-    from .concept_figures import settling_figure
+    from ..rendering.concept_figures import settling_figure
 
     n = min(len(v) for v in cols.values())
     csv = pd.DataFrame({k: v[:n] for k, v in cols.items()}).to_csv(
         index=False, float_format="%.10g").encode()
-    return StageResult(data, _rendered({"settling": settling_figure(series, tolerance)}),
+    return StageResult(data, rendered({"settling": settling_figure(series, tolerance)}),
                        {"settling.csv": csv})
 
 
@@ -83,14 +82,14 @@ def _torque_lift(aircraft, reference_airspeed, altitude, tolerance, figures=True
         return StageResult(d)
     import pandas as pd
 
-    from .concept_figures import torque_lift_figure
+    from ..rendering.concept_figures import torque_lift_figure
 
     cols = {"airspeed": d["airspeeds"]}
     for i, g in enumerate(d["g_levels"]):
         for k in ("n_free", "n_balance", "n_fixed"):
             cols[f"{k}_{g:g}g"] = d[k][i]
     csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
-    return StageResult(d, _rendered({"torque_lift": torque_lift_figure(d, tolerance)}),
+    return StageResult(d, rendered({"torque_lift": torque_lift_figure(d, tolerance)}),
                        {"torque_lift.csv": csv})
 
 
@@ -137,10 +136,10 @@ def _payload(aircraft, arcs, airspeed, altitude, damping_factor, length, sigma,
         return StageResult(data)
     import pandas as pd
 
-    from .concept_figures import payload_figure
+    from ..rendering.concept_figures import payload_figure
 
     csv = pd.DataFrame(cols).to_csv(index=False, float_format="%.10g").encode()
-    return StageResult(data, _rendered({"payload": payload_figure(fig_arcs, x, damping_factor)}),
+    return StageResult(data, rendered({"payload": payload_figure(fig_arcs, x, damping_factor)}),
                        {"payload_psd.csv": csv})
 
 
@@ -148,11 +147,9 @@ def concept_stages(options: dict | None = None, figures: bool = True) -> list[St
     """The three stages of the module docstring, at the paper's conditions, with the model
     ``options`` (None: the paper's) and ``figures`` (False: numbers only). Listing them imports
     no model code (a warm ``freewing reproduce`` loads its cache without Numba or SciPy)."""
-    from .stages import _options
-
     c = {k: v.value for k, v in CONDITIONS.items()}
     g2 = c["partial_g_level"]
-    k = _options(options)["damping_factor"]
+    k = resolve_options(options)["damping_factor"]
     out = [
         Stage("settling", "automatic settling, free vs fixed wing (sec. IV.B)",
               {"arcs": (("zero-g", 0.0), ("partial-g", g2)), "t_final": TRAJECTORY_DURATION,
@@ -167,55 +164,3 @@ def concept_stages(options: dict | None = None, figures: bool = True) -> list[St
     ]  # fmt: skip
     return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
             for s in out]
-
-
-def _tree_payload(d: dict) -> dict:
-    out = {"fuselage_half_length": q(d["fuselage_half_length"], "m"),
-           "damping_factor": q(d["damping_factor"], "-"), "arcs": {}}
-    for name, a in d["arcs"].items():
-        confs = {}
-        for c, v in a["configurations"].items():
-            confs[c] = {k: q(x, "g^2" if k.startswith("var") else "m") for k, x in v.items()}
-        out["arcs"][name] = {
-            "g_level": q(a["g_level"], "g"), "gamma": q(a["gamma"], "rad"),
-            "wing_band": {"from": q(a["wing_band"][0], "rad/s"),
-                          "to": q(a["wing_band"][1], "rad/s")},
-            "band_all": {"from": q(a["band_all"][0], "rad/s"),
-                         "to": q(a["band_all"][1], "rad/s")},
-            "wing_frequency": {k: q(v, "rad/s") for k, v in a["wing_frequency"].items()},
-            "configurations": confs,
-        }  # fmt: skip
-    return out
-
-
-def _tree_torque(d: dict) -> dict:
-    def per_g(values, unit):
-        return {f"{g:g}": [q(v, unit) for v in row] if isinstance(row, list) else q(row, unit)
-                for g, row in zip(d["g_levels"], values, strict=True)}
-
-    return {
-        "airspeeds": [q(v, "m/s") for v in d["airspeeds"]], "m0": q(d["m0"], "N m"),
-        "tolerance": q(d["tolerance"], "g"),
-        "reference_airspeed": q(d["reference_airspeed"], "m/s"),
-        "moment_per_g": q(d["moment_per_g"], "N m/g"),
-        "lift_moment_per_g": q(d["lift_moment_per_g"], "N m/g"),
-        "wing_weight_moment_per_g": q(d["wing_weight_moment_per_g"], "N m/g"),
-        "hinge_moment": per_g(d["hinge_moments"], "N m"),
-        "elevator_fixed": per_g(d["elevators"], "rad"),
-        "n_free": per_g(d["n_free"], "g"), "n_balance": per_g(d["n_balance"], "g"),
-        "n_fixed": per_g(d["n_fixed"], "g"),
-        "slope_free": per_g(d["slopes"]["free"], "g/(m/s)"),
-        "slope_balance": per_g(d["slopes"]["balance"], "g/(m/s)"),
-        "slope_fixed": per_g(d["slopes"]["fixed"], "g/(m/s)"),
-    }  # fmt: skip
-
-
-def results_tree(data: dict) -> dict:
-    """{"settling", "torque_lift", "payload"} of results.json from the stages' data."""
-    settling = {name: {"g_level": q(s["g_level"], "g"), "theta0": q(s["theta0"], "rad"),
-                       "damping_factor": q(s["damping_factor"], "-"),
-                       "preset_elevator": q(s["preset_elevator"], "rad"),
-                       "cases": {c: quantities(m) for c, m in s["cases"].items()}}
-                for name, s in data["settling"].items()}  # fmt: skip
-    return {"settling": settling, "torque_lift": _tree_torque(data["torque-lift"]),
-            "payload": _tree_payload(data["payload"])}
