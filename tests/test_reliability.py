@@ -241,7 +241,7 @@ def test_rows_with_other_seeds_are_refused(campaign, tmp_path):
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from freewing.campaigns.storage import _parquet_bytes
+    from freewing.campaigns.chunk_store import parquet_bytes as _parquet_bytes
 
     spec, folder = campaign
     folder = copy_of(folder, tmp_path)

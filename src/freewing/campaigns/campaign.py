@@ -11,9 +11,6 @@ same call again continues; a complete folder is only summarised again.
 
 from __future__ import annotations
 
-import signal
-import sys
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +18,7 @@ from pathlib import Path
 from .. import validation
 from ..io import atomic_write_text
 from ..progress import progress_bar
+from .drain import StopOnSignal
 from .engines import make_engine
 from .flights import fly_items, warm_up
 from .spec import CampaignSpec, code_version
@@ -45,34 +43,6 @@ class CampaignResult:
     summary: dict | None = None
     figures: list = field(default_factory=list)
     timing: dict = field(default_factory=dict)
-
-
-class _StopOnSignal:
-    """First SIGINT/SIGTERM: ``requested()`` turns true; second: KeyboardInterrupt. Handlers are
-    installed only in the main thread (elsewhere signals are not ours to take)."""
-
-    def __init__(self):
-        self.flag = False
-        self.old = {}
-
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGINT, signal.SIGTERM):
-                self.old[sig] = signal.signal(sig, self._handle)
-        return self
-
-    def _handle(self, signum, frame):
-        if self.flag:
-            raise KeyboardInterrupt
-        self.flag = True
-        print("stopping: storing the runs in progress (signal again to abort)", file=sys.stderr)
-
-    def requested(self) -> bool:
-        return self.flag
-
-    def __exit__(self, *exc):
-        for sig, handler in self.old.items():
-            signal.signal(sig, handler)
 
 
 def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = None,
@@ -100,7 +70,7 @@ def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = N
     out = Path(out)
     t0 = time.perf_counter()
     timing = {"engine": None, "workers": 0, "warm_up_s": 0.0}
-    computed, stop = 0, _StopOnSignal()
+    computed, stop = 0, StopOnSignal()
     with CampaignStore(out, spec) as store:
         done = store.done_keys()
         todo = [it for it in spec.items() if it.key not in done]

@@ -32,148 +32,26 @@ numbers as an uninterrupted one.
 
 from __future__ import annotations
 
-import functools
-import hashlib
 import json
 import math
 import os
 import socket
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import NamedTuple
 
-import numpy as np
-
-from ..errors import ConfigError, FreewingError
-from ..scenarios.mission import CONTROLS, MissionSpec
+from ..errors import FreewingError
+from ..validation import MAX_RUNS
 from .stats import mean_interval, proportion_interval
-
-DEFAULT_SIGMAS = (0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 3.0)
-#: Metrics kept per run (:func:`freewing.scenarios.mission_metrics.mission_metrics`).
-METRICS: tuple[str, ...] = (
-    "duration_nz_10mg_s", "duration_nz_50mg_s", "duration_vec_10mg_s", "duration_vec_50mg_s",
-    "arc_rms_nz_g", "arc_peak_nz_g", "arc_duration_s", "peak_load_g", "pull_excess_g",
-    "altitude_lost_m", "peak_airspeed", "peak_dynamic_pressure", "mission_time_s",
-)  # fmt: skip
-KEY = ("sigma_index", "run", "case")
-#: RK4 step of the campaign's missions (s; the elevator servo integrated exactly): the
-#: accuracy against DOPRI5 at rtol 1e-8 is in docs/mission.md.
-WEATHER_DT = 1.0 / 50.0
-#: Longest mission of a campaign (s): the missions of the reference aircraft last 50-60 s; the
-#: turbulence record is drawn for this long, so a shorter cap makes each run cheaper (a
-#: mission still flying then ends with "duration limit", and does not deliver).
-WEATHER_MAX_TIME = 120.0
-
-
-class WeatherItem(NamedTuple):
-    """One mission of the campaign: sigma index, run, its seed, control case."""
-
-    sigma_index: int
-    run: int
-    seed: int
-    case: str
-
-    @property
-    def key(self) -> tuple[int, int, str]:
-        return self.sigma_index, self.run, self.case
-
-
-@dataclass(frozen=True, eq=False)
-class WeatherSpec:
-    """Arguments of a weather-availability campaign.
-
-    mission: the :class:`~freewing.scenarios.mission.MissionSpec` flown (its sigma and seed
-    are set per run; its control is replaced by each of ``cases``); sigmas: m/s; runs: per
-    sigma and case; seed: root seed; threshold_s: the time within +-tolerance (g) a run must
-    give to deliver; level: the probability the facility must reach (0.95).
-    """
-
-    mission: MissionSpec = field(default_factory=lambda: MissionSpec(
-        method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0,
-        max_time=WEATHER_MAX_TIME))
-    sigmas: tuple[float, ...] = DEFAULT_SIGMAS
-    runs: int = 50
-    seed: int = 0
-    cases: tuple[str, ...] = CONTROLS
-    threshold_s: float = 10.0
-    tolerance: float = 0.01
-    level: float = 0.95
-
-    def __post_init__(self):
-        put = object.__setattr__
-        if not isinstance(self.mission, MissionSpec):
-            raise ConfigError(f"mission must be a MissionSpec, got {type(self.mission)}")
-        sig = tuple(float(s) for s in np.atleast_1d(self.sigmas))
-        if not sig or any(not (math.isfinite(s) and s >= 0.0) for s in sig):
-            raise ConfigError(f"sigmas = {self.sigmas!r} must be finite values >= 0 m/s")
-        put(self, "sigmas", tuple(sorted(set(sig))))
-        if isinstance(self.runs, bool) or int(self.runs) != self.runs or self.runs < 1:
-            raise ConfigError(f"runs = {self.runs!r} must be an integer >= 1")
-        if isinstance(self.seed, bool) or int(self.seed) != self.seed or self.seed < 0:
-            raise ConfigError(f"seed = {self.seed!r} must be an integer >= 0")
-        put(self, "runs", int(self.runs))
-        put(self, "seed", int(self.seed))
-        cases = (self.cases,) if isinstance(self.cases, str) else tuple(self.cases)
-        bad = [c for c in cases if c not in CONTROLS]
-        if bad or not cases:
-            raise ConfigError(f"case(s) {bad or cases} unknown: expected some of "
-                              f"{', '.join(CONTROLS)}")  # fmt: skip
-        put(self, "cases", tuple(c for c in CONTROLS if c in cases))
-        if self.tolerance not in (0.01, 0.05):
-            raise ConfigError(f"tolerance = {self.tolerance!r} g must be 0.01 or 0.05 (the bands "
-                              "the mission metrics measure)")  # fmt: skip
-        for name, lo, hi in (("threshold_s", 0.0, math.inf), ("level", 0.0, 1.0)):
-            v = float(getattr(self, name))
-            if not (lo < v < hi):
-                raise ConfigError(f"{name} = {getattr(self, name)!r} must be within ({lo}, {hi})")
-            put(self, name, v)
-
-    def check(self) -> None:
-        """Check every case's mission before anything flies (ConfigError)."""
-        for case in self.cases:
-            self.mission_of(case, 0.0, 0).check()
-
-    def mission_of(self, case: str, sigma: float, seed: int) -> MissionSpec:
-        return self.mission.replace(control=case, sigma=float(sigma), seed=int(seed))
-
-    def seeds(self) -> list[int]:
-        children = np.random.SeedSequence(self.seed).spawn(self.runs)
-        return [int(c.generate_state(1, np.uint64)[0]) for c in children]
-
-    def items(self) -> list[WeatherItem]:
-        """Every mission, sigma-major then run then case."""
-        seeds = self.seeds()
-        return [WeatherItem(j, i, seeds[i], c) for j in range(len(self.sigmas))
-                for i in range(self.runs) for c in self.cases]  # fmt: skip
-
-    @property
-    def total(self) -> int:
-        return len(self.sigmas) * self.runs * len(self.cases)
-
-    def arguments(self) -> dict:
-        """What determines the rows (not ``runs``: more runs extend a campaign)."""
-        d = {f.name: getattr(self, f.name) for f in fields(self)
-             if f.name not in ("runs", "mission")}  # fmt: skip
-        d["mission"] = self.mission.as_dict()
-        d["sigmas"], d["cases"] = list(self.sigmas), list(self.cases)
-        return d
-
-    def key(self) -> str:
-        """sha256 of the arguments, the code version of the numerical modules
-        (:func:`freewing.campaigns.code_version`) and this module's source."""
-        from .spec import code_version
-
-        text = json.dumps({"arguments": self.arguments(), "code": code_version(),
-                           "weather": _source_hash()}, sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()
-
-
-@functools.cache
-def _source_hash() -> str:
-    """sha256 (16 hex digits) of this module: it computes the rows."""
-    return hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
-
+from .weather_spec import (  # noqa: F401  (the campaign's arguments, importable from here)
+    DEFAULT_SIGMAS,
+    KEY,
+    METRICS,
+    WEATHER_DT,
+    WEATHER_MAX_TIME,
+    WeatherItem,
+    WeatherSpec,
+)
 
 # ------------------------------------------------------------------------ flying (workers)
 _SETUPS: dict = {}
@@ -229,14 +107,15 @@ def fly_items(spec: WeatherSpec, items, code: dict | None = None) -> list[dict]:
 # ------------------------------------------------------------------------ running
 @dataclass
 class WeatherResult:
-    """folder, spec, rows (DataFrame), computed (by this call), complete, summary (None unless
-    complete), figures, timing {"engine", "workers", "wall_s"}."""
+    """folder, spec, rows (DataFrame), computed (by this call), complete, interrupted (by a
+    signal), summary (None unless complete), figures, timing {"engine", "workers", "wall_s"}."""
 
     folder: Path
     spec: WeatherSpec
     rows: object
     computed: int
     complete: bool
+    interrupted: bool = False
     summary: dict | None = None
     figures: list = field(default_factory=list)
     timing: dict = field(default_factory=dict)
@@ -244,24 +123,37 @@ class WeatherResult:
 
 def run_weather(spec: WeatherSpec, out, engine="auto", workers: int | None = None,
                 scheduler: str | None = None, batch: int = 8, flush_seconds: float = 10.0,
-                progress: bool = False, stop=None, figures: bool = True) -> WeatherResult:
+                progress: bool = False, stop=None, figures: bool = True,
+                max_runs: int = MAX_RUNS) -> WeatherResult:  # fmt: skip
     """Run (or continue) ``spec`` in folder ``out`` on an engine of
-    :func:`freewing.campaigns.make_engine`; ``stop()`` turning true (or Ctrl-C) stops
-    submitting and stores what finished. Writes summary.json (and the figure) when complete."""
+    :func:`freewing.campaigns.make_engine`. A first SIGINT or SIGTERM (or ``stop()`` turning
+    true) stops submitting, waits for the missions in flight and stores them; a second aborts.
+    Writes summary.json (and the figure) when complete. max_runs: size limit of ``spec.runs``
+    per sigma and case, checked before anything is written (raise it if you mean it)."""
+    from .. import validation
     from ..io import atomic_write_text
     from ..progress import progress_bar
+    from .drain import StopOnSignal
     from .engines import make_engine
     from .spec import code_version
     from .weather_store import WeatherStore, load_rows
 
-    if isinstance(batch, bool) or int(batch) != batch or batch < 1:
-        raise FreewingError(f"batch = {batch!r} must be an integer >= 1 (runs per task)")
+    batch = validation.integer("batch (runs per task)", batch, 1)
+    workers = validation.workers(workers)
+    validation.number("flush_seconds", flush_seconds, 0.0, unit="s")
+    validation.size_limit("runs", spec.runs, validation.integer("max_runs", max_runs, 1),
+                          "--max-runs")  # fmt: skip
     spec.check()
     out = Path(out)
     t0 = time.perf_counter()
     timing = {"engine": None, "workers": 0}
     computed = 0
-    stop = stop or (lambda: False)
+    signals = StopOnSignal()
+    user_stop = stop or (lambda: False)
+
+    def stopping() -> bool:
+        return signals.requested() or bool(user_stop())
+
     with WeatherStore(out, spec) as store:
         done = store.done_keys()
         todo = [it for it in spec.items() if it.key not in done]
@@ -269,26 +161,30 @@ def run_weather(spec: WeatherSpec, out, engine="auto", workers: int | None = Non
             _setup(spec, spec.cases[0])  # compiles or loads the kernels before the workers
             eng = make_engine(engine, workers, scheduler)
             code = code_version()
-            tasks = ((spec, [tuple(it) for it in todo[i:i + int(batch)]], code)
-                     for i in range(0, len(todo), int(batch)))  # fmt: skip
-            buffer, last = [], time.monotonic()
-            with progress_bar("missions", spec.total, progress, len(done)) as advance:
+            tasks = ((spec, [tuple(it) for it in todo[i:i + batch]], code)
+                     for i in range(0, len(todo), batch))  # fmt: skip
+            store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
+            buffer, last, outcome = [], time.monotonic(), "aborted"
+            with signals, progress_bar("missions", spec.total, progress, len(done)) as advance:
                 try:
                     with eng:
                         timing.update(engine=eng.name, workers=eng.workers)
-                        for rows in eng.imap(fly_items, tasks, stop):
+                        for rows in eng.imap(fly_items, tasks, stopping):
                             buffer += rows
                             computed += len(rows)
                             advance(len(rows))
                             if time.monotonic() - last >= flush_seconds:
                                 store.write(buffer)
                                 buffer, last = [], time.monotonic()
+                    outcome = "interrupted" if stopping() else "finished"
                 finally:
                     if buffer:
                         store.write(buffer)
-        rows = load_rows(out)
+                    store.log(outcome, computed=computed)
+        rows = load_rows(out, spec)
     timing["wall_s"] = time.perf_counter() - t0
-    res = WeatherResult(out, spec, rows, computed, len(rows) == spec.total, timing=timing)
+    res = WeatherResult(out, spec, rows, computed, len(rows) == spec.total,
+                        interrupted=signals.flag, timing=timing)  # fmt: skip
     if res.complete:
         from ..io import json_safe
 

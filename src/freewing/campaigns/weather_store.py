@@ -1,22 +1,25 @@
-"""The folder of a weather-availability campaign (:mod:`.weather`), laid out like a Monte Carlo
-campaign folder (:mod:`.storage`): ``manifest.json`` (arguments, their hash, runs), result
-chunks ``runs-<ms>-<n>.parquet`` each written to a temporary name and renamed
-(:func:`freewing.io.atomic_write`, so a chunk is there whole or not at all), and an advisory
-lock ``.lock`` while a campaign writes. A folder holds one campaign: other arguments or code
-are refused; more runs extend it."""
+"""The folder of a weather-availability campaign (:mod:`.weather`): the layout and checks of
+a Monte Carlo campaign folder (:mod:`.chunk_store`: a sealed manifest with the SHA-256 and
+size of every artifact, seeds, Parquet chunks with page checksums and the campaign's arguments
+hash, a log, a lock). A folder holds one campaign: other arguments or code are refused, a
+smaller ``runs`` is refused, a larger one extends it. Each row's seed must be the campaign's
+seed of its run, its sigma the campaign's sigma of its index and its case one of the
+campaign's cases."""
 
 from __future__ import annotations
 
-import fcntl
-import json
-import time
 from pathlib import Path
 
-from ..errors import FreewingError
-from ..io import atomic_write, atomic_write_text
-from .weather import KEY, METRICS, WeatherSpec
+from ..errors import StoreError
+from . import chunk_store
+from .chunk_store import RECOVER_CHUNK, ChunkStore, Manifest
+from .weather_spec import KEY, METRICS, WeatherSpec
 
-FORMAT = 1
+FORMAT = 2  # 1: no checksums, no file list, no seeds
+
+
+class WeatherManifest(Manifest):
+    target_g: float
 
 
 def schema():
@@ -31,89 +34,42 @@ def schema():
     return pa.schema(cols)
 
 
-class WeatherStore:
+class WeatherStore(ChunkStore):
     """Context manager holding the folder's lock; :meth:`done_keys`, :meth:`write`."""
 
+    FORMAT = FORMAT
+    KIND = "weather"
+    KEY = KEY
+    SCHEMA = WeatherManifest
+
     def __init__(self, folder, spec: WeatherSpec):
-        self.folder, self.spec = Path(folder), spec
-        self._lock, self._seq = None, 0
+        super().__init__(folder, spec)
 
-    def __enter__(self) -> WeatherStore:
-        try:
-            self.folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise FreewingError(f"{self.folder}: cannot create the folder ({exc.strerror})"
-                                ) from None  # fmt: skip
-        self._lock = open(self.folder / ".lock", "w")
-        try:
-            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            self._lock.close()
-            raise FreewingError(f"{self.folder}: another campaign is writing to this folder"
-                                ) from None  # fmt: skip
-        for tmp in self.folder.glob(".*.tmp"):
-            tmp.unlink(missing_ok=True)
-        self._manifest()
-        return self
+    def fields(self) -> dict:
+        return {"target_g": float(self.spec.mission.target_g)}
 
-    def __exit__(self, *exc):
-        fcntl.flock(self._lock, fcntl.LOCK_UN)
-        self._lock.close()
+    def row_schema(self):
+        return schema()
 
-    def _manifest(self):
-        path = self.folder / "manifest.json"
-        new = {"format": FORMAT, "kind": "weather", "arguments": self.spec.arguments(),
-               "arguments_hash": self.spec.key(), "runs": self.spec.runs}  # fmt: skip
-        if path.exists():
-            old = json.loads(path.read_text(encoding="utf-8"))
-            if old.get("kind") != "weather" or old.get("arguments_hash") != new["arguments_hash"]:
-                diffs = [k for k, v in new["arguments"].items()
-                         if old.get("arguments", {}).get(k) != v]  # fmt: skip
-                raise FreewingError(
-                    f"{self.folder} holds another campaign (differs in: "
-                    f"{', '.join(diffs) or 'code version'}): runs of different arguments are "
-                    "not mixed; use another --out folder")  # fmt: skip
-            if self.spec.runs < old["runs"]:
-                raise FreewingError(f"{self.folder} holds {old['runs']} runs per sigma and "
-                                    f"case: --runs {self.spec.runs} would drop some")
-            if self.spec.runs == old["runs"]:
-                return
-        atomic_write_text(path, json.dumps(new, indent=2) + "\n")
-
-    def chunks(self) -> list[Path]:
-        return sorted(self.folder.glob("runs-*.parquet"))
-
-    def done_keys(self) -> set:
-        import pyarrow.parquet as pq
-
-        done = set()
-        for p in self.chunks():
-            t = pq.read_table(p, columns=list(KEY)).to_pydict()
-            done.update(zip(*(t[k] for k in KEY), strict=True))
-        return done
-
-    def write(self, rows: list[dict]) -> Path:
-        """Store rows as one new chunk, atomically."""
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-
-        sch = schema()
-        table = pa.Table.from_pydict({f.name: [r.get(f.name) for r in rows] for f in sch},
-                                     schema=sch)  # fmt: skip
-        self._seq += 1
-        path = self.folder / f"runs-{time.time_ns() // 1_000_000:013d}-{self._seq:05d}.parquet"
-        return atomic_write(path, lambda p: pq.write_table(table, p))
+    def check_rows(self, frame, name: str) -> None:
+        sigmas, cases = self.spec.sigmas, set(self.spec.cases)
+        j = frame["sigma_index"].to_numpy()
+        ok = (j >= 0) & (j < len(sigmas)) & frame["case"].isin(cases).to_numpy()
+        if "sigma" in frame and ok.all():
+            ok &= frame["sigma"].to_numpy() == [sigmas[i] for i in j]
+        if not ok.all():
+            bad = frame[~ok].iloc[0]
+            raise StoreError(self.folder, f"holds a row (sigma index {bad['sigma_index']}, case "
+                             f"{str(bad['case'])[:20]!r}) that is not one of the campaign's",
+                             RECOVER_CHUNK, file=self.folder / name)  # fmt: skip
 
 
-def load_rows(folder):
-    """pandas DataFrame of every stored row, sorted by sigma index, run, case."""
+def load_rows(folder, spec: WeatherSpec | None = None):
+    """pandas DataFrame of every stored row, sorted by sigma index, run, case, after the
+    checks of :func:`.chunk_store.load_rows` (and with ``spec`` those of the rows' keys)."""
     import pandas as pd
-    import pyarrow.parquet as pq
 
-    paths = sorted(Path(folder).glob("runs-*.parquet"))
-    if not paths:
+    frame = chunk_store.load_rows(Path(folder), WeatherStore, None, spec)
+    if frame.empty:
         return pd.DataFrame(columns=[f.name for f in schema()])
-    frame = pd.concat([pq.read_table(p).to_pandas() for p in paths], ignore_index=True)
-    if frame.duplicated(list(KEY)).any():
-        raise FreewingError(f"{folder}: a run is stored twice (chunk files copied in?)")
-    return frame.sort_values(list(KEY), kind="stable").reset_index(drop=True)
+    return frame

@@ -1,0 +1,148 @@
+"""Arguments of a weather-availability campaign (:mod:`.weather`): :class:`WeatherSpec`, its
+items (one mission each), the row key :data:`KEY` and the metrics :data:`METRICS` kept per run.
+Below both :mod:`.weather` (which flies and summarises) and :mod:`.weather_store` (which
+stores the rows), as :mod:`.spec` is for Monte Carlo campaigns.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..scenarios.mission import CONTROLS, MissionSpec
+
+DEFAULT_SIGMAS = (0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 3.0)
+#: Metrics kept per run (:func:`freewing.scenarios.mission_metrics.mission_metrics`).
+METRICS: tuple[str, ...] = (
+    "duration_nz_10mg_s", "duration_nz_50mg_s", "duration_vec_10mg_s", "duration_vec_50mg_s",
+    "arc_rms_nz_g", "arc_peak_nz_g", "arc_duration_s", "peak_load_g", "pull_excess_g",
+    "altitude_lost_m", "peak_airspeed", "peak_dynamic_pressure", "mission_time_s",
+)  # fmt: skip
+KEY = ("sigma_index", "run", "case")
+#: RK4 step of the campaign's missions (s; the elevator servo integrated exactly): the
+#: accuracy against DOPRI5 at rtol 1e-8 is in docs/mission.md.
+WEATHER_DT = 1.0 / 50.0
+#: Longest mission of a campaign (s): the missions of the reference aircraft last 50-60 s; the
+#: turbulence record is drawn for this long, so a shorter cap makes each run cheaper (a
+#: mission still flying then ends with "duration limit", and does not deliver).
+WEATHER_MAX_TIME = 120.0
+
+
+class WeatherItem(NamedTuple):
+    """One mission of the campaign: sigma index, run, its seed, control case."""
+
+    sigma_index: int
+    run: int
+    seed: int
+    case: str
+
+    @property
+    def key(self) -> tuple[int, int, str]:
+        return self.sigma_index, self.run, self.case
+
+
+@dataclass(frozen=True, eq=False)
+class WeatherSpec:
+    """Arguments of a weather-availability campaign.
+
+    mission: the :class:`~freewing.scenarios.mission.MissionSpec` flown (its sigma and seed
+    are set per run; its control is replaced by each of ``cases``); sigmas: m/s; runs: per
+    sigma and case; seed: root seed; threshold_s: the time within +-tolerance (g) a run must
+    give to deliver; level: the probability the facility must reach (0.95).
+    """
+
+    mission: MissionSpec = field(default_factory=lambda: MissionSpec(
+        method="rk4", dt=WEATHER_DT, level_time=0.5, recovery_time=1.0,
+        max_time=WEATHER_MAX_TIME))
+    sigmas: tuple[float, ...] = DEFAULT_SIGMAS
+    runs: int = 50
+    seed: int = 0
+    cases: tuple[str, ...] = CONTROLS
+    threshold_s: float = 10.0
+    tolerance: float = 0.01
+    level: float = 0.95
+
+    def __post_init__(self):
+        put = object.__setattr__
+        if not isinstance(self.mission, MissionSpec):
+            raise ConfigError(f"mission must be a MissionSpec, got {type(self.mission)}")
+        sig = tuple(float(s) for s in np.atleast_1d(self.sigmas))
+        if not sig or any(not (math.isfinite(s) and s >= 0.0) for s in sig):
+            raise ConfigError(f"sigmas = {self.sigmas!r} must be finite values >= 0 m/s")
+        put(self, "sigmas", tuple(sorted(set(sig))))
+        if isinstance(self.runs, bool) or int(self.runs) != self.runs or self.runs < 1:
+            raise ConfigError(f"runs = {self.runs!r} must be an integer >= 1")
+        if isinstance(self.seed, bool) or int(self.seed) != self.seed or self.seed < 0:
+            raise ConfigError(f"seed = {self.seed!r} must be an integer >= 0")
+        put(self, "runs", int(self.runs))
+        put(self, "seed", int(self.seed))
+        cases = (self.cases,) if isinstance(self.cases, str) else tuple(self.cases)
+        bad = [c for c in cases if c not in CONTROLS]
+        if bad or not cases:
+            raise ConfigError(f"case(s) {bad or cases} unknown: expected some of "
+                              f"{', '.join(CONTROLS)}")  # fmt: skip
+        put(self, "cases", tuple(c for c in CONTROLS if c in cases))
+        if self.tolerance not in (0.01, 0.05):
+            raise ConfigError(f"tolerance = {self.tolerance!r} g must be 0.01 or 0.05 (the bands "
+                              "the mission metrics measure)")  # fmt: skip
+        for name, lo, hi in (("threshold_s", 0.0, math.inf), ("level", 0.0, 1.0)):
+            v = float(getattr(self, name))
+            if not (lo < v < hi):
+                raise ConfigError(f"{name} = {getattr(self, name)!r} must be within ({lo}, {hi})")
+            put(self, name, v)
+
+    def check(self) -> None:
+        """Check every case's mission before anything flies (ConfigError)."""
+        for case in self.cases:
+            self.mission_of(case, 0.0, 0).check()
+
+    def mission_of(self, case: str, sigma: float, seed: int) -> MissionSpec:
+        return self.mission.replace(control=case, sigma=float(sigma), seed=int(seed))
+
+    def seeds(self) -> list[int]:
+        children = np.random.SeedSequence(self.seed).spawn(self.runs)
+        return [int(c.generate_state(1, np.uint64)[0]) for c in children]
+
+    def items(self) -> list[WeatherItem]:
+        """Every mission, sigma-major then run then case."""
+        seeds = self.seeds()
+        return [WeatherItem(j, i, seeds[i], c) for j in range(len(self.sigmas))
+                for i in range(self.runs) for c in self.cases]  # fmt: skip
+
+    @property
+    def total(self) -> int:
+        return len(self.sigmas) * self.runs * len(self.cases)
+
+    def arguments(self) -> dict:
+        """What determines the rows (not ``runs``: more runs extend a campaign)."""
+        d = {f.name: getattr(self, f.name) for f in fields(self)
+             if f.name not in ("runs", "mission")}  # fmt: skip
+        d["mission"] = self.mission.as_dict()
+        d["sigmas"], d["cases"] = list(self.sigmas), list(self.cases)
+        return d
+
+    def key(self) -> str:
+        """sha256 of the arguments, the code version of the numerical modules
+        (:func:`freewing.campaigns.code_version`) and the sources of the weather modules."""
+        from .spec import code_version
+
+        text = json.dumps({"arguments": self.arguments(), "code": code_version(),
+                           "weather": _source_hash()}, sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+@functools.cache
+def _source_hash() -> str:
+    """sha256 (16 hex digits) of this module and of :mod:`.weather`: they compute the rows."""
+    here = Path(__file__)
+    h = hashlib.sha256(here.read_bytes())
+    h.update(here.with_name("weather.py").read_bytes())
+    return h.hexdigest()[:16]
