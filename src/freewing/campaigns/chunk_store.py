@@ -41,7 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import StoreError
-from ..io import append_line, atomic_write_bytes, folder_lock, read_regular, regular_or_absent
+from ..io import append_line, folder_lock, read_regular, regular_or_absent
 from ..store import FileEntry, Strict, inside, read_sealed, sha256, write_sealed
 
 MANIFEST = "manifest.json"
