@@ -26,9 +26,9 @@ stays fast and never runs SymPy.
 Rooms (sub-packages and modules), lowest first; a room imports only from rooms below it
 (tests/test_layers.py checks every import, also those inside functions)::
 
-    errors -> io -> store -> progress -> plotting -> environment -> validation -> config
-    -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis -> scenarios
-    -> campaigns -> report -> design -> cli -> __main__
+    errors -> quantities -> io -> store -> progress -> plotting -> environment -> validation
+    -> config -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis
+    -> scenarios -> campaigns -> report -> design -> cli -> __main__
 
 The package itself (this file) holds only ``__version__`` and the lazy exports; any room may
 read ``__version__`` from it.

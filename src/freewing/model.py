@@ -24,6 +24,8 @@ STATE_NAMES: tuple[str, ...] = (
 
 #: The scalar fields of :class:`Inputs` (rad or N or N m), in the order of its array.
 _SCALAR_INPUTS = ("elevator", "thrust", "hinge_moment", "aileron", "rudder")
+#: Types an input may not be although float() takes them (a text, a truth value, a complex).
+_NOT_REAL = (bool, np.bool_, str, bytes, complex, np.complexfloating)
 
 
 @dataclass(frozen=True)
@@ -62,8 +64,10 @@ class Inputs:
             tail = None if self.gust_tail is None else [float(v) for v in self.gust_tail]
             if len(gust) == 3 and (tail is None or len(tail) == 3) and math.isfinite(
                     sum(scalars) + sum(gust) + sum(tail or ())) and not any(
-                    isinstance(v, bool) for v in (self.elevator, self.thrust,
-                                                  self.hinge_moment, self.aileron, self.rudder)):
+                    isinstance(v, _NOT_REAL) for v in (self.elevator, self.thrust,
+                                                       self.hinge_moment, self.aileron,
+                                                       self.rudder, *self.gust,
+                                                       *(self.gust_tail or ()))):
                 for name, v in zip(_SCALAR_INPUTS, scalars, strict=True):
                     put(self, name, v)
                 put(self, "gust", tuple(gust))
@@ -189,7 +193,11 @@ class FreeWing:
         return FreeWing(self.aircraft, **kw)
 
     def state(self, x) -> np.ndarray:
-        """A float64 copy of x (14,), with the locked hinge angle and s = 0 if locked."""
+        """A float64 copy of x (14,), with the locked hinge angle and s = 0 if locked (a
+        complex, boolean or text state is refused, never truncated)."""
+        if np.asarray(x).dtype.kind not in "iuf":
+            raise ConfigError(f"state must be 14 real numbers in order {STATE_NAMES}, got "
+                              f"dtype {np.asarray(x).dtype}")  # fmt: skip
         try:
             x = np.array(x, dtype=np.float64)
         except (TypeError, ValueError):
@@ -206,8 +214,20 @@ class FreeWing:
         return x
 
     def derivatives(self, x, inputs: Inputs = Inputs()) -> np.ndarray:
-        """State derivative (14,) of the nonlinear equations of motion (paper Eqs. 15-16)."""
+        """State derivative (14,) of the nonlinear equations of motion (paper Eqs. 15-16);
+        ConfigError naming the largest state and input values if it is not finite (a state
+        or input far outside any flight: the kernels overflow)."""
         xdot, _ = self.evaluate(x, inputs)
+        if not np.all(np.isfinite(xdot)):
+            x = self.state(x)
+            values = {**dict(zip(STATE_NAMES, x.tolist(), strict=True)),
+                      **{f"inputs.{n}": float(getattr(inputs, n)) for n in _SCALAR_INPUTS}}
+            worst = sorted(values.items(), key=lambda kv: -abs(kv[1]))[:3]
+            bad = [n for n, v in zip(STATE_NAMES, xdot, strict=True) if not np.isfinite(v)]
+            raise ConfigError("derivatives of " + ", ".join(bad[:4]) + " not finite: the "
+                              "largest values given are " + ", ".join(
+                                  f"{n} = {v:.3g}" for n, v in worst) + "; far outside any "
+                              "flight")  # fmt: skip
         return xdot
 
     def evaluate(self, x, inputs: Inputs = Inputs()):

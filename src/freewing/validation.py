@@ -17,7 +17,6 @@ aircraft's own stall limits (``[limits]``), which trim enforces and simulations 
 
 from __future__ import annotations
 
-import math
 import os
 import stat
 import warnings
@@ -26,6 +25,16 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ConfigError
+from .quantities import (  # noqa: F401  (the numbers' checks live in the one table)
+    MAX_SEED,
+    MAX_SHOWN,
+    MAX_SIGMA,
+    MAX_STEPS,
+    MAX_T_FINAL,
+    integer,
+    number,
+    shown,
+)
 
 #: Largest Mach number of the aerodynamic model's envelope (module docstring).
 MAX_MACH = 0.6
@@ -33,23 +42,12 @@ MAX_MACH = 0.6
 MIN_AIRSPEED = 1.0
 #: Altitude range of the compiled ISA atmosphere, m (freewing.environment.atmosphere).
 MIN_ALTITUDE, MAX_ALTITUDE = -2000.0, 20000.0
-#: Largest seed: numpy accepts any integer >= 0, the stores keep int64 root seeds.
-MAX_SEED = 2**63 - 1
 #: Largest aircraft/config file read, bytes (the reference aircraft is about 4 kB).
 MAX_CONFIG_BYTES = 1_000_000
 #: Default size limits of a campaign (runs) and of a design sweep (grid points); each has an
 #: override (``--max-runs``, ``--max-points``) for a user who means it.
 MAX_RUNS = 100_000
 MAX_GRID_POINTS = 100_000
-#: Largest Dryden gust intensity sigma, m/s: almost ten times MIL-F-8785C's severe low-altitude
-#: turbulence (sigma_w = 0.1 W20 with W20 = 45 kt, i.e. 2.3 m/s; sec. 3.7.2.3).
-MAX_SIGMA = 20.0
-#: Longest simulated time of a command-line run, s (one hour of flight).
-MAX_T_FINAL = 3600.0
-#: Most integration steps of one simulation (its output alone is 14 x 8 bytes per step).
-MAX_STEPS = 10_000_000
-#: Longest repr of a rejected value shown in a message, characters.
-MAX_SHOWN = 60
 #: Relative band below :data:`MAX_MACH` from which :func:`check_envelope` takes the Mach number
 #: from :func:`mach` (``ambiance``) instead of the compiled ISA kernel: the kernel's speed of
 #: sound agrees with ``ambiance``'s to 2.2e-16 relative over the envelope's altitudes
@@ -63,54 +61,17 @@ class PlausibilityWarning(UserWarning):
     """An aircraft that validates but whose geometry or inertia looks like a typing error."""
 
 
-def shown(value) -> str:
-    """repr of ``value``, truncated to :data:`MAX_SHOWN` characters."""
-    text = repr(value)
-    return text if len(text) <= MAX_SHOWN else f"{text[:MAX_SHOWN]}... ({len(text)} characters)"
-
-
-def number(name: str, value, low: float | None = None, high: float | None = None, *,
-           low_open: bool = False, high_open: bool = False, unit: str = "",
-           error=ConfigError) -> float:  # fmt: skip
-    """``value`` as a finite float within [low, high] (open ends if ``*_open``)."""
-    if isinstance(value, bool):
-        raise error(f"{name} = {shown(value)} is not a number")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise error(f"{name} = {shown(value)} is not a number") from None
-    u = f" {unit}" if unit else ""
-    if not math.isfinite(v):
-        raise error(f"{name} = {v} must be finite")
-    if low is not None and (v <= low if low_open else v < low):
-        raise error(f"{name} = {v:g}{u} must be {'>' if low_open else '>='} {low:g}{u}")
-    if high is not None and (v >= high if high_open else v > high):
-        raise error(f"{name} = {v:g}{u} must be {'<' if high_open else '<='} {high:g}{u}")
-    return v
-
-
-def integer(name: str, value, low: int | None = None, high: int | None = None, *,
-            error=ConfigError) -> int:  # fmt: skip
-    """``value`` as an int within [low, high]."""
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        if not (isinstance(value, float) and value.is_integer()):
-            raise error(f"{name} = {shown(value)} must be an integer")
-    v = int(value)
-    if (low is not None and v < low) or (high is not None and v > high):
-        lo = "" if low is None else f">= {low}"
-        hi = "" if high is None else f"<= {high}"
-        raise error(f"{name} = {v} must be {' and '.join(x for x in (lo, hi) if x)}")
-    return v
-
-
 def seed(value, name: str = "seed") -> int:
     """A seed in 0..:data:`MAX_SEED`."""
     return integer(name, value, 0, MAX_SEED)
 
 
 def workers(value, name: str = "workers") -> int | None:
-    """None (all available cores) or a worker count >= 1."""
-    return None if value is None else integer(name, value, 1)
+    """None (all available cores) or a worker count within the table's range
+    (:data:`freewing.quantities.QUANTITIES`)."""
+    from .quantities import check
+
+    return None if value is None else check("workers", value, name)
 
 
 def vector(name: str, value, shape: tuple[int, ...], unit: str = "") -> np.ndarray:
@@ -160,7 +121,7 @@ def check_envelope(airspeed, altitude, *, what: str = "flight condition", error=
     if m > MAX_MACH * (1.0 - MACH_KERNEL_BAND):
         m = mach(v, h)
     if m > MAX_MACH:
-        raise error(f"{what}: airspeed {v:g} m/s at {h:g} m is Mach {m:.3f}, outside the "
+        raise error(f"{what}: airspeed {v:g} m/s at {h:g} m is Mach {m:.3g}, outside the "
                     f"aerodynamic model's envelope (Mach <= {MAX_MACH}: a linear subsonic "
                     "model)")  # fmt: skip
     return v, h

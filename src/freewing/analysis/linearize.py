@@ -14,6 +14,7 @@ import control
 import numpy as np
 
 from ..core.rhs import OUTPUTS
+from ..errors import ConfigError
 from ..model import STATE_NAMES, FreeWing, Inputs
 from .trim import TrimResult
 
@@ -71,6 +72,9 @@ def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
     (n_x, n_y, n_z in g at the model's payload point, angles rad, airspeed m/s, altitude m).
     The trim must belong to the same kind of model (free or locked).
     """
+    if not isinstance(trim, TrimResult):
+        raise ConfigError(f"linearize: trim must be a TrimResult (from freewing.trim), got "
+                          f"{type(trim).__name__} {str(trim)[:40]!r}")  # fmt: skip
     if trim.locked != model.locked:
         kind = "locked-wing" if trim.locked else "free-wing"
         raise ValueError(f"linearize: the trim is of a {kind} model, the model is not")

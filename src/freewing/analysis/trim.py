@@ -141,7 +141,7 @@ def trim(
         v = unpack(z)
         x = state_of(v)
         u = Inputs(elevator=v["elevator"], thrust=v["thrust"], hinge_moment=v["hinge_moment"])
-        xdot = model.derivatives(x, u)
+        xdot = model.evaluate(x, u)[0]
         return xdot[rows] / np.array([g, g, 1.0, 1.0][: len(rows)])
 
     z0 = np.array([guess[k] / scale[k] for k in free])
@@ -151,7 +151,7 @@ def trim(
     x = state_of(vals)
     u = Inputs(elevator=vals["elevator"], thrust=vals["thrust"],
                hinge_moment=vals["hinge_moment"])  # fmt: skip
-    xdot = model.derivatives(x, u)
+    xdot = model.evaluate(x, u)[0]
     res = float(np.max(np.abs(xdot[7:14])))
     # MINPACK may report "not making good progress" at a point that already solves the
     # equations to rounding; such a point is a trim
@@ -194,6 +194,11 @@ def _check_condition(airspeed, altitude, gamma, load_factor):
         raise TrimError(f"trim: altitude {altitude} m outside the ISA model range -2000..20000 m")
     if abs(gamma) >= math.pi / 2:
         raise TrimError(f"trim: |gamma| must be < pi/2 rad, got {gamma}")
+    from ..quantities import QUANTITIES
+
+    lf = QUANTITIES["load_factor"]
+    if not lf.low <= load_factor <= lf.high:
+        raise TrimError(f"trim: load_factor = {load_factor:g} g outside {lf.low:g}..{lf.high:g} g")
 
 
 def _check_fixed(**values) -> None:

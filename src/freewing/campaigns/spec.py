@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 from dataclasses import dataclass, field, fields
 from functools import cache
 from pathlib import Path
@@ -29,6 +28,7 @@ import numpy as np
 from .. import validation
 from ..errors import ConfigError
 from ..model import STATE_NAMES
+from ..quantities import check
 from ..scenarios.reduced_g import CASES, scenario_g
 from ..simulation import DEFAULT_DT
 
@@ -54,18 +54,6 @@ class Item(NamedTuple):
     @property
     def key(self) -> tuple[int, str, str]:
         return self.run, self.case, self.wing
-
-
-def _number(name, value, low=None, *, strict=False, finite=True):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} = {value!r} is not a number") from None
-    if (finite and not math.isfinite(v)) or (low is not None and (v <= low if strict
-                                                                  else v < low)):
-        rel = ">" if strict else ">="
-        raise ConfigError(f"{name} = {value!r} is invalid: must be finite and {rel} {low}")
-    return v
 
 
 #: Default RK4 step of a campaign (s). Measured (docs/performance.md, "Campaigns"): against
@@ -137,17 +125,12 @@ class CampaignSpec:
             raise ConfigError(f"control case(s) {unknown or cases} unknown: expected some of "
                               f"{', '.join(CASES)}")  # fmt: skip
         put(self, "cases", tuple(c for c in CASES if c in cases))
-        put(self, "t_final", _number("t_final", DEFAULT_T_FINAL[self.scenario]
-                                     if self.t_final is None else self.t_final, 0.0,
-                                     strict=True))  # fmt: skip
-        for name, low, strict in (("sigma", 0.0, False), ("length_scale", 0.0, True),
-                                  ("dt", 0.0, True), ("gust_dt", 0.0, True),
-                                  ("transient", 0.0, False),
-                                  ("tolerance", 0.0, True), ("damping_factor", 0.0, False),
-                                  ("airspeed", 0.0, True), ("altitude", None, False)):
-            put(self, name, _number(name, getattr(self, name), low, strict=strict))
+        put(self, "t_final", check("t_final", DEFAULT_T_FINAL[self.scenario]
+                                   if self.t_final is None else self.t_final))  # fmt: skip
+        for name in ("sigma", "length_scale", "dt", "gust_dt", "transient", "tolerance",
+                     "damping_factor", "airspeed", "altitude"):  # the one table's ranges
+            put(self, name, check(name, getattr(self, name)))
         validation.check_envelope(self.airspeed, self.altitude, what="campaign trim")
-        validation.number("sigma", self.sigma, 0.0, validation.MAX_SIGMA, unit="m/s")
         if self.scenario == "level" and self.transient >= self.t_final:
             raise ConfigError(f"transient = {self.transient} s must be shorter than t_final "
                               f"= {self.t_final} s")  # fmt: skip
@@ -158,12 +141,12 @@ class CampaignSpec:
                                   f"of {validation.MAX_STEPS} per run; shorten t_final or raise "
                                   f"{name}")  # fmt: skip
         if self.series_dt is not None:
-            put(self, "series_dt", _number("series_dt", self.series_dt, 0.0, strict=True))
+            put(self, "series_dt", check("series_dt", self.series_dt))
         disp = []
         for name, sd in dict(self.dispersions).items():
             if name not in STATE_NAMES:
                 raise ConfigError(f"dispersion of {name!r}: not a state ({', '.join(STATE_NAMES)})")
-            disp.append((name, _number(f"dispersion of {name}", sd, 0.0)))
+            disp.append((name, check("dispersion", sd, f"dispersion of {name}")))
         put(self, "dispersions", tuple(sorted(disp)))
         put(self, "compare_fixed", bool(self.compare_fixed))
         put(self, "lateral", bool(self.lateral))

@@ -19,6 +19,16 @@ class _WorkflowGroup(TyperGroup):
         rank = {n: i for i, n in enumerate(WORKFLOW)}
         return sorted(names, key=lambda n: (rank.get(n, len(WORKFLOW)), names.index(n)))
 
+    def get_command(self, ctx, name):
+        """The command, with the one validation table attached to its options
+        (:func:`freewing.cli.checks.install`)."""
+        from .checks import install
+
+        command = super().get_command(ctx, name)
+        if command is not None:
+            install(command)
+        return command
+
 
 app = typer.Typer(
     name="freewing",

@@ -75,6 +75,7 @@ from numba import njit
 from scipy.linalg import block_diag, expm
 
 from freewing.errors import ConfigError
+from freewing.quantities import MAX_STEPS, check
 
 __all__ = ["BLOCKS", "Dryden", "DrydenKernelArrays", "dryden_blocks_core", "dryden_ned_core",
            "dryden_record", "dryden_sample_core", "dryden_step_core", "is_block_diagonal"]
@@ -159,15 +160,15 @@ class Dryden:
 
     def __init__(self, length_scale=300.0, sigma=1.0, airspeed=150.0, *,
                  L_u=None, L_v=None, L_w=None, sigma_u=None, sigma_v=None, sigma_w=None):
-        self.airspeed = _parameter("airspeed", airspeed, positive=True)
-        length = _parameter("length_scale", length_scale, positive=True)
-        intensity = _parameter("sigma", sigma, positive=False)
+        self.airspeed = check("airspeed", airspeed)
+        length = check("length_scale", length_scale)
+        intensity = check("sigma", sigma)
         self.length_scales = {
-            c: length if x is None else _parameter(f"L_{c}", x, positive=True)
+            c: length if x is None else check("length_scale", x, f"L_{c}")
             for c, x in zip(COMPONENTS, (L_u, L_v, L_w), strict=True)
         }
         self.sigmas = {
-            c: intensity if x is None else _parameter(f"sigma_{c}", x, positive=False)
+            c: intensity if x is None else check("sigma", x, f"sigma_{c}")
             for c, x in zip(COMPONENTS, (sigma_u, sigma_v, sigma_w), strict=True)
         }
 
@@ -332,7 +333,12 @@ class Dryden:
         """
         duration = _parameter("duration", duration, positive=False)
         dt = _parameter("dt", dt, positive=True)
-        return dt * np.arange(math.floor(duration / dt + 1e-9) + 1)
+        ratio = duration / dt
+        if not ratio < MAX_STEPS:  # checked before anything is allocated (inf too)
+            raise ConfigError(f"Dryden record of duration / dt = {duration:g} s / {dt:g} s = "
+                              f"{ratio:.3g} samples, more than the budget of {MAX_STEPS}; "
+                              "shorten it or raise dt")  # fmt: skip
+        return dt * np.arange(math.floor(ratio + 1e-9) + 1)
 
     def sample(self, duration, dt, seed):
         """Stationary gust record, ndarray (n, 3) of (u, v, w) in m/s at :meth:`sample_times`.

@@ -37,6 +37,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields, replace
 
+import numpy as np
+
 from ..errors import ConfigError
 
 #: Named target levels (g): Earth's Moon and Mars surface gravity over g0 (NASA planetary fact
@@ -46,6 +48,9 @@ CONTROLS: tuple[str, ...] = ("none", "alpha", "alpha+nz", "fixed")
 #: Default sample spacing of a mission, s: the output grid of "dopri5" (its step follows from
 #: ``rtol``) and the step of "rk4"; the phase logic runs at every sample (docs/mission.md).
 MISSION_DT = 0.01
+#: Largest payload offset from the centre of gravity, m, per component: far beyond the size
+#: of any small UAV this toolkit models (a number past it is a typing error).
+MAX_PAYLOAD_OFFSET = 100.0
 METHODS: tuple[str, ...] = ("dopri5", "rk4")
 
 
@@ -131,9 +136,13 @@ class MissionSpec:
             v = getattr(self, f.name)
             if isinstance(v, float | int) and not isinstance(v, bool) and not math.isfinite(v):
                 raise ConfigError(f"{f.name} = {v!r} must be finite")
-        put(self, "payload", tuple(float(v) for v in self.payload))
-        if len(self.payload) != 3:
-            raise ConfigError(f"payload must have 3 components (m), got {self.payload!r}")
+        from ..validation import vector
+
+        payload = vector("payload (m, fuselage axes)", self.payload, (3,), "m")
+        if float(np.abs(payload).max()) > MAX_PAYLOAD_OFFSET:
+            raise ConfigError(f"payload = {self.payload!r} m: each component must be within "
+                              f"+-{MAX_PAYLOAD_OFFSET:g} m of the centre of gravity")  # fmt: skip
+        put(self, "payload", tuple(payload.tolist()))
         if isinstance(self.seed, bool) or int(self.seed) != self.seed or self.seed < 0:
             raise ConfigError(f"seed = {self.seed!r} must be an integer >= 0")
         put(self, "seed", int(self.seed))

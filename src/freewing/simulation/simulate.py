@@ -44,8 +44,9 @@ from ..core.aero import N_DIAG
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
 from ..environment.turbulence import Dryden
+from ..errors import ConfigError
 from ..model import FreeWing, Inputs, check_lateral_limits
-from ..validation import check_simulation
+from ..validation import MAX_STEPS, check_simulation, number
 from . import loop
 from .events import REASONS, EndConditions, describe
 from .maneuver import N_EXTRA
@@ -185,11 +186,16 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
         gust_dt = DEFAULT_DT if dt is None else dt
     if dt is None:
         dt = DEFAULT_OUTPUT_DT if method == "dopri5" else DEFAULT_DT
-    if not (math.isfinite(t_final) and t_final > 0.0 and math.isfinite(dt) and dt > 0.0):
-        raise ValueError(f"t_final and dt must be finite and > 0, got {t_final!r}, {dt!r}")
+    t_final = number("simulate: t_final", t_final, 0.0, low_open=True, unit="s")
+    dt = number("simulate: dt", dt, 0.0, low_open=True, unit="s")
+    gust_dt = number("simulate: gust_dt", gust_dt, 0.0, low_open=True, unit="s")
+    if not t_final / dt <= MAX_STEPS:  # before any size follows from them (inf too)
+        raise ConfigError(f"simulate: t_final / dt = {t_final:g} s / {dt:g} s = "
+                          f"{t_final / dt:.3g} steps, more than the budget of {MAX_STEPS}; "
+                          "shorten the run or raise dt")  # fmt: skip
     max_steps = default_max_steps(t_final) if max_steps is None else max_steps
     if isinstance(max_steps, bool) or int(max_steps) != max_steps or max_steps < 1:
-        raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+        raise ConfigError(f"max_steps must be an integer >= 1, got {max_steps!r}")
     max_steps = int(max_steps)
     n_steps = max(1, math.ceil(t_final / dt - 1e-9))
     dt = t_final / n_steps
