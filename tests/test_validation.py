@@ -267,7 +267,8 @@ BAD = [
     (["montecarlo", "zero-g", "--dt", "1e-300"], "budget"),
     (["montecarlo", "zero-g", "--gust-dt", "1e-9"], "budget"),
     (["sweep", "--param", "hinge.sweep_deg=1:2:2", "--alpha-deg", "nan"], "--alpha-deg"),
-    (["sweep", "--param", "hinge.sweep_deg=1:2:2", "--airspeed", "1e9"], "Mach"),
+    (["sweep", "--param", "hinge.sweep_deg=1:2:2", "--airspeed", "1e9"], "<= 1000 m/s"),
+    (["sweep", "--param", "hinge.sweep_deg=1:2:2", "--airspeed", "900"], "Mach"),
 ]  # fmt: skip
 
 

@@ -10,8 +10,10 @@ The caps are physical or budget limits, each with its reason:
 - ``sigma`` <= :data:`MAX_SIGMA` m/s: almost ten times MIL-F-8785C's severe low-altitude
   turbulence (sigma_w = 0.1 W20 with W20 = 45 kt, i.e. 2.3 m/s; sec. 3.7.2.3);
 - ``length_scale`` within :data:`LENGTH_SCALE_RANGE` m: MIL-F-8785C's scales run from about
-  10 m near the ground to 533 m (1750 ft) aloft; below 1 m the Dryden filters' corner
-  frequency V/L leaves every integration step, above 10 km the field is a constant wind;
+  10 m near the ground to 533 m (1750 ft) aloft; a millimetre is already far below any
+  atmosphere (the filters' time constant L/V is then much shorter than any step, and their
+  discretisation is white noise), and at 1e-300 m it divides by zero; above 100 km the field
+  is a constant wind;
 - ``dt`` (integration and gust-record steps) within (0, :data:`MAX_DT`] s: a free wing's
   fastest mode is near 20 rad/s, so a step of a second already says nothing;
 - ``damping_factor`` <= :data:`MAX_DAMPING_FACTOR`: the paper's factor is 20 (sec. IV.B);
@@ -33,7 +35,7 @@ import numpy as np
 from .errors import ConfigError
 
 MAX_SIGMA = 20.0
-LENGTH_SCALE_RANGE = (1.0, 10_000.0)
+LENGTH_SCALE_RANGE = (1e-3, 1e5)
 MAX_DT = 1.0
 MAX_DAMPING_FACTOR = 10_000.0
 MAX_WORKERS = 1024
@@ -134,7 +136,7 @@ QUANTITIES: dict[str, Quantity] = {
     "airspeed": Quantity("airspeed", "m/s", *AIRSPEED_RANGE),
     "altitude": Quantity("altitude", "m", *ALTITUDE_RANGE),
     "floor": Quantity("floor altitude", "m", *ALTITUDE_RANGE),
-    "load_factor": Quantity("load factor", "g", -10.0, 10.0),
+    "load_factor": Quantity("load factor", "g", -100.0, 100.0),
     "n_pull": Quantity("pull-up load factor", "g", 1.0, 10.0, low_open=True),
     "jerk": Quantity("load-factor rate limit", "g/s", 0.0, 1000.0, low_open=True),
     "gamma_entry_deg": _ANGLE,

@@ -121,7 +121,8 @@ def check_envelope(airspeed, altitude, *, what: str = "flight condition", error=
     if m > MAX_MACH * (1.0 - MACH_KERNEL_BAND):
         m = mach(v, h)
     if m > MAX_MACH:
-        raise error(f"{what}: airspeed {v:g} m/s at {h:g} m is Mach {m:.3g}, outside the "
+        shown_mach = f"{m:.3f}" if m < 100 else f"{m:.3g}"
+        raise error(f"{what}: airspeed {v:g} m/s at {h:g} m is Mach {shown_mach}, outside the "
                     f"aerodynamic model's envelope (Mach <= {MAX_MACH}: a linear subsonic "
                     "model)")  # fmt: skip
     return v, h

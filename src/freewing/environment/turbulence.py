@@ -100,8 +100,9 @@ _SQRT3 = math.sqrt(3.0)
 _PIVOT_RTOL = 1e-14  # Cholesky pivots below this fraction of the diagonal are rounding noise
 
 
-def _parameter(name, value, *, positive):
-    """Return ``value`` as float; ConfigError unless finite and > 0 (or >= 0)."""
+def _parameter(name, value, *, positive, quantity=None):
+    """Return ``value`` as float; ConfigError unless finite and > 0 (or >= 0), and within the
+    range of row ``quantity`` of the one validation table (:mod:`freewing.quantities`)."""
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -109,6 +110,8 @@ def _parameter(name, value, *, positive):
     if not math.isfinite(x) or (x <= 0.0 if positive else x < 0.0):
         bound = "> 0" if positive else ">= 0"
         raise ConfigError(f"{name} = {value!r} is invalid: must be finite and {bound}")
+    if quantity is not None:
+        check(quantity, x, name)
     return x
 
 
@@ -160,15 +163,18 @@ class Dryden:
 
     def __init__(self, length_scale=300.0, sigma=1.0, airspeed=150.0, *,
                  L_u=None, L_v=None, L_w=None, sigma_u=None, sigma_v=None, sigma_w=None):
-        self.airspeed = check("airspeed", airspeed)
-        length = check("length_scale", length_scale)
-        intensity = check("sigma", sigma)
+        self.airspeed = _parameter("airspeed", airspeed, positive=True, quantity="airspeed")
+        length = _parameter("length_scale", length_scale, positive=True,
+                            quantity="length_scale")  # fmt: skip
+        intensity = _parameter("sigma", sigma, positive=False, quantity="sigma")
         self.length_scales = {
-            c: length if x is None else check("length_scale", x, f"L_{c}")
+            c: length if x is None else _parameter(f"L_{c}", x, positive=True,
+                                                   quantity="length_scale")
             for c, x in zip(COMPONENTS, (L_u, L_v, L_w), strict=True)
         }
         self.sigmas = {
-            c: intensity if x is None else check("sigma", x, f"sigma_{c}")
+            c: intensity if x is None else _parameter(f"sigma_{c}", x, positive=False,
+                                                      quantity="sigma")
             for c, x in zip(COMPONENTS, (sigma_u, sigma_v, sigma_w), strict=True)
         }
 
