@@ -47,10 +47,12 @@ from .weather_spec import (  # noqa: F401  (the campaign's arguments, importable
     DEFAULT_SIGMAS,
     KEY,
     METRICS,
+    MISSION_WORK_S,
     WEATHER_DT,
     WEATHER_MAX_TIME,
     WeatherItem,
     WeatherSpec,
+    campaign_mission,
 )
 
 # ------------------------------------------------------------------------ flying (workers)
@@ -159,23 +161,24 @@ def run_weather(spec: WeatherSpec, out, engine="auto", workers: int | None = Non
         todo = [it for it in spec.items() if it.key not in done]
         if todo:
             _setup(spec, spec.cases[0])  # compiles or loads the kernels before the workers
-            eng = make_engine(engine, workers, scheduler)
+            eng = make_engine(engine, workers, scheduler, work_s=len(todo) * MISSION_WORK_S)
             code = code_version()
             tasks = ((spec, [tuple(it) for it in todo[i:i + batch]], code)
                      for i in range(0, len(todo), batch))  # fmt: skip
             store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
             buffer, last, outcome = [], time.monotonic(), "aborted"
-            with signals, progress_bar("missions", spec.total, progress, len(done)) as advance:
+            # the engine first: a forked pool must start before the progress bar's thread
+            with eng, signals, progress_bar("missions", spec.total, progress,
+                                            len(done)) as advance:  # fmt: skip
                 try:
-                    with eng:
-                        timing.update(engine=eng.name, workers=eng.workers)
-                        for rows in eng.imap(fly_items, tasks, stopping):
-                            buffer += rows
-                            computed += len(rows)
-                            advance(len(rows))
-                            if time.monotonic() - last >= flush_seconds:
-                                store.write(buffer)
-                                buffer, last = [], time.monotonic()
+                    timing.update(engine=eng.name, workers=eng.workers)
+                    for rows in eng.imap(fly_items, tasks, stopping):
+                        buffer += rows
+                        computed += len(rows)
+                        advance(len(rows))
+                        if time.monotonic() - last >= flush_seconds:
+                            store.write(buffer)
+                            buffer, last = [], time.monotonic()
                     outcome = "interrupted" if stopping() else "finished"
                 finally:
                     if buffer:
