@@ -75,9 +75,7 @@ def _run(args: list[str]):
     except BaseException:
         common.remove_unused_folders()
         raise
-    if code:
-        common.remove_unused_folders()
-    common.CREATED.clear()
+    common.remove_unused_folders()  # those still empty: a failure, or nothing written
     return code
 
 

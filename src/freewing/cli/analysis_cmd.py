@@ -17,6 +17,7 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
+    results_folder,
     table,
 )
 
@@ -153,7 +154,7 @@ def step(
     t_final: float = typer.Option(30.0, "--t-final", help="Duration [s], > 0."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
     config: Path | None = CONFIG_OPTION,
-    out: Path = out_option(Path("."), "Folder for the figure (PNG and SVG)."),
+    out: Path = out_option(results_folder("step"), "Folder for the figure (PNG and SVG)."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);

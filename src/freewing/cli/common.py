@@ -37,6 +37,14 @@ JSON_OPTION = typer.Option(
 #: Said of every ``--out`` in its help.
 OUT_RULE = "Created if missing; checked writable before any work."
 
+
+def results_folder(command: str) -> Path:
+    """The default ``--out`` of ``command``: the named folder ``freewing-<command>`` in the
+    working folder, never the working folder itself (so a run from a checkout leaves no loose
+    files; ``reproduce`` uses ``freewing-results``, the campaigns ``montecarlo-SCENARIO`` and
+    ``mission-weather``)."""
+    return Path(f"freewing-{command}")
+
 #: Units of the trim quantities (``freewing trim --json``).
 TRIM_UNITS = {"airspeed": "m/s", "altitude": "m", "alpha": "rad", "gamma": "rad",
               "load_factor": "-", "hinge_moment": "N m", "elevator": "rad", "thrust": "N",
@@ -51,7 +59,9 @@ CREATED: list[Path] = []
 
 
 def remove_unused_folders() -> None:
-    """Remove the folders of :data:`CREATED` that are still empty (innermost first)."""
+    """Remove the folders of :data:`CREATED` that are still empty (innermost first): after a
+    failure, and after a command that wrote nothing there (``--json`` runs), so that no empty
+    folder is left behind."""
     while CREATED:
         folder = CREATED.pop(0)
         try:
@@ -80,6 +90,22 @@ def writable_folder(out: Path | None) -> Path | None:
         raise FreewingError(f"--out {out}: cannot create the folder or write in it "
                             f"({exc.strerror})") from None  # fmt: skip
     return out
+
+
+def writable_file(path: Path | None) -> Path | None:
+    """The rule of every output file given by name (``equations --latex FILE``): its folder
+    is created and checked writable (:func:`writable_folder`), and the name is a new one or a
+    regular file (never a folder, symlink, FIFO or device), before any work."""
+    if path is None:
+        return None
+    from ..io import regular_or_absent
+
+    path = Path(path)
+    if path.is_dir():
+        raise FreewingError(f"{path}: is a folder; give the name of the file to write")
+    writable_folder(path.parent if str(path.parent) else Path("."))
+    regular_or_absent(path)
+    return path
 
 
 def out_option(default: Path | None, help: str):

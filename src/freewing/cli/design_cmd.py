@@ -11,7 +11,15 @@ import typer
 
 from ..validation import MAX_GRID_POINTS
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, load_aircraft, out_option, print_json, table
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    load_aircraft,
+    out_option,
+    print_json,
+    results_folder,
+    table,
+)
 from .common import console as make_console
 
 
@@ -60,7 +68,7 @@ LATERAL_OPTION = typer.Option(
 )  # fmt: skip
 WEIGHT_OPTION = typer.Option(0.0, "--weight-nx",
                              help="Objective sigma_nz + W sigma_nx [g]; W [-].")
-OUT_OPTION = out_option(Path("."), "Folder for tables, figures and files.")
+OUT_OPTION = out_option(results_folder("design"), "Folder for tables, figures and files.")
 PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
                                help="Progress bar with ETA on stderr.")
 

@@ -10,11 +10,14 @@ from rich.console import Console
 
 from ..io import atomic_write_text
 from .app import app
+from .common import writable_file
 
 
 @app.command()
 def equations(
-    latex: Path | None = typer.Option(None, "--latex", help="Write the equations as LaTeX."),
+    latex: Path | None = typer.Option(None, "--latex", help="Write the equations as LaTeX. "
+                                      "Its folder is created if missing; checked writable "
+                                      "before any work.", callback=writable_file),
     regenerate: bool = typer.Option(
         False, "--regenerate", help="Rewrite the generated module from the derivation."
     ),

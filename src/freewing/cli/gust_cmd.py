@@ -14,6 +14,7 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
+    results_folder,
     table,
 )
 
@@ -47,7 +48,7 @@ def _models(config, damping_factor):
 @app.command()
 def psd(
     config: Path | None = CONFIG_OPTION,
-    out: Path = out_option(Path("."), "Folder for the figures (PNG and SVG)."),
+    out: Path = out_option(results_folder("psd"), "Folder for the figures (PNG and SVG)."),
     damping_factor: float = DAMPING_OPTION,
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
@@ -97,7 +98,8 @@ def gust(
     t_final: float = typer.Option(60.0, "--t-final", help="Duration [s]."),
     sigma: float = typer.Option(1.0, "--sigma", help="Gust intensity sigma [m/s]."),
     length_scale: float = typer.Option(300.0, "--length-scale", help="Scale length L [m]."),
-    out: Path = out_option(Path("."), "Folder for the figure (PNG, SVG) and the runs (Parquet, "
+    out: Path = out_option(results_folder("gust"), "Folder for the figure (PNG, SVG) and the "
+                           "runs (Parquet, "
                            "sampled at 50 Hz unless --full-rate)."),
     full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
                                    "(800 Hz) in the Parquet files (about 16 times larger)."),

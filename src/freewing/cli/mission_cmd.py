@@ -9,8 +9,18 @@ from pathlib import Path
 import typer
 
 from ..errors import ConfigError
+from ..validation import MAX_RUNS
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    console,
+    load_aircraft,
+    out_option,
+    print_json,
+    results_folder,
+    writable_folder,
+)
 
 mission_app = typer.Typer(
     help="Whole reduced-g missions: level flight, pull-up, injection, arc, pull-out, recovery "
@@ -78,7 +88,7 @@ def mission(
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
+    out: Path = out_option(results_folder("mission"), "Folder for the PNG figures."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
     json_out: bool = JSON_OPTION,
 ) -> None:
@@ -156,7 +166,7 @@ def plan_cmd(
     altitude: float = ALTITUDE,
     floor: float | None = FLOOR,
     jerk: float = JERK,
-    out: Path = typer.Option(Path("."), "--out", help="Folder for plan.png and plan.csv."),
+    out: Path = out_option(results_folder("plan"), "Folder for plan.png and plan.csv."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
@@ -169,8 +179,6 @@ def plan_cmd(
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
                  floor=floor, jerk=jerk)
-    if not out.is_dir():
-        raise ConfigError(f"--out {out}: folder does not exist")
     result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
     frame = pd.DataFrame(result["rows"])
     csv = atomic_write(out / "plan.csv", lambda p: frame.to_csv(p, index=False))
@@ -219,8 +227,8 @@ def weather_cmd(
     gamma_entry_deg: float = GAMMA,
     airspeed: float = AIRSPEED,
     altitude: float = ALTITUDE,
-    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
-                                    "./mission-weather); run again to continue it."),
+    out: Path | None = out_option(None, "Campaign folder (default ./mission-weather); run "
+                                  "again to continue it."),
     serial: bool = typer.Option(False, "--serial", help="Everything in this process."),
     processes: bool = typer.Option(False, "--processes", help="Local process pool (no Dask)."),
     scheduler: str | None = typer.Option(None, "--scheduler", help="Existing Dask scheduler, "
@@ -228,6 +236,8 @@ def weather_cmd(
     workers: int | None = typer.Option(None, "--workers", help="Worker processes (default: the "
                                        "available cores)."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+    max_runs: int = typer.Option(MAX_RUNS, "--max-runs", help="Size limit of --runs (raise it "
+                                 "for a larger campaign); checked before anything is written."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Weather availability: P(>= T s within the band) against sigma for the free wing in its
@@ -245,7 +255,8 @@ def weather_cmd(
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
                        tolerance=tolerance)  # fmt: skip
-    res = run_weather(spec, out or Path("mission-weather"), engine=engine, workers=workers,
+    res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,
+                      workers=workers, max_runs=max_runs,
                       scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
     if json_out:
         print_json({"folder": str(res.folder), "complete": res.complete,

@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from .app import app
-from .common import CONFIG_OPTION, out_option, table, writable_folder
+from .common import CONFIG_OPTION, out_option, results_folder, table, writable_folder
 from .common import console as make_console
 
 #: Keys of each object printed by ``--json`` (units in the names; m_s: m/s).
@@ -29,7 +29,7 @@ def simulate(
                                   "as one JSON list (null for a time that never came)."),
     out: Path | None = out_option(None, "Folder for the figure (PNG, SVG) and the runs "
                                   "(Parquet, sampled at 50 Hz unless --full-rate); default: "
-                                  "the current folder, none with --json."),
+                                  "./freewing-simulate, none with --json."),
     full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
                                    "(800 Hz) in the Parquet files (about 16 times larger)."),
 ) -> None:
@@ -50,7 +50,7 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
     if g is not None:  # at 1 g there is no reduced-gravity window to measure
         number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
     if out is None and not json_out:
-        out = writable_folder(Path("."))
+        out = writable_folder(results_folder("simulate"))
     g_level = scenario_g(scenario, g)
     number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
     aircraft = load_aircraft(config) if config is not None else None
