@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from freewing.config import Aircraft, Fuselage, Hinge, WingHalf
-from freewing.errors import ConfigError, FreewingError
+from freewing.errors import ConfigError, FreewingError, StoreError
 
 
 @pytest.fixture
@@ -131,7 +131,7 @@ def test_to_toml_is_atomic(ref, tmp_path, monkeypatch, existing):
         raise OSError("disk on fire")
 
     monkeypatch.setattr(os, "replace", boom)
-    with pytest.raises(OSError, match="disk on fire"):
+    with pytest.raises(StoreError, match="disk on fire"):  # issue 24: a named error
         ref.to_toml(target)
     assert [p.name for p in tmp_path.iterdir()] == (["ac.toml"] if existing else [])
     if existing:

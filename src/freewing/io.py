@@ -85,7 +85,7 @@ def _write_failed(path: Path, exc: OSError) -> StoreError:
         return StoreError(folder, "no space left on the device while writing", "free some "
                           "space and run the same command again (nothing half-written was "
                           "kept)", file=path)  # fmt: skip
-    return StoreError(folder, f"cannot write ({exc.strerror})", "check the folder's "
+    return StoreError(folder, f"cannot write ({exc.strerror or exc})", "check the folder's "
                       "permissions and free space", file=path)  # fmt: skip
 
 

@@ -69,6 +69,10 @@ def reference_text(name: str = "reference") -> str:
 # --- sections -------------------------------------------------------------------------------
 
 
+#: Largest mechanical hinge damping, N m s/rad (:class:`Hinge`).
+MAX_HINGE_DAMPING = 1e6
+
+
 class _RigidBody(ConfigModel):
     mass: Mass = Field(description="kg")
     inertia: InertiaTensor = Field(description="kg m^2, tensor about the body's own cg, own axes")
@@ -90,13 +94,16 @@ class Hinge(ConfigModel):
     position: hinge-line intersection from the fuselage cg [m], fuselage axes; y = 0.
     sweep_deg, dihedral_deg: hinge-axis sweepback Lambda and dihedral Gamma [deg], positive
     when the hinge lines are swept back and directed upward; ``|angle| < 90``.
-    damping: mechanical hinge damping [N m s/rad] about the hinge, both halves together, >= 0.
+    damping: mechanical hinge damping [N m s/rad] about the hinge, both halves together, within
+    0..:data:`MAX_HINGE_DAMPING` (beyond it the hinge's time constant I/c is about a
+    microsecond for the reference wing, Iyy = 0.63 kg m^2 per half: a locked wing in all but
+    name, and a stiffness no integration step resolves).
     """
 
     position: Annotated[Vec3, AfterValidator(_in_symmetry_plane)]
     sweep_deg: HingeAngleDeg
     dihedral_deg: HingeAngleDeg
-    damping: Annotated[Real, Field(ge=0.0)]
+    damping: Annotated[Real, Field(ge=0.0, le=MAX_HINGE_DAMPING)]
 
     @property
     def sweep(self) -> float:
@@ -159,9 +166,13 @@ class Aircraft(ConfigModel):
     def from_dict(cls, data: Any, *, source: str = "aircraft") -> Aircraft:
         """Validate a plain dict in the file's form; `source` prefixes error messages."""
         try:
-            return cls.model_validate(data)
-        except ValidationError as exc:
-            raise ConfigError(f"{source}: {_describe(exc)}") from exc
+            try:
+                return cls.model_validate(data)
+            except ValidationError as exc:
+                raise ConfigError(f"{source}: {_describe(exc)}") from exc
+        except RecursionError:
+            raise ConfigError(f"{source}: values nested too deeply (no aircraft field nests "
+                              "more than a 3 x 3 array)") from None  # fmt: skip
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Aircraft:
@@ -189,6 +200,9 @@ class Aircraft(ConfigModel):
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"{source}: invalid TOML: {exc}") from exc
+        except RecursionError:
+            raise ConfigError(f"{source}: arrays or tables nested too deeply (no aircraft file "
+                              "nests more than a few levels)") from None  # fmt: skip
         return cls.from_dict(data, source=source)
 
     def replace(self, **overrides: Any) -> Aircraft:

@@ -58,13 +58,20 @@ def _readonly(m: tuple[tuple[float, ...], ...]) -> np.ndarray:
     return a
 
 
-Real = Annotated[float, Strict()]
-"""A float (ints accepted; no strings, no bools). Finite by `ConfigModel`'s allow_inf_nan=False."""
+MAX_MAGNITUDE = 1e9
+"""Largest |value| of any number of an aircraft file (SI units): far beyond every quantity of a
+small aircraft (a 1e308 there is a typing error, and would overflow the model's arithmetic)."""
+MAX_MASS = 1e6
+"""Largest mass of a body, kg (a thousand tonnes: beyond any aircraft)."""
+
+Real = Annotated[float, Strict(), Field(ge=-MAX_MAGNITUDE, le=MAX_MAGNITUDE)]
+"""A float (ints accepted; no strings, no bools), |x| <= MAX_MAGNITUDE. Finite by
+`ConfigModel`'s allow_inf_nan=False."""
 Vec3 = Annotated[tuple[Real, ...], AfterValidator(_vec3)]
 InertiaTensor = Annotated[
     tuple[tuple[Real, ...], ...], AfterValidator(_mat3), AfterValidator(_inertia_tensor)
 ]
-Mass = Annotated[Real, Field(gt=0.0)]
+Mass = Annotated[Real, Field(gt=0.0, le=MAX_MASS)]
 HingeAngleDeg = Annotated[Real, Field(gt=-90.0, lt=90.0)]
 
 
