@@ -166,3 +166,43 @@ def test_step_cli_rejects_a_zero_duration(tmp_path, capsys):
     assert "--t-final" in capsys.readouterr().err
     with pytest.raises(ValueError, match="t_final"):
         step_responses(AC, "elevator", t_final=0.0)
+
+
+def test_exponential_sensor_stage_is_exact_for_a_held_input():
+    """The n_z sensor's exponential stages (loop._lawson_*): for a constant input n_z the lag
+    tau n_m' = n_z - n_m is solved exactly at every node, at the step's end and in the dense
+    output, at any step (h / tau = 25 here, far beyond the explicit stability limit 3.3), and
+    the error estimate is zero."""
+    from freewing.simulation import loop
+
+    tau, h, y0, nz = 0.02, 0.5, 0.9, 0.38
+    L = -1.0 / tau
+    NS = np.full(7, nz / tau)
+    exact = lambda t: nz + (y0 - nz) * np.exp(-t / tau)  # noqa: E731
+    for s in range(1, 7):
+        assert loop._lawson_stage(y0, h, L, s, NS) == pytest.approx(exact(loop._CL[s] * h),
+                                                                    abs=1e-13)  # fmt: skip
+    for th in (0.1, 0.37, 0.8, 1.0):
+        assert loop._lawson_dense(y0, h, L, th, NS) == pytest.approx(exact(th * h), abs=1e-13)
+    assert loop._lawson_error(h, L, NS) == 0.0
+    # with L = 0 the stage is the plain tableau's: y0 + h sum_j a_sj N_j
+    N = np.linspace(1.0, 2.0, 7)
+    assert loop._lawson_stage(y0, h, 0.0, 4, N) == pytest.approx(
+        y0 + h * float(loop._AL[4] @ N), abs=1e-13)
+
+
+def test_fast_n_z_sensor_does_not_bound_the_step(references):
+    """A 5 ms n_z sensor (tau = 5 ms; 2163 steps over 30 s before the sensor was integrated
+    exactly, the explicit stability limit) flies in 40 % fewer steps, within 1e-3 of the
+    adaptive reference of the same loop (measured: 1298 steps; the loop gain on the sensor,
+    explicit, still binds)."""
+    import dataclasses
+
+    sc = setup("zero-g")
+    alpha, nz = sc.controllers("alpha+nz")
+    ctr = (alpha, dataclasses.replace(nz, sensor_tau=0.005))
+    fast = simulate(sc.model, sc.x0, 30.0, controllers=ctr, inputs=sc.inputs)
+    ref = simulate(sc.model, sc.x0, 30.0, dt=DEFAULT_DT, controllers=ctr, inputs=sc.inputs,
+                   method="adaptive")  # fmt: skip
+    assert fast.steps["accepted"] < 1600
+    assert range_error(fast, ref) < 1e-3

@@ -33,6 +33,8 @@ from ..control.controllers import P as _CP
 from ..control.kernels import (
     A_ON,
     E_RATE,
+    N_ON,
+    N_TAU,
     S_TAU,
     apply_controls,
     controller_rates,
@@ -62,6 +64,7 @@ AUGMENTED_CONTROLLER_STATES: tuple[str, ...] = (*CONTROLLER_STATES, "n_z_elevato
 N_AUG = 14 + len(AUGMENTED_CONTROLLER_STATES)
 N_LONGITUDINAL = 18  # plant and the paper's four controller states
 SERVO = 15  # index of the elevator servo in the augmented state
+SENSOR = 16  # index of the n_z sensor (the n_z loop's measurement lag) in the augmented state
 FW_INTEGRAL, LATERAL0 = 18, 19  # indices of the elevator n_z integral and the lateral states
 #: Stored controls per sample: elevator (rad), thrust applied (N), hinge moment (N m),
 #: aileron, rudder (rad).
@@ -434,6 +437,16 @@ _D1, _D3, _D4, _D5, _D6, _D7 = (-12715105075.0 / 11282082432.0, 87487479700.0 / 
                                 -10690763975.0 / 1880347072.0,
                                 701980252875.0 / 199316789632.0,
                                 -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0)  # fmt: skip
+#: The tableau's nodes and weights as arrays, for the n_z sensor's Lawson stages (row s of
+#: _AL: the a_sj of stage s; _BL: b_j, _EL: the error weights, _DL: the dense-output d_j).
+_CL = np.array([0.0, _C2, _C3, _C4, _C5, 1.0, 1.0])
+_AL = np.array([[0.0] * 7, [_A21] + [0.0] * 6, [_A31, _A32] + [0.0] * 5,
+                [_A41, _A42, _A43] + [0.0] * 4, [_A51, _A52, _A53, _A54] + [0.0] * 3,
+                [_A61, _A62, _A63, _A64, _A65, 0.0, 0.0],
+                [_A71, 0.0, _A73, _A74, _A75, _A76, 0.0]])  # fmt: skip
+_BL = _AL[6].copy()
+_EL = np.array([_E1, 0.0, _E3, _E4, _E5, _E6, _E7])
+_DL = np.array([_D1, 0.0, _D3, _D4, _D5, _D6, _D7])
 BUDGET, STEP_SIZE = 8, 9  # reason codes of an integration that cannot go on
 
 
@@ -477,6 +490,59 @@ def _cubic_lag(H, tau, c3):
                  - 6.0 * tau**3 * -math.expm1(-H / tau))
 
 
+@_inline
+def _phi1(z):
+    """phi_1(z) = (e^z - 1) / z, 1 at z = 0."""
+    return math.expm1(z) / z if z != 0.0 else 1.0
+
+
+@_inline
+def _lawson_stage(y0, h, L, s, NS):
+    """The n_z sensor's value at stage s (node c_s) of the exponential form of a Dormand-Prince
+    step for y' = L y + N(t): exp(c_s h L) y0 + c_s h phi_1(c_s h L) N_0 + h sum_j a_sj
+    exp((c_s - c_j) h L) (N_j - N_0), with L = -1/tau its exactly integrated linear part and
+    N_j = n_z(Y_j) / tau its input at the earlier stages. The input held at its start value N_0
+    is integrated exactly (the exponential Euler / phi-function part), its change over the step
+    by the integrating-factor (Lawson) form of the tableau, so that a steady input gives the
+    exact lag at any step (Lawson, SIAM J. Numer. Anal. 4 (1967) 372-380; Hochbruck &
+    Ostermann, Acta Numerica 19 (2010) 209-286, secs. 2.2-2.3). s = 6 is the step's end
+    (a_7j = b_j)."""
+    acc = 0.0
+    for j in range(1, s):
+        acc += _AL[s, j] * math.exp((_CL[s] - _CL[j]) * h * L) * (NS[j] - NS[0])
+    z = _CL[s] * h * L
+    return math.exp(z) * y0 + _CL[s] * h * _phi1(z) * NS[0] + h * acc
+
+
+@_inline
+def _lawson_error(h, L, NS):
+    """The embedded pair's error estimate of the exponential sensor: h sum_j e_j
+    exp((1 - c_j) h L) (N_j - N_0) (the held input is exact in both members of the pair)."""
+    acc = 0.0
+    for j in range(1, 7):
+        acc += _EL[j] * math.exp((1.0 - _CL[j]) * h * L) * (NS[j] - NS[0])
+    return h * acc
+
+
+@_inline
+def _lawson_dense(y0, h, L, th, NS):
+    """The exponential sensor at theta h into the step: exp(theta h L) y0 + theta h
+    phi_1(theta h L) N_0 + h sum_j beta_j(theta) exp((theta - c_j) h L) (N_j - N_0), where
+    beta_j are the weights of K_j in the order-4 dense output of DOPRI5 (Hairer et al.,
+    sec. II.6, eq. 6.12): theta b_j + theta (1 - theta) (delta_j0 - b_j) + theta^2 (1 - theta)
+    (2 b_j - delta_j0 - delta_j6) + theta^2 (1 - theta)^2 d_j. With L = 0 it is the plain
+    dense output."""
+    th1 = 1.0 - th
+    acc = 0.0
+    for j in range(1, 7):
+        d6 = 1.0 if j == 6 else 0.0
+        beta = (th * _BL[j] - th * th1 * _BL[j] + th * th * th1 * (2.0 * _BL[j] - d6)
+                + th * th * th1 * th1 * _DL[j])  # fmt: skip
+        acc += beta * math.exp((th - _CL[j]) * h * L) * (NS[j] - NS[0])
+    z = th * h * L
+    return math.exp(z) * y0 + th * h * _phi1(z) * NS[0] + h * acc
+
+
 @_jit
 def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Out, X, LOG,
                stats, exact_servo=True):
@@ -502,6 +568,16 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     step or not at all). ``exact_servo=False`` integrates it by the RK stages like the other
     states (for comparison).
 
+    n_z sensor (n_z loop on, free wing): its lag tau n_m' = n_z - n_m (5 1/tau = 250 1/s with
+    the 20 ms default, and the n_z loop's gain on top) would bound the step at DOPRI5's
+    stability limit (|h lambda| < 3.3, ~0.05 s: twice the steps of the other runs). Its linear
+    part -n_m/tau and its input held at the step's start are integrated exactly, the input's
+    change over the step by the integrating-factor (Lawson) form of the same tableau, error
+    estimate and dense output (:func:`_lawson_stage`, :func:`_lawson_error`,
+    :func:`_lawson_dense`); the input n_z(Y_j)/tau of each stage is the right-hand side's
+    rate plus n_m/tau. With ``exact_servo=False`` it too is integrated
+    by the RK stages.
+
     The error norm is taken over the :func:`live_states` (a loop that is off adds states with
     zero rates, which would only dilute it). A manoeuvre (cfg's schedule) is handled as in
     :func:`rk4_run`: :func:`freewing.simulation.maneuver.at_sample` at every output sample, and
@@ -519,6 +595,9 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     maneuver = sched.shape[0] > 0
     servo_exact = _servo_exact(cfg, math.inf, exact_servo) and cfg[13].shape[0] == 0
     tau, rate = cp[S_TAU], cp[E_RATE]
+    lawson = exact_servo and cp[N_ON] != 0.0 and cfg[13].shape[0] == 0
+    L = -1.0 / cp[N_TAU] if lawson else 0.0
+    NS = np.zeros(7)  # the sensor's stage inputs n_z(Y_j) / tau (g/s)
     K = np.empty((7, n))
     y = y0.copy()
     yn = np.empty(n)
@@ -583,6 +662,8 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
             al, al_dot = _alpha_rate(y, K[0])
             c_a = servo_command(y[14:], al, u_open, cp)
             c_a1 = servo_command_rate(y[14:], K[0, 14:], al, al_dot, u_open, cp)
+        if lawson:
+            NS[0] = K[0, SENSOR] - L * y[SENSOR]
         bad = 0
         for s in range(1, 7):
             for i in range(n):
@@ -608,8 +689,12 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
                 c_s = servo_command(tmp[14:], math.atan2(tmp[9], tmp[7]), u_open, cp)
                 q2 = (c_s - c_a - c_a1 * H) / (H * H)
                 tmp[SERVO] = _lag(y[SERVO], H, tau, c_a, c_a1, q2, rate)
+            if lawson:
+                tmp[SENSOR] = _lawson_stage(y[SENSOR], h, L, s, NS)
             bad = augmented_rhs(t + c * h, tmp, cfg, K[s], scratch, sd, so)
             stats[2] += 1
+            if lawson:
+                NS[s] = K[s, SENSOR] - L * tmp[SENSOR]
             if bad != 0 or not _finite(K[s]):
                 bad = NONFINITE if bad == 0 else bad
                 break
@@ -634,6 +719,8 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
                 # the cubic's z differs from the quadratic's by the lag of d3 (s^3 - h s^2)
                 e = (_lag(0.0, h, tau, 0.0, 0.0, -d3 * h, 1e300)
                      + _cubic_lag(h, tau, d3))  # fmt: skip
+            elif lawson and i == SENSOR:
+                e = _lawson_error(h, L, NS)
             sc = atol[i] + rtol * max(abs(y[i]), abs(yn[i]))
             err += (e / sc) ** 2
         err = math.sqrt(err / n_live)
@@ -678,6 +765,8 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
                         H = tk - t
                         if H > 0.0:
                             ys[SERVO] = _lag(y[SERVO], H, tau, c_a, c_a1, q2, rate)
+                    if lawson:
+                        ys[SENSOR] = _lawson_dense(y[SENSOR], h, L, th, NS)
                 r, ok = _sample(k_next, tk, ys, cfg, ev, T, Y, D, C, Out, dy, ctrl, diag,
                                 out, m)  # fmt: skip
                 stats[2] += 1
