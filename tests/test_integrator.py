@@ -172,7 +172,7 @@ def test_exponential_sensor_stage_is_exact_for_a_held_input():
     """The n_z sensor's exponential stages (loop._lawson_*): for a constant input n_z the lag
     tau n_m' = n_z - n_m is solved exactly at every node, at the step's end and in the dense
     output, at any step (h / tau = 25 here, far beyond the explicit stability limit 3.3), and
-    the error estimate is zero."""
+    the error estimate is zero; a cubic input is followed exactly by the dense output."""
     from freewing.simulation import loop
 
     tau, h, y0, nz = 0.02, 0.5, 0.9, 0.38
@@ -185,6 +185,15 @@ def test_exponential_sensor_stage_is_exact_for_a_held_input():
     for th in (0.1, 0.37, 0.8, 1.0):
         assert loop._lawson_dense(y0, h, L, th, NS) == pytest.approx(exact(th * h), abs=1e-13)
     assert loop._lawson_error(h, L, NS) == 0.0
+    # a cubic input is followed exactly by the dense output (stage inputs on the cubic)
+    from scipy.integrate import solve_ivp
+
+    cub = lambda t: 0.2 + 3.0 * t - 4.0 * t**2 + 5.0 * t**3  # noqa: E731
+    Nc = np.array([cub(c * h) for c in loop._CL]) / tau
+    for th in (0.25, 0.6, 0.95):
+        ref = solve_ivp(lambda t, z: (cub(t) - z) / tau, (0.0, th * h), [y0], rtol=1e-12,
+                        atol=1e-14).y[0, -1]  # fmt: skip
+        assert loop._lawson_dense(y0, h, L, th, Nc) == pytest.approx(ref, abs=1e-9)
     # with L = 0 the stage is the plain tableau's: y0 + h sum_j a_sj N_j
     N = np.linspace(1.0, 2.0, 7)
     assert loop._lawson_stage(y0, h, 0.0, 4, N) == pytest.approx(

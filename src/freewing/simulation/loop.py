@@ -526,21 +526,30 @@ def _lawson_error(h, L, NS):
 
 @_inline
 def _lawson_dense(y0, h, L, th, NS):
-    """The exponential sensor at theta h into the step: exp(theta h L) y0 + theta h
-    phi_1(theta h L) N_0 + h sum_j beta_j(theta) exp((theta - c_j) h L) (N_j - N_0), where
-    beta_j are the weights of K_j in the order-4 dense output of DOPRI5 (Hairer et al.,
-    sec. II.6, eq. 6.12): theta b_j + theta (1 - theta) (delta_j0 - b_j) + theta^2 (1 - theta)
-    (2 b_j - delta_j0 - delta_j6) + theta^2 (1 - theta)^2 d_j. With L = 0 it is the plain
-    dense output."""
-    th1 = 1.0 - th
-    acc = 0.0
-    for j in range(1, 7):
-        d6 = 1.0 if j == 6 else 0.0
-        beta = (th * _BL[j] - th * th1 * _BL[j] + th * th * th1 * (2.0 * _BL[j] - d6)
-                + th * th * th1 * th1 * _DL[j])  # fmt: skip
-        acc += beta * math.exp((th - _CL[j]) * h * L) * (NS[j] - NS[0])
-    z = th * h * L
-    return math.exp(z) * y0 + th * h * _phi1(z) * NS[0] + h * acc
+    """The exponential sensor at theta h into the step, for the dense output: the exact
+    solution of tau n_m' = n_z(t) - n_m (L = -1/tau) from y0 for the cubic n_z(t) through the
+    inputs of the nodes 0, 3/10, 4/5 and 1 (stages 0, 2, 3, 6; n_z = tau N_j): n_m = z_p +
+    (y0 - z_p(0)) exp(-t/tau) with the particular solution z_p = c - tau dc/dt + tau^2
+    d2c/dt2 - tau^3 d3c/dt3 (variation of constants, as :func:`_lag`). Unlike the tableau's
+    dense weights in exponential form, whose factors exp((theta - c_j) h L) grow without bound
+    for theta < c_j and h/tau large, it stays bounded at any step."""
+    tau = -1.0 / L
+    # Newton's divided differences of n_z over the nodes, in time s = c h
+    x1, x2, x3 = _CL[2] * h, _CL[3] * h, h
+    f0, f1, f2, f3 = tau * NS[0], tau * NS[2], tau * NS[3], tau * NS[6]
+    d01, d12, d23 = (f1 - f0) / x1, (f2 - f1) / (x2 - x1), (f3 - f2) / (x3 - x2)
+    d012, d123 = (d12 - d01) / x2, (d23 - d12) / (x3 - x1)
+    c3 = (d123 - d012) / x3
+    # monomial coefficients of c(s) = f0 + d01 s + d012 s (s - x1) + c3 s (s - x1) (s - x2)
+    c2 = d012 - c3 * (x1 + x2)
+    c1 = d01 - d012 * x1 + c3 * x1 * x2
+    t = th * h
+    c_t = f0 + t * (c1 + t * (c2 + t * c3))
+    c_t1 = c1 + t * (2.0 * c2 + 3.0 * t * c3)
+    c_t2 = 2.0 * c2 + 6.0 * t * c3
+    zp_t = c_t - tau * c_t1 + tau * tau * c_t2 - 6.0 * tau**3 * c3
+    zp_0 = f0 - tau * c1 + 2.0 * tau * tau * c2 - 6.0 * tau**3 * c3
+    return zp_t + (y0 - zp_0) * math.exp(-t / tau)
 
 
 @_jit
