@@ -107,6 +107,9 @@ def ap_vector(a):
         "b": 2.0 * a["ac"][1], "aileron_lift": 1.0, "aileron_cm": -0.5, "aileron_arm": 0.5,
         "tau_r": 0.5, "fin_sidewash": 1.0, "cyb_b": 0.0, "cnb_b": 0.0, "clb_sweep": 0.0,
         "clb_body": 0.0,
+        # the chords of the unsteady reading's tail and fin lags (not read by the quasi-steady
+        # loads; tests/test_unsteady_aero.py)
+        "chord_h": 1.0, "chord_v": 1.0,
     }  # fmt: skip
     return np.array([values[k] for k in AERO_PARAMETERS])
 

@@ -143,6 +143,12 @@ class FreeWing:
     (N m s/rad) overrides the aircraft's mechanical hinge damping. ``thrust_cancels_drag``:
     the thrust input is ignored and thrust cancels the x_f aerodynamic force at every instant
     (the paper's trajectories, sec. IV.B).
+
+    ``aero_model`` (:data:`freewing.aerodynamics.unsteady.AERO_MODELS`): "quasi-steady" (the
+    paper's) or "unsteady" (Wagner, Küssner and apparent mass, :mod:`freewing.aerodynamics.
+    unsteady`): the state then grows by the aerodynamic lag states, ``state_names`` =
+    :data:`STATE_NAMES` + :data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`, and every
+    state argument has ``n_states`` entries (:meth:`with_steady_lags` completes a 14-state).
     """
 
     def __init__(
@@ -154,7 +160,12 @@ class FreeWing:
         damping: float | None = None,
         thrust_cancels_drag: bool = False,
         g: float = STANDARD_GRAVITY,
+        aero_model: str = "quasi-steady",
     ):
+        from .aerodynamics.unsteady import LAG_STATE_NAMES, check_aero_model
+
+        self.aero_model = check_aero_model(aero_model)
+        self.state_names = STATE_NAMES + (LAG_STATE_NAMES if self.unsteady else ())
         self.aircraft = aircraft
         self.thrust_cancels_drag = bool(thrust_cancels_drag)
         self.aerodynamics = bool(aerodynamics)
@@ -172,6 +183,16 @@ class FreeWing:
         return self.locked_theta_w is not None
 
     @property
+    def unsteady(self) -> bool:
+        """Whether the model carries the aerodynamic lag states (``aero_model="unsteady"``)."""
+        return self.aero_model == "unsteady"
+
+    @property
+    def n_states(self) -> int:
+        """Length of the state: 14, plus the lag states of the unsteady reading."""
+        return len(self.state_names)
+
+    @property
     def g(self) -> float:
         return self.arrays.g
 
@@ -181,24 +202,28 @@ class FreeWing:
 
     def variant(self, **changes) -> FreeWing:
         """A copy with some constructor arguments changed (aerodynamics, locked_theta_w,
-        payload, damping)."""
+        payload, damping, aero_model, ...)."""
         kw = dict(aerodynamics=self.aerodynamics, locked_theta_w=self.locked_theta_w,
                   payload=self.payload, damping=self.damping,
-                  thrust_cancels_drag=self.thrust_cancels_drag, g=self.g)
+                  thrust_cancels_drag=self.thrust_cancels_drag, g=self.g,
+                  aero_model=self.aero_model)
         kw.update(changes)
         return FreeWing(self.aircraft, **kw)
 
     def state(self, x) -> np.ndarray:
-        """A float64 copy of x (14,), with the locked hinge angle and s = 0 if locked."""
+        """A float64 copy of x (n_states,), with the locked hinge angle and s = 0 if locked."""
+        n, names = self.n_states, self.state_names
         try:
             x = np.array(x, dtype=np.float64)
         except (TypeError, ValueError):
-            raise ConfigError(f"state must be 14 numbers in order {STATE_NAMES}") from None
-        if x.shape != (14,):
-            raise ConfigError(f"state must have shape (14,) in order {STATE_NAMES}, got "
-                              f"{x.shape}")  # fmt: skip
+            raise ConfigError(f"state must be {n} numbers in order {names}") from None
+        if x.shape != (n,):
+            hint = (" (a 14-state of the unsteady model: complete it with "
+                    "model.with_steady_lags)" if x.shape == (14,) else "")  # fmt: skip
+            raise ConfigError(f"state must have shape ({n},) in order {names}, got "
+                              f"{x.shape}{hint}")  # fmt: skip
         if not np.all(np.isfinite(x)):
-            bad = [n for n, v in zip(STATE_NAMES, x, strict=True) if not np.isfinite(v)]
+            bad = [n for n, v in zip(names, x, strict=True) if not np.isfinite(v)]
             raise ConfigError(f"state must be finite: {', '.join(bad)} not")
         if self.locked:
             x[6] = self.locked_theta_w
@@ -206,39 +231,64 @@ class FreeWing:
         return x
 
     def derivatives(self, x, inputs: Inputs = Inputs()) -> np.ndarray:
-        """State derivative (14,) of the nonlinear equations of motion (paper Eqs. 15-16)."""
+        """State derivative (n_states,) of the nonlinear equations of motion (paper Eqs.
+        15-16; and the lag states' rates of the unsteady reading)."""
         xdot, _ = self.evaluate(x, inputs)
         return xdot
 
     def evaluate(self, x, inputs: Inputs = Inputs()):
-        """(xdot (14,), outputs dict) with the outputs of :data:`OUTPUT_NAMES`."""
+        """(xdot (n_states,), outputs dict) with the outputs of :data:`OUTPUT_NAMES`."""
         from .core import rhs
 
         x = self.state(x)
         check_lateral_limits(self.aircraft, inputs)
-        xdot = np.empty(14)
+        xdot = np.empty(self.n_states)
         out = np.empty(rhs.N_OUT)
         diag = np.zeros(len(_diagnostics()))
+        args = (_controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
+                self.locked, int(self.thrust_cancels_drag), self.payload, self.g)  # fmt: skip
         with _airspeed_needed(x, inputs):
-            rhs.free_wing_outputs(
-                x, _controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
-                self.locked, int(self.thrust_cancels_drag), self.payload, self.g, xdot, diag,
-                out,
-            )  # fmt: skip
+            if self.unsteady:
+                rhs.free_wing_outputs_unsteady(x[:14], x[14:], *args, xdot[:14], xdot[14:],
+                                               np.empty(self.n_states - 14), diag, out)
+            else:
+                rhs.free_wing_outputs(x, *args, xdot, diag, out)
         return xdot, dict(zip(rhs.OUTPUTS, out.tolist(), strict=True))
 
     def diagnostics(self, x, inputs: Inputs = Inputs()) -> dict:
         """Aerodynamic diagnostics (angles rad, airspeed m/s, pressures Pa, forces N)."""
+        return dict(zip(_diagnostics(), self._rhs(self.state(x), inputs)[1].tolist(),
+                        strict=True))  # fmt: skip
+
+    def with_steady_lags(self, x, inputs: Inputs = Inputs()) -> np.ndarray:
+        """The state (n_states,) of the 14 plant states x (or of the first 14 of a full state)
+        with the lag states at their steady values at (x, inputs): the lagged angles equal
+        the quasi-steady ones, so the loads are the quasi-steady loads exactly. The
+        quasi-steady model: x itself (checked)."""
+        x = np.array(x, dtype=np.float64)
+        if not self.unsteady:
+            return self.state(x)
+        full = np.concatenate([x[:14], np.zeros(self.n_states - 14)])
+        full[14:] = self._rhs(self.state(full), inputs)[2]
+        return full
+
+    def _rhs(self, x, inputs: Inputs):
+        """(xdot (n_states,), diagnostics array, steady lag values) at a checked state."""
         from .core import rhs
 
-        x = self.state(x)
         check_lateral_limits(self.aircraft, inputs)
         diag = np.zeros(len(_diagnostics()))
+        xdot = np.empty(self.n_states)
+        lag_ss = np.empty(self.n_states - 14)
+        args = (_controls(inputs), *self.arrays.rhs_args(), self.damping, self.aerodynamics,
+                self.locked, int(self.thrust_cancels_drag))  # fmt: skip
         with _airspeed_needed(x, inputs):
-            rhs.free_wing_rhs(x, _controls(inputs), *self.arrays.rhs_args(), self.damping,
-                              self.aerodynamics, self.locked, int(self.thrust_cancels_drag),
-                              np.empty(14), diag)
-        return dict(zip(_diagnostics(), diag.tolist(), strict=True))
+            if self.unsteady:
+                rhs.free_wing_rhs_unsteady(x[:14], x[14:], *args, xdot[:14], xdot[14:], lag_ss,
+                                           diag)  # fmt: skip
+            else:
+                rhs.free_wing_rhs(x, *args, xdot, diag)
+        return xdot, diag, lag_ss
 
     def mass_matrix(self, theta_w: float) -> np.ndarray:
         """M(theta_w) (7, 7): T = 1/2 omega^T M omega."""
@@ -254,7 +304,7 @@ class FreeWing:
 
         x = self.state(x)
         a = self.arrays
-        return float(eom.energy(x, a.MC, a.FC, a.total_mass, a.g))
+        return float(eom.energy(x[:14], a.MC, a.FC, a.total_mass, a.g))
 
 
 @contextmanager

@@ -29,7 +29,10 @@ LATERAL_PARAMETERS: tuple[str, ...] = (
     "b", "aileron_lift", "aileron_cm", "aileron_arm", "tau_r", "fin_sidewash", "cyb_b",
     "cnb_b", "clb_sweep", "clb_body",
 )  # fmt: skip
-AERO_PARAMETERS = AERO_PARAMETERS + LATERAL_PARAMETERS
+#: Chords of tailplane and fin (m, area / span) for the unsteady reading's semichord time
+#: (:mod:`freewing.aerodynamics.unsteady`; the wing's is ``cbar``).
+UNSTEADY_PARAMETERS: tuple[str, ...] = ("chord_h", "chord_v")
+AERO_PARAMETERS = AERO_PARAMETERS + LATERAL_PARAMETERS + UNSTEADY_PARAMETERS
 
 AERO_INDEX = {name: i for i, name in enumerate(AERO_PARAMETERS)}
 
@@ -84,6 +87,7 @@ def aero_parameters_of(aircraft) -> tuple[np.ndarray, AeroCoefficients]:
         values.update({f"pg_{s}_a2": a2, f"pg_{s}_t2": t2,
                        f"pg_{s}_den": 2.0 + math.sqrt(4.0 + a2 * (b2 + t2))})
     values.update(_lateral_values(aircraft, co))
+    values.update({"chord_h": tail.area / tail.span, "chord_v": fin.area / fin.span})
     return np.array([values[k] for k in AERO_PARAMETERS], dtype=np.float64), co
 
 

@@ -14,7 +14,7 @@ import control
 import numpy as np
 
 from ..core.rhs import OUTPUTS
-from ..model import STATE_NAMES, FreeWing, Inputs
+from ..model import FreeWing, Inputs
 from .trim import TrimResult
 
 #: Inputs of the linear model: controls, and the wind at wing and tail together (NED, m/s) and
@@ -37,6 +37,7 @@ LONGITUDINAL_INPUTS = ("elevator", "thrust", "hinge_moment", "u_gust", "w_gust",
                        "u_gust_tail", "w_gust_tail")  # fmt: skip
 
 _STATE_SCALE = np.array([10.0, 10.0, 10.0, 0.1, 0.1, 0.1, 0.1, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1])
+_LAG_SCALE = 0.1  # rad: the lag states are angles
 _INPUT_SCALE = np.array([0.01, 100.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.01, 0.01])
 
 
@@ -65,7 +66,8 @@ def _jacobian(f, z0: np.ndarray, scale: np.ndarray, rel_step: float = 1e-3) -> n
 def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
     """Linear model about ``trim``: x' = A x + B u, y = C x + D u (deviations from trim).
 
-    States: :data:`freewing.STATE_NAMES` (the locked-wing model drops theta_w and s).
+    States: the model's ``state_names`` (:data:`freewing.STATE_NAMES`, then the unsteady
+    reading's lag states; the locked-wing model drops theta_w and s).
     Inputs: :data:`INPUT_NAMES` (rad, N, N m, m/s; aileron and rudder rad).
     Outputs: :data:`LINEAR_OUTPUTS`
     (n_x, n_y, n_z in g at the model's payload point, angles rad, airspeed m/s, altitude m).
@@ -78,18 +80,20 @@ def linearize(model: FreeWing, trim: TrimResult) -> control.StateSpace:
     u0 = np.array([trim.inputs.elevator, trim.inputs.thrust, trim.inputs.hinge_moment,
                    *trim.inputs.gust, 0.0, 0.0, 0.0, trim.inputs.aileron,
                    trim.inputs.rudder])  # fmt: skip
-    keep = [i for i in range(14) if not (model.locked and STATE_NAMES[i] in ("theta_w", "s"))]
+    n, names = model.n_states, model.state_names
+    keep = [i for i in range(n) if not (model.locked and names[i] in ("theta_w", "s"))]
+    scale = np.concatenate([_STATE_SCALE, np.full(n - 14, _LAG_SCALE)])
 
     def fx(xr):
         x = x0.copy()
         x[keep] = xr
         return _evaluate(model, x, u0)
 
-    Jx = _jacobian(fx, x0[keep], _STATE_SCALE[keep])
+    Jx = _jacobian(fx, x0[keep], scale[keep])
     Ju = _jacobian(lambda u: _evaluate(model, x0, u), u0, _INPUT_SCALE)
-    A, C = Jx[:14][keep], Jx[14:]
-    B, D = Ju[:14][keep], Ju[14:]
-    names = [STATE_NAMES[i] for i in keep]
+    A, C = Jx[:n][keep], Jx[n:]
+    B, D = Ju[:n][keep], Ju[n:]
+    names = [names[i] for i in keep]
     return control.ss(A, B, C, D, states=names, inputs=list(INPUT_NAMES),
                       outputs=list(LINEAR_OUTPUTS),
                       name="freewing-fixed" if model.locked else "freewing")  # fmt: skip

@@ -15,6 +15,9 @@ angle of attack; else the short period. Zero eigenvalues of the position and hea
 integrators are removed first: states whose column of A is zero (x, y, psi: the equations do
 not depend on position and heading) only add zero eigenvalues. Altitude z stays (the density
 gradient couples it weakly) but is not used for naming, except for a mode that is nothing else.
+With the unsteady aerodynamic reading the lag states (``lag_*``, angles in rad) are measured
+by their largest member; a mode that they dominate (more than twice every other measure) is an
+aerodynamic lag mode, ``aero_lag`` (the Wagner and Küssner poles, near -b_i 2V/c).
 """
 
 from __future__ import annotations
@@ -33,7 +36,8 @@ MODE_LABELS = {"short_period": "short period", "phugoid": "phugoid", "wing": "wi
                "dutch_roll": "Dutch roll", "roll_subsidence": "roll subsidence",
                "spiral": "spiral", "wing_subsidence": "wing subsidence",
                "speed_subsidence": "speed subsidence", "pitch_subsidence": "pitch subsidence",
-               "altitude": "altitude (neutral)", "neutral": "neutral"}  # fmt: skip
+               "altitude": "altitude (neutral)", "neutral": "neutral",
+               "aero_lag": "aerodynamic lag"}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -42,7 +46,7 @@ class Mode:
 
     Eigenvalue 1/s, natural_frequency rad/s, period s (None if not oscillatory), time_to_half s
     (negative: time to double; None if neutral); dominant: the three largest of the eigenvector's
-    measures (speed u/V, alpha w/V, beta v/V, theta, phi, psi, theta_w, z/V).
+    measures (speed u/V, alpha w/V, beta v/V, theta, phi, psi, theta_w, z/V, lag).
     """
 
     name: str
@@ -74,6 +78,8 @@ def _measures(lin: control.StateSpace, vec: np.ndarray, airspeed: float) -> dict
                              ("phi", "phi", 1.0), ("psi", "psi", 1.0),
                              ("theta_w", "theta_w", 1.0), ("z", "z", airspeed)):  # fmt: skip
         m[name] = abs(vec[labels.index(key)]) / scale if key in labels else 0.0
+    lags = [abs(v) for v, k in zip(vec, labels, strict=True) if k.startswith("lag_")]
+    m["lag"] = max(lags, default=0.0)
     return m
 
 
@@ -83,6 +89,8 @@ def _name(lam: complex, meas: dict) -> str:
     oscillatory = abs(lam.imag) > 1e-9
     if abs(lam) < ZERO_EIG:
         return "altitude" if meas["z"] > lateral + longitudinal else "neutral"
+    if meas["lag"] > 2.0 * max(v for k, v in meas.items() if k != "lag"):
+        return "aero_lag"
     if lateral > longitudinal:
         if oscillatory:
             return "dutch_roll"

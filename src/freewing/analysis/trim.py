@@ -35,7 +35,8 @@ class TrimError(FreewingError):
 class TrimResult:
     """A trimmed flight condition. Angles rad, airspeed m/s, altitude m, thrust N, moments N m.
 
-    ``state`` (14,) in :data:`freewing.STATE_NAMES` order; ``inputs`` the trim controls;
+    ``state`` (n_states,) in the model's ``state_names`` order (:data:`freewing.STATE_NAMES`,
+    then the unsteady reading's lag states at their steady values); ``inputs`` the trim controls;
     ``residual``: ``max |omega_dot|`` at the solution (m/s^2 and rad/s^2 mixed).
     """
 
@@ -133,14 +134,16 @@ def trim(
             vals[k] = zi * scale[k]
         return vals
 
-    def state_of(v):
+    def state_of(v, u):
+        """The model's state (with the lag states at their steady values)."""
         q_rate = (load_factor - math.cos(v["gamma"])) * g / airspeed
-        return trim_state(airspeed, altitude, v["alpha"], v["gamma"], v["theta_w"], q_rate)
+        x = trim_state(airspeed, altitude, v["alpha"], v["gamma"], v["theta_w"], q_rate)
+        return model.with_steady_lags(x, u) if model.unsteady else x
 
     def residual(z):
         v = unpack(z)
-        x = state_of(v)
         u = Inputs(elevator=v["elevator"], thrust=v["thrust"], hinge_moment=v["hinge_moment"])
+        x = state_of(v, u)
         xdot = model.derivatives(x, u)
         return xdot[rows] / np.array([g, g, 1.0, 1.0][: len(rows)])
 
@@ -148,9 +151,9 @@ def trim(
     with np.errstate(all="ignore"):
         sol = root(residual, z0, method="hybr", options={"xtol": 1e-13})
     vals = unpack(sol.x)
-    x = state_of(vals)
     u = Inputs(elevator=vals["elevator"], thrust=vals["thrust"],
                hinge_moment=vals["hinge_moment"])  # fmt: skip
+    x = state_of(vals, u)
     xdot = model.derivatives(x, u)
     res = float(np.max(np.abs(xdot[7:14])))
     # MINPACK may report "not making good progress" at a point that already solves the

@@ -62,6 +62,7 @@ from numba import njit
 
 from ..aerodynamics.parameters import AERO_INDEX as _AI
 from ..aerodynamics.parameters import AERO_PARAMETERS as _AP
+from ..aerodynamics.unsteady import KUSSNER_SEARS_SPARKS, WAGNER_JONES
 from ..environment.atmosphere import isa_core
 from . import checks as ck
 from .eom import at_theta_w, borrow, stack_empty, state_trig
@@ -82,6 +83,12 @@ _B, _DA_CL, _DA_CM, _DA_ARM, _TAU_R, _SIDEWASH, _CYB_B, _CNB_B, _CLB_SWEEP, _CLB
     _AI[k] for k in ("b", "aileron_lift", "aileron_cm", "aileron_arm", "tau_r", "fin_sidewash",
                      "cyb_b", "cnb_b", "clb_sweep", "clb_body"))  # fmt: skip
 CTRL_AILERON, CTRL_RUDDER = 9, 10
+_CH, _CV = _AI["chord_h"], _AI["chord_v"]
+#: Indicial-function constants of the unsteady reading (:mod:`freewing.aerodynamics.unsteady`)
+_WA1, _WB1, _WA2, _WB2 = WAGNER_JONES
+_KA1, _KB1, _KA2, _KB2 = KUSSNER_SEARS_SPARKS
+#: Offsets of the surfaces' lag states in the lag block (LAG_SURFACES order).
+LAG_WING_R, LAG_WING_L, LAG_TAIL, LAG_FIN = 0, 4, 8, 12
 #: Length of the control vector ctrl of the kernels (:meth:`freewing.model.Inputs.as_array`:
 #: elevator, thrust, hinge moment, wing gust u, v, w, tail gust u, v, w, aileron, rudder).
 N_CTRL = CTRL_RUDDER + 1
@@ -132,7 +139,8 @@ def _add_fuselage_point_force(rx, ry, rz, fx, fy, fz, F):
 
 
 @_inline
-def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, F):
+def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, F, lag, k0,
+               lag_dot, lag_ss, Ma):
     """Loads of one wing half and of its aileron; adds their generalized forces to F and returns
     (alpha_w, d alpha_w/d w, d alpha_w/d theta_w, lift, alpha_w*, aileron hinge moment).
     basis: (cos, sin, cos 2, sin 2) of theta_w; wind, wind_t: the wind at the wing and at the
@@ -140,7 +148,10 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, 
     see the module docstring); lift_factor: compressibility factor of the lift slope (1 =
     incompressible); flap: the half's aileron deflection (rad, trailing edge down positive; 0
     skips the aileron) and arm (m) the flapped strip's centre along the half's y axis from its
-    ac (:func:`_aileron_loads`); lift is the half's lift without the aileron's."""
+    ac (:func:`_aileron_loads`); lift is the half's lift without the aileron's.
+    Unsteady reading (lag not empty): the circulatory lift follows the lagged angle
+    (:func:`_lagged`, states lag[k0:k0 + 4]) and the apparent-mass loads are added
+    (:func:`_apparent_mass`); the 3/4-chord downwash is always used then (Theodorsen)."""
     # J: partial velocities of the ac (wing axes), sum_k JC[k] b_k; columns 7 and 8: its air
     # velocity v and dv/dtheta_w at fixed omega and wind; W: the wing rotation R (wing ->
     # fuselage axes), whose transpose is also J's translation columns (a rigid body's point
@@ -189,12 +200,26 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, 
     vh = math.sqrt(vh2)
     alpha = math.atan2(v2, vh)
     alpha_q = 0.0  # 3/4-chord angle-of-attack increment (thin-airfoil pitch damping)
-    if ap[33] != 0.0:
+    unsteady = lag.shape[0] > 0
+    omega_y = 0.0
+    if ap[33] != 0.0 or unsteady:
         omega_y = x[13]
         for i in range(3):
             omega_y += W[i, 1] * x[10 + i]
         alpha_q = 0.5 * ap[1] * omega_y / V
-    CL = lift_factor * ap[5] * (alpha + alpha_q - ap[6])
+    alpha_e = alpha + alpha_q
+    if unsteady:  # the lagged circulatory angle; the gust's part is that of the wind
+        v0n, v1n, v2n = v0, v1, v2
+        if gusty:
+            for i in range(3):
+                v0n += W[i, 0] * wind[i]
+                v1n += W[i, 1] * wind[i]
+                v2n += W[i, 2] * wind[i]
+        alpha_n = math.atan2(v2n, math.sqrt(v0n * v0n + v1n * v1n))
+        alpha_e = _lagged(alpha_e, alpha_n + alpha_q, alpha - alpha_n, lag, k0, V / ap[1],
+                          lag_dot, lag_ss)  # fmt: skip
+        _apparent_mass(x, J, W, RC, basis, wind, gusty, ap, rho, V, omega_y, F, Ma)
+    CL = lift_factor * ap[5] * (alpha_e - ap[6])
     CD = ap[7] + ap[8] * CL * CL
     qS = 0.5 * rho * V2 * 0.5 * ap[0]
     # lift along (v2 v0, v2 v1, -vh^2) / (V vh): perpendicular to v, in the plane of v and the
@@ -235,6 +260,63 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, 
         t0, t1, t2 = v0 + T[0], v1 + T[1], v2 + T[2]
         alpha_t = math.atan2(t2, math.sqrt(t0 * t0 + t1 * t1))
     return alpha, dadw, dadth, qS * CL, alpha_t + alpha_q, hinge
+
+
+@_inline
+def _lagged(alpha_qs, alpha_m, alpha_g, lag, k0, v_per_c, lag_dot, lag_ss):
+    """The effective angle of the circulatory lift (rad) of the unsteady reading
+    (:mod:`freewing.aerodynamics.unsteady`): alpha_qs - sum_i A_i (alpha_m - a_i)
+    - sum_j B_j (alpha_g - g_j), with the lagged angles (a_1, a_2, g_1, g_2) = lag[k0:k0 + 4]
+    of the motion's part alpha_m (Wagner, R. T. Jones) and of the gust's part alpha_g
+    (Küssner, Sears & Sparks). Fills their rates a_i' = (2 V / c) b_i (alpha_m - a_i) (and the
+    same with beta_j, alpha_g) into lag_dot and their steady values into lag_ss; v_per_c =
+    V / c (1/s). Lags at their steady values give alpha_qs exactly."""
+    a1, a2, g1, g2 = lag[k0], lag[k0 + 1], lag[k0 + 2], lag[k0 + 3]
+    d1, d2, e1, e2 = alpha_m - a1, alpha_m - a2, alpha_g - g1, alpha_g - g2
+    rate = 2.0 * v_per_c
+    lag_dot[k0] = rate * _WB1 * d1
+    lag_dot[k0 + 1] = rate * _WB2 * d2
+    lag_dot[k0 + 2] = rate * _KB1 * e1
+    lag_dot[k0 + 3] = rate * _KB2 * e2
+    lag_ss[k0] = lag_ss[k0 + 1] = alpha_m
+    lag_ss[k0 + 2] = lag_ss[k0 + 3] = alpha_g
+    return alpha_qs - (_WA1 * d1 + _WA2 * d2 + _KA1 * e1 + _KA2 * e2)
+
+
+@_inline
+def _apparent_mass(x, J, W, RC, basis, wind, gusty, ap, rho, V, omega_y, F, Ma):
+    """Theodorsen's non-circulatory loads of one wing half (Bisplinghoff, Ashley & Halfman,
+    *Aeroelasticity*, 1955, Eqs. 5-308/5-309, strip-wise with the mean chord c over the half's
+    area S/2): the apparent mass m_a = pi rho (c/2)^2 b/2 = (pi/4) rho c S/2 at the mid-chord,
+    c/4 behind the ac, with the force -m_a d/dt(v_n) along z_w (v_n the mid-chord's inertial
+    normal velocity, wing axes: its time derivative holds Theodorsen's h_ddot + V alpha_dot -
+    b a alpha_ddot exactly), and the couple about y_w -I_a omega_y' + (pi/16) rho c^2 (S/2)
+    V omega_y with I_a = pi rho (c/2)^4 / 8 b/2; together with the quasi-steady thin-airfoil
+    moment -(pi/4) c omega_y / V (q S/2 c) of :func:`_wing_half` these are Theodorsen's
+    non-circulatory lift and moment. The terms in the accelerations go into the added mass
+    Ma (lower triangle, 7 x 7: m_a j j^T + I_a e e^T with j, e the partial velocities of v_n
+    and omega_y); the rest, -m_a j (s d v_n/d theta_w) and the couple, into F. The gust's
+    own non-circulatory lift is in Küssner's function."""
+    S2, c = 0.5 * ap[0], ap[1]
+    m_a = 0.25 * math.pi * rho * c * S2
+    I_a = math.pi * rho * c * c * c * S2 / 128.0
+    dvn = J[2, 8]  # d v_n / d theta_w of the ac without the wind
+    if gusty:
+        for i in range(3):
+            dvn += at_theta_w(RC, i, 2, basis)[1] * wind[i]
+    jw = stack_empty(2, 7)  # partial velocities of v_n (mid-chord) and of omega_y
+    j, e = jw[0], jw[1]
+    for i in range(7):
+        e[i] = 0.0
+    e[3], e[4], e[5], e[6] = W[0, 1], W[1, 1], W[2, 1], 1.0
+    for i in range(7):
+        j[i] = J[2, i] + 0.25 * c * e[i]
+    f_n = -m_a * x[13] * dvn
+    m_y = math.pi / 16.0 * rho * c * c * S2 * V * omega_y
+    for i in range(7):
+        F[i] += j[i] * f_n + e[i] * m_y
+        for k in range(i + 1):
+            Ma[i, k] += m_a * j[i] * j[k] + I_a * e[i] * e[k]
 
 
 @_inline
@@ -298,6 +380,29 @@ def add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag):
     x, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag = (
         borrow(x), borrow(ctrl), borrow(JRC), borrow(JLC), borrow(RRC), borrow(RLC), borrow(ap),
         borrow(F), borrow(F_wdot), borrow(diag))  # fmt: skip
+    none = x[:0]  # no lag states: the quasi-steady reading
+    _loads(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag, none, none, none,
+           stack_empty(1, 1))  # fmt: skip
+
+
+@_jit
+def add_unsteady_aero_forces(x, lag, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag,
+                             lag_dot, lag_ss, Ma):  # fmt: skip
+    """:func:`add_aero_forces` of the unsteady reading: lag (N_LAG,) the lag states
+    (:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`), into lag_dot (N_LAG,) their
+    rates and lag_ss (N_LAG,) their steady values at this state; the apparent-mass matrix is
+    added to the lower triangle of Ma (7, 7) (the caller zeroes it)."""
+    x, lag, ctrl, JRC, JLC, RRC, RLC, ap, F, F_wdot, diag, lag_dot, lag_ss, Ma = (
+        borrow(x), borrow(lag), borrow(ctrl), borrow(JRC), borrow(JLC), borrow(RRC),
+        borrow(RLC), borrow(ap), borrow(F), borrow(F_wdot), borrow(diag), borrow(lag_dot),
+        borrow(lag_ss), borrow(Ma))  # fmt: skip
+    _loads(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag, lag, lag_dot, lag_ss, Ma)
+
+
+@_inline
+def _loads(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag, lag, lag_dot, lag_ss, Ma):
+    """The loads of :func:`add_aero_forces`; the unsteady reading if lag is not empty."""
+    unsteady = lag.shape[0] > 0
     cw, sw = trig[6], trig[7]
     basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)
     rho, _, _, sound = isa_core(-x[2])
@@ -332,8 +437,10 @@ def add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag):
     # down (rolls right)
     wind_t = (wt0, wt1, wt2)
     d_a = ctrl[CTRL_AILERON]
-    res_r = _wing_half(x, basis, JRC, RRC, wind_w, wind_t, ap, rho, k_w, -d_a, ap[_DA_ARM], F)
-    res_l = _wing_half(x, basis, JLC, RLC, wind_w, wind_t, ap, rho, k_w, d_a, -ap[_DA_ARM], F)
+    res_r = _wing_half(x, basis, JRC, RRC, wind_w, wind_t, ap, rho, k_w, -d_a, ap[_DA_ARM], F,
+                       lag, LAG_WING_R, lag_dot, lag_ss, Ma)  # fmt: skip
+    res_l = _wing_half(x, basis, JLC, RLC, wind_w, wind_t, ap, rho, k_w, d_a, -ap[_DA_ARM], F,
+                       lag, LAG_WING_L, lag_dot, lag_ss, Ma)  # fmt: skip
     alpha_w = 0.5 * (res_r[4] + res_l[4])
     dadw = 0.5 * (res_r[1] + res_l[1])
     dadth = 0.5 * (res_r[2] + res_l[2])
@@ -345,15 +452,19 @@ def add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag):
     vt2 = w + p * ry - q * rx - wt2
     Vt2 = vt0 * vt0 + vt1 * vt1 + vt2 * vt2
     alpha_t = math.atan2(vt2, vt0)
-    lag = ap[19] / V
+    delay = ap[19] / V
     deps = k_w * ap[18]
-    eps = deps * (alpha_w - ap[6] - lag * dadth * x[13])
+    eps = deps * (alpha_w - ap[6] - delay * dadth * x[13])
     alpha_h = alpha_t + ap[15] - eps + ap[16] * ctrl[0]
+    if unsteady:  # Wagner on all but the tail gust's part (Küssner); downwash as quasi-steady
+        alpha_g = alpha_t - math.atan2(vt2 + wt2, vt0 + wt0)
+        alpha_h = _lagged(alpha_h, alpha_h - alpha_g, alpha_g, lag, LAG_TAIL,
+                          math.sqrt(Vt2) / ap[_CH], lag_dot, lag_ss)  # fmt: skip
     qSa = 0.5 * rho * Vt2 * ap[17] * ap[10] * k_h * ap[14]
     L_t = qSa * alpha_h
     s_t, c_t = _direction(vt2, vt0)  # lift direction (sin alpha_t, 0, -cos alpha_t)
     _add_fuselage_point_force(rx, ry, rz, L_t * s_t, 0.0, -L_t * c_t, F)
-    k = qSa * deps * lag * dadw
+    k = qSa * deps * delay * dadw
     _add_fuselage_point_force(rx, ry, rz, k * s_t, 0.0, -k * c_t, F_wdot)
 
     # fin
@@ -366,6 +477,12 @@ def add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag):
     # lateral: the sidewash factor (1 + d sigma/d beta) on the fin's local sideslip; rudder
     # trailing edge left (positive) is a negative fin angle (side force to +y)
     beta_f = ap[_SIDEWASH] * beta_f - ap[_TAU_R] * ctrl[CTRL_RUDDER]
+    if unsteady:  # as the tailplane, with the fin's local sideslip
+        n0, n1, n2 = vf0 + wt0, vf1 + wt1, vf2 + wt2
+        beta_g = ap[_SIDEWASH] * (math.asin(vf1 / math.sqrt(Vf2))
+                                  - math.asin(n1 / math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)))
+        beta_f = _lagged(beta_f, beta_f - beta_g, beta_g, lag, LAG_FIN,
+                         math.sqrt(Vf2) / ap[_CV], lag_dot, lag_ss)  # fmt: skip
     Y = 0.5 * rho * Vf2 * ap[25] * ap[20] * k_v * ap[24] * beta_f
     s_f, c_f = _direction(vf1, vf0)  # side-force direction (sin beta_xy, -cos beta_xy, 0)
     _add_fuselage_point_force(rx, ry, rz, Y * s_f, -Y * c_f, 0.0, F)

@@ -25,13 +25,15 @@ from __future__ import annotations
 from ..errors import FreewingError
 
 #: Kernels that check their arguments (the first argument of :class:`KernelArgumentError`).
-KERNELS: tuple[str, ...] = ("aero_forces", "free_wing_rhs", "free_wing_outputs")
-AERO_FORCES, FREE_WING_RHS, FREE_WING_OUTPUTS = range(len(KERNELS))
+KERNELS: tuple[str, ...] = ("aero_forces", "free_wing_rhs", "free_wing_outputs",
+                            "free_wing_rhs_unsteady")  # fmt: skip
+AERO_FORCES, FREE_WING_RHS, FREE_WING_OUTPUTS, FREE_WING_RHS_UNSTEADY = range(len(KERNELS))
 #: The vector arguments each kernel checks, in the order of its tuples of lengths.
 ARGUMENTS: tuple[tuple[str, ...], ...] = (
     ("x", "ctrl", "ap", "F", "F_wdot", "diag"),
     ("x", "ctrl", "ap", "xdot", "diag"),
     ("x", "ctrl", "ap", "payload", "xdot", "diag", "out"),
+    ("x", "ctrl", "ap", "xdot", "diag", "lag", "lag_dot", "lag_ss"),
 )
 
 

@@ -357,6 +357,14 @@ def _mass_products(MC, x, basis, M, h, dMw):
 @_inline
 def accelerations_with(x, F, F_wdot, MC, GC, locked, trig, wdot):
     """:func:`accelerations` with the trigonometric values of :func:`state_trig` given."""
+    accelerations_added(x, F, F_wdot, MC, GC, locked, trig, x[:0].reshape((0, 0)), wdot)
+
+
+@_inline
+def accelerations_added(x, F, F_wdot, MC, GC, locked, trig, Ma, wdot):
+    """:func:`accelerations_with` with an added (apparent) mass: Ma (7, 7), lower triangle read,
+    is added to M (the unsteady aerodynamic reading, :func:`freewing.core.aero.
+    add_unsteady_aero_forces`); an empty Ma adds nothing."""
     cf, sf, ct, st, _, _, cw, sw = trig
     basis = (cw, sw, cw * cw - sw * sw, 2.0 * sw * cw)  # cos, sin, cos 2, sin 2 of theta_w
     # workspace: rows 0-6 M (then its Cholesky factor), 7 h = M omega, 8 (dM/dtheta_w) omega
@@ -386,6 +394,10 @@ def accelerations_with(x, F, F_wdot, MC, GC, locked, trig, wdot):
         g += at_theta_w(GC, i, 2, basis)[0] * n2
         wdot[i] = g + (F[i] - c[i])
     ndof = 6 if locked else 7
+    if Ma.shape[0] > 0:
+        for i in range(7):
+            for j in range(i + 1):
+                ws[i, j] += Ma[i, j]
     cholesky_factor(ws, ndof)
     cholesky_solve(ws, wdot, ndof, wdot)
     if _any_nonzero(F_wdot, ndof):  # (M - F_wdot e_3^T) omega_dot = rhs
@@ -420,6 +432,15 @@ def state_derivative_with(x, F, F_wdot, MC, GC, locked, trig, xdot):
         borrow(x), borrow(F), borrow(F_wdot), borrow(MC), borrow(GC), borrow(xdot))  # fmt: skip
     kinematics_with(x, trig, xdot[0:7])
     accelerations_with(x, F, F_wdot, MC, GC, locked, trig, xdot[7:14])
+    if locked:
+        xdot[6] = 0.0
+
+
+@_inline
+def state_derivative_added(x, F, F_wdot, MC, GC, locked, trig, Ma, xdot):
+    """:func:`state_derivative_with` with the added mass Ma (:func:`accelerations_added`)."""
+    kinematics_with(x, trig, xdot[0:7])
+    accelerations_added(x, F, F_wdot, MC, GC, locked, trig, Ma, xdot[7:14])
     if locked:
         xdot[6] = 0.0
 

@@ -9,9 +9,10 @@ import math
 import numpy as np
 from numba import njit
 
+from ..aerodynamics.unsteady import N_LAG
 from . import checks as ck
-from .aero import N_AERO, N_CTRL, N_DIAG, add_aero_forces
-from .eom import borrow, stack_empty, state_derivative_with, state_trig
+from .aero import N_AERO, N_CTRL, N_DIAG, add_aero_forces, add_unsteady_aero_forces
+from .eom import borrow, stack_empty, state_derivative_added, state_derivative_with, state_trig
 
 _jit = njit(cache=True)
 _inline = njit(cache=True, inline="always")
@@ -38,14 +39,38 @@ def free_wing_rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, loc
             or xdot.shape[0] != 14 or diag.shape[0] != N_DIAG):
         lengths = (x.shape[0], ctrl.shape[0], ap.shape[0], xdot.shape[0], diag.shape[0])
         raise ck.KernelArgumentError(ck.FREE_WING_RHS, lengths, (14, N_CTRL, N_AERO, 14, N_DIAG))
-    _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law, xdot,
-         diag)  # fmt: skip
+    none = x[:0]
+    _rhs(x, none, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law,
+         xdot, none, none, diag)  # fmt: skip
+
+
+@_jit
+def free_wing_rhs_unsteady(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
+                           locked, thrust_law, xdot, lag_dot, lag_ss, diag):  # fmt: skip
+    """:func:`free_wing_rhs` of the unsteady aerodynamic reading
+    (:mod:`freewing.aerodynamics.unsteady`): lag (N_LAG,) the lag states, lag_dot (N_LAG,)
+    their rates, lag_ss (N_LAG,) their steady values at (x, ctrl). Without aerodynamics the
+    lag states are at rest (zero rates) and the mechanics are those of :func:`free_wing_rhs`."""
+    x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, xdot, lag_dot, lag_ss, diag = (
+        borrow(x), borrow(lag), borrow(ctrl), borrow(MC), borrow(GC), borrow(JRC),
+        borrow(JLC), borrow(RRC), borrow(RLC), borrow(ap), borrow(xdot), borrow(lag_dot),
+        borrow(lag_ss), borrow(diag))  # fmt: skip
+    if (x.shape[0] != 14 or ctrl.shape[0] != N_CTRL or ap.shape[0] != N_AERO
+            or xdot.shape[0] != 14 or diag.shape[0] != N_DIAG or lag.shape[0] != N_LAG
+            or lag_dot.shape[0] != N_LAG or lag_ss.shape[0] != N_LAG):  # fmt: skip
+        lengths = (x.shape[0], ctrl.shape[0], ap.shape[0], xdot.shape[0], diag.shape[0],
+                   lag.shape[0], lag_dot.shape[0], lag_ss.shape[0])  # fmt: skip
+        raise ck.KernelArgumentError(ck.FREE_WING_RHS_UNSTEADY, lengths,
+                                     (14, N_CTRL, N_AERO, 14, N_DIAG, N_LAG, N_LAG, N_LAG))
+    _rhs(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law,
+         xdot, lag_dot, lag_ss, diag)  # fmt: skip
 
 
 @_inline
-def _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law, xdot,
-         diag):
-    """:func:`free_wing_rhs` on checked, borrowed arguments; returns the values of
+def _rhs(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thrust_law,
+         xdot, lag_dot, lag_ss, diag):
+    """:func:`free_wing_rhs` on checked, borrowed arguments (the unsteady reading if lag is
+    not empty: :func:`free_wing_rhs_unsteady`); returns the values of
     :func:`freewing.core.eom.state_trig`, taken once for the loads and the mechanics."""
     loads = stack_empty(2, 7)  # generalized forces F and their w_dot part F_wdot
     F, F_wdot = loads[0], loads[1]
@@ -53,7 +78,19 @@ def _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thru
         F[i] = 0.0
         F_wdot[i] = 0.0
     trig = state_trig(x)
-    if aero_on:
+    unsteady = lag.shape[0] > 0
+    if unsteady:
+        Ma = stack_empty(7, 7)  # the apparent mass, lower triangle
+        for i in range(7):
+            for j in range(i + 1):
+                Ma[i, j] = 0.0
+        for i in range(lag.shape[0]):
+            lag_dot[i] = 0.0
+            lag_ss[i] = lag[i]
+        if aero_on:
+            add_unsteady_aero_forces(x, lag, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot,
+                                     diag, lag_dot, lag_ss, Ma)  # fmt: skip
+    elif aero_on:
         add_aero_forces(x, ctrl, JRC, JLC, RRC, RLC, ap, trig, F, F_wdot, diag)
     T = ctrl[1] if thrust_law == 0 else max(-F[0], 0.0)
     diag[11] = T
@@ -61,7 +98,10 @@ def _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, thru
     F[4] += ap[32] * T
     F[5] -= ap[31] * T
     F[6] += ctrl[2] - damping * x[13]
-    state_derivative_with(x, F, F_wdot, MC, GC, locked, trig, xdot)
+    if unsteady:
+        state_derivative_added(x, F, F_wdot, MC, GC, locked, trig, Ma, xdot)
+    else:
+        state_derivative_with(x, F, F_wdot, MC, GC, locked, trig, xdot)
     return trig
 
 
@@ -118,8 +158,34 @@ def free_wing_outputs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
                    diag.shape[0], out.shape[0])  # fmt: skip
         raise ck.KernelArgumentError(ck.FREE_WING_OUTPUTS, lengths,
                                      (14, N_CTRL, N_AERO, 3, 14, N_DIAG, N_OUT))  # fmt: skip
-    cf, sf, ct, st, _, _, _, _ = _rhs(x, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
-                                      locked, thrust_law, xdot, diag)  # fmt: skip
+    none = x[:0]
+    _outputs(x, none, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+             thrust_law, payload, g, xdot, none, none, diag, out)  # fmt: skip
+
+
+@_jit
+def free_wing_outputs_unsteady(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
+                               locked, thrust_law, payload, g, xdot, lag_dot, lag_ss, diag,
+                               out):  # fmt: skip
+    """:func:`free_wing_outputs` of the unsteady reading (lag, lag_dot, lag_ss as in
+    :func:`free_wing_rhs_unsteady`). Lengths are not checked: the closed loop
+    (:mod:`freewing.simulation.loop`) passes its own slices; use :func:`free_wing_rhs_unsteady`
+    to check them."""
+    x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, payload, xdot, lag_dot, lag_ss, diag, out = (
+        borrow(x), borrow(lag), borrow(ctrl), borrow(MC), borrow(GC), borrow(JRC),
+        borrow(JLC), borrow(RRC), borrow(RLC), borrow(ap), borrow(payload), borrow(xdot),
+        borrow(lag_dot), borrow(lag_ss), borrow(diag), borrow(out))  # fmt: skip
+    _outputs(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+             thrust_law, payload, g, xdot, lag_dot, lag_ss, diag, out)  # fmt: skip
+
+
+@_inline
+def _outputs(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
+             thrust_law, payload, g, xdot, lag_dot, lag_ss, diag, out):
+    """:func:`free_wing_outputs` on checked, borrowed arguments."""
+    cf, sf, ct, st, _, _, _, _ = _rhs(x, lag, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
+                                      aero_on, locked, thrust_law, xdot, lag_dot, lag_ss,
+                                      diag)  # fmt: skip
     f = stack_empty(1, 3)[0]
     _specific_force(x, xdot, payload, g, cf, sf, ct, st, f)  # at the payload
     if aero_on:
