@@ -19,6 +19,11 @@ t - ``delay`` (frozen field, Taylor: delay = wing-to-tail arm / V).
 
 End conditions: :func:`end_margins` returns six margins (> 0 while the flight may go on) in the
 order of :data:`freewing.simulation.events.REASONS` [2:].
+
+Unsteady aerodynamics (``FreeWing(..., aero_model="unsteady")``): the lag states
+(:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`) follow the controller states, y[LAG0:
+LAG0 + N_LAG]; a run carries them when its augmented state is that long (y0 of
+:func:`freewing.simulation.simulate.prepare`), and every loop here takes the length of y.
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..aerodynamics.unsteady import N_LAG
 from ..control.controllers import CONTROLLER_STATES
 from ..control.controllers import P as _CP
 from ..control.kernels import (
@@ -44,7 +50,7 @@ from ..control.nz_elevator import elevator_command
 from ..control.nz_elevator import rates as elevator_loop_rates
 from ..core.aero import CTRL_AILERON, CTRL_RUDDER, N_CTRL, N_DIAG  # N_CTRL: the applied controls
 from ..core.eom import stack_empty
-from ..core.rhs import N_OUT, free_wing_outputs
+from ..core.rhs import N_OUT, free_wing_outputs, free_wing_outputs_unsteady
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE, isa_core
 from . import maneuver as mv
 
@@ -63,6 +69,7 @@ N_AUG = 14 + len(AUGMENTED_CONTROLLER_STATES)
 N_LONGITUDINAL = 18  # plant and the paper's four controller states
 SERVO = 15  # index of the elevator servo in the augmented state
 FW_INTEGRAL, LATERAL0 = 18, 19  # indices of the elevator n_z integral and the lateral states
+LAG0 = N_AUG  # index of the first aerodynamic lag state (unsteady reading), after the others
 #: Stored controls per sample: elevator (rad), thrust applied (N), hinge moment (N m),
 #: aileron, rudder (rad).
 N_C = 5
@@ -146,8 +153,13 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         diag[:] = np.nan
         out[:] = np.nan
         return AIRSPEED
-    free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
-                      law, payload, g, dy[:14], diag, out)
+    if y.shape[0] > LAG0:  # the unsteady aerodynamic reading
+        free_wing_outputs_unsteady(y[:14], y[LAG0:], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap,
+                                   damping, aero_on, locked, law, payload, g, dy[:14],
+                                   dy[LAG0:], stack_empty(1, N_LAG)[0], diag, out)  # fmt: skip
+    else:
+        free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
+                          locked, law, payload, g, dy[:14], diag, out)  # fmt: skip
     if elevator_loop:  # the fixed-wing twin flies n_ref with the elevator
         qbar = 0.5 * isa_core(alt)[0] * (y[7] * y[7] + y[8] * y[8] + y[9] * y[9])
         d_ff = sp[_DE0] + sp[_DEG] * n_ref * sp[_WS] / qbar
@@ -233,7 +245,7 @@ def _store(k, t, y, dy, ctrl, diag, out, T, Y, D, C, Out):
     """Row k of the sample buffers: time, state, plant derivatives, the stored controls
     (elevator rad, thrust applied N, hinge moment N m, aileron, rudder rad), outputs."""
     T[k] = t
-    for i in range(N_AUG):  # element loops: no broadcasting (and no compiled shape errors)
+    for i in range(y.shape[0]):  # element loops: no broadcasting (no compiled shape errors)
         Y[k, i] = y[i]
     for i in range(14):
         D[k, i] = dy[i]
@@ -306,8 +318,9 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
     longer bounds the step (RK4's stability limit on the servo alone is 2.79 tau = 14 ms).
     Otherwise the servo is an RK4 state like the others. Returns (samples kept, reason)."""
     y = y0.copy()
-    K = np.empty((4, N_AUG))  # the RK4 stages
-    tmp = np.empty(N_AUG)
+    n = y0.shape[0]  # N_AUG, or with the lag states N_AUG + N_LAG
+    K = np.empty((4, n))  # the RK4 stages
+    tmp = np.empty(n)
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
@@ -346,7 +359,7 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
                 c0_rate = servo_command_rate(y[14:], K[0, 14:], al, al_dot, cfg[0], cfg[1])
         for j in range(1, 4):
             c = dt if j == 3 else 0.5 * dt
-            for i in range(N_AUG):
+            for i in range(n):
                 tmp[i] = y[i] + c * K[j - 1, i]
             if exact:  # the lag over the stage, for the input through c0 and the stage's
                 c_s = _servo_input(t + c, tmp, cfg)
@@ -360,7 +373,7 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
             r = augmented_rhs(t + c, tmp, cfg, K[j], scratch, sd, so)
             if r != 0:
                 return k + 1, r
-        for i in range(N_AUG):
+        for i in range(n):
             y[i] += dt / 6.0 * (K[0, i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
         if exact:  # the lag over the step, for the quadratic input through the command at
             # the start (and its rate), or the midpoint (second stage), and the end state
@@ -395,7 +408,7 @@ def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, SCHED, T, Y, D, C, Out, X
 @_jit
 def evaluate_samples(T, Y, cfg, D, C, Out):
     """D, C, Out (as in :func:`rk4_run`) at given samples (T, Y), e.g. of the adaptive path."""
-    dy = np.empty(N_AUG)
+    dy = np.empty(Y.shape[1])
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
@@ -407,7 +420,7 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
 @_jit
 def margins_at(t, y, cfg, ev, m):
     """The end margins (:func:`end_margins`) at (t, y); for the adaptive path's events."""
-    dy = np.empty(N_AUG)
+    dy = np.empty(y.shape[0])
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
@@ -513,8 +526,8 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     rejected), or STEP_SIZE if the step falls below 1e-12 (1 + t) s. Returns (samples kept,
     reason); stats (3,) = steps accepted, steps rejected, model evaluations.
     """
-    n = N_AUG
-    n_live = live_states(cfg)
+    n = y0.shape[0]  # N_AUG, or with the lag states N_AUG + N_LAG
+    n_live = live_states(cfg) + (n - N_AUG)
     u_open, cp, g, sp, sched = cfg[0], cfg[1], cfg[11], cfg[14], cfg[15]
     maneuver = sched.shape[0] > 0
     servo_exact = _servo_exact(cfg, math.inf, exact_servo) and cfg[13].shape[0] == 0

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..aerodynamics.unsteady import LAG_STATE_NAMES
 from ..core.rhs import OUTPUTS
 from ..errors import FreewingError
 from ..io import atomic_write
@@ -41,7 +42,9 @@ class SimulationResult:
     :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "dopri5", "rk4"
     or "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`;
     steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
-    those of the samples included).
+    those of the samples included); lag_states (n, 16): the aerodynamic lag states of the
+    unsteady reading (:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`, rad), None for
+    the quasi-steady one.
     ``result["n_z"]`` returns any state, controller state, control or output by name.
     """
 
@@ -57,6 +60,7 @@ class SimulationResult:
     dt: float
     metrics: dict | None = field(default=None)
     steps: dict | None = field(default=None)
+    lag_states: np.ndarray | None = field(default=None)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name in self.outputs:
@@ -67,6 +71,8 @@ class SimulationResult:
             return self.states[:, STATE_NAMES.index(name)]
         if name in CONTROLLER_STATE_NAMES:
             return self.controller_states[:, CONTROLLER_STATE_NAMES.index(name)]
+        if self.lag_states is not None and name in LAG_STATE_NAMES:
+            return self.lag_states[:, LAG_STATE_NAMES.index(name)]
         raise KeyError(f"{name!r} is not a state, controller state, control or output")
 
     @property
@@ -93,6 +99,7 @@ class SimulationResult:
             outputs={k: v[idx] for k, v in self.outputs.items()},
             end_reason=self.end_reason, end_message=self.end_message, method=self.method,
             dt=float(np.median(np.diff(self.time[idx]))), metrics=self.metrics,
+            lag_states=None if self.lag_states is None else self.lag_states[idx],
         )  # fmt: skip
 
     def to_frame(self):
@@ -103,6 +110,8 @@ class SimulationResult:
         cols = {"time": self.time}
         cols.update(zip(STATE_NAMES, self.states.T, strict=True))
         cols.update(zip(CONTROLLER_STATE_NAMES, self.controller_states.T, strict=True))
+        if self.lag_states is not None:
+            cols.update(zip(LAG_STATE_NAMES, self.lag_states.T, strict=True))
         cols.update(zip(_DERIVATIVES, self.state_derivatives.T, strict=True))
         cols.update(self.controls)
         cols.update({k: v for k, v in self.outputs.items() if k not in STATE_NAMES})

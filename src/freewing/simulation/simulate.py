@@ -134,15 +134,15 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
     LOG = np.zeros((0, 3)) if LOG is None else LOG
     stats = np.zeros(3, np.int64)
     if method == "rk4":
-        T, Y, D, C, Out = _buffers(n_steps + 1)
+        T, Y, D, C, Out = _buffers(n_steps + 1, len(y0))
         kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out,
                                     X, LOG, bool(exact_servo))  # fmt: skip
         reason = rk4_reason(kept, reason, n_steps, max_steps)
         stats[:] = max(kept - 1, 0), 0, 4 * max(kept - 1, 0) + 1
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
     elif method == "dopri5":
-        rt, at = _tolerances(rtol, atol)
-        T, Y, D, C, Out = _buffers(n_steps + 1)
+        rt, at = _tolerances(rtol, atol, len(y0))
+        T, Y, D, C, Out = _buffers(n_steps + 1, len(y0))
         kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
                                        D, C, Out, X, LOG, stats,
                                        exact_servo is None or bool(exact_servo))  # fmt: skip
@@ -153,14 +153,15 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
         rtol = 1e-10 if rtol is None else rtol
         atol = 1e-12 if atol is None else atol
         T, Y, reason = _adaptive(cfg, ev, y0, n_steps * dt, dt, rtol, atol, max_steps, stats)
-        _, _, D, C, Out = _buffers(len(T))
+        _, _, D, C, Out = _buffers(len(T), len(y0))
         loop.evaluate_samples(T, Y, cfg, D, C, Out)
     return T, Y, D, C, Out, reason, stats
 
 
 class Prepared(NamedTuple):
     """A checked run, ready for the compiled loops: sample spacing dt (s), n_steps samples
-    after t = 0, augmented initial state y0 (N_AUG,), closed-loop configuration cfg
+    after t = 0, augmented initial state y0 (N_AUG,; N_AUG + N_LAG with the unsteady
+    reading's lag states last), closed-loop configuration cfg
     (:func:`freewing.simulation.loop.augmented_rhs`), end-condition vector ev, step budget."""
 
     dt: float
@@ -215,7 +216,8 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
            model.arrays.rhs_args(), model.damping, model.aerodynamics, model.locked,
            int(model.thrust_cancels_drag), model.payload, model.g,
            pack_lateral(model.aircraft, side, roll), fw, sp, sched)  # fmt: skip
-    y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, side, u_open, records)])
+    z0 = _controller_state0(model, x0, alpha, nz, side, u_open, records)
+    y0 = np.concatenate([x0[:14], z0, x0[14:]])  # the lag states last (loop.LAG0)
     ev = (end or EndConditions()).pack(model, x0)
     return Prepared(dt, n_steps, y0, cfg, ev, max_steps)
 
@@ -232,31 +234,32 @@ def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationRes
                if reason == loop.AIRSPEED else "it gives non-finite derivatives or outputs")
         raise ValueError(f"the initial state cannot be flown: {why}")
     return SimulationResult(
-        time=T, states=Y[:, :14], controller_states=Y[:, 14:], state_derivatives=D,
+        time=T, states=Y[:, :14], controller_states=Y[:, 14:loop.LAG0], state_derivatives=D,
         controls=dict(zip(CONTROL_NAMES, C.T, strict=True)),
         outputs=dict(zip(OUTPUTS, Out.T, strict=True)), end_reason=REASONS[reason],
         end_message=describe(reason, float(T[-1]), Y[-1], ev), method=method, dt=dt,
         steps={"accepted": int(stats[0]), "rejected": int(stats[1]),
                "evaluations": int(stats[2])},
+        lag_states=Y[:, loop.LAG0:] if Y.shape[1] > loop.LAG0 else None,
     )  # fmt: skip
 
 
-def _tolerances(rtol, atol):
-    """(rtol, atol (N_AUG,)) of a "dopri5" run, checked."""
+def _tolerances(rtol, atol, n=loop.N_AUG):
+    """(rtol, atol (n,)) of a "dopri5" run of n augmented states, checked."""
     rt = DEFAULT_RTOL if rtol is None else float(rtol)
     if not (math.isfinite(rt) and 1e-14 <= rt <= 0.1):
         raise ValueError(f"rtol must be finite within 1e-14..0.1, got {rtol!r}")
     at = np.array(np.broadcast_to(np.asarray(rt if atol is None else atol, dtype=float),
-                                  (loop.N_AUG,)))  # fmt: skip
+                                  (n,)))  # fmt: skip
     if not (np.all(np.isfinite(at)) and np.all(at > 0.0)):
-        raise ValueError(f"atol must be finite and > 0 (scalar or ({loop.N_AUG},)), got "
+        raise ValueError(f"atol must be finite and > 0 (scalar or ({n},)), got "
                          f"{atol!r}")  # fmt: skip
     return rt, at
 
 
-def _buffers(n):
-    """(T, Y, D, C, Out) sample arrays for n samples."""
-    return (np.empty(n), np.empty((n, loop.N_AUG)), np.empty((n, 14)),
+def _buffers(n, width=loop.N_AUG):
+    """(T, Y, D, C, Out) sample arrays for n samples of ``width`` augmented states."""
+    return (np.empty(n), np.empty((n, width)), np.empty((n, 14)),
             np.empty((n, loop.N_C)), np.empty((n, len(OUTPUTS))))  # fmt: skip
 
 
@@ -329,10 +332,10 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
     """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly) or
     after max_steps steps (12 evaluations each; a terminal event on the count)."""
     m = np.empty(loop.N_MARGINS)
-    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(loop.N_AUG), np.empty(loop.N_CTRL),
+    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(len(y0)), np.empty(loop.N_CTRL),
                               np.zeros(N_DIAG), np.empty(len(OUTPUTS)))  # fmt: skip
     if code != 0:  # not evaluable at all (the caller reports it)
-        return np.zeros(0), np.zeros((0, loop.N_AUG)), code
+        return np.zeros(0), np.zeros((0, len(y0))), code
     loop.margins_at(0.0, y0, cfg, ev, m)
     bad = np.flatnonzero(m <= 0.0)
     if len(bad):
@@ -342,7 +345,7 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
 
     def rhs(t, y):
         count[0] += 1
-        dy = np.empty(loop.N_AUG)
+        dy = np.empty(len(y0))
         loop.augmented_rhs(t, y, cfg, dy, np.empty(loop.N_CTRL), np.zeros(N_DIAG),
                            np.empty(len(OUTPUTS)))
         return dy
