@@ -10,9 +10,12 @@ domain, strip-wise for each lifting surface (wing halves, tailplane, fin):
   1940; Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, 1955, sec. 5-7)
   phi(s) = 1 - 0.165 exp(-0.0455 s) - 0.335 exp(-0.3 s);
 - its response to the gust follows Küssner's function (H. G. Küssner, Luftfahrtforschung 13,
-  1936) in the approximation of Sears & Sparks (J. Aeronaut. Sci. 8, 1941; Leishman,
-  *Principles of Helicopter Aerodynamics*, 2nd ed., 2006, ch. 8)
-  psi(s) = 1 - 0.5 exp(-0.13 s) - 0.5 exp(-s), the gust front at the section's leading edge;
+  1936) in R. T. Jones' three-exponential approximation (NACA Report 681, 1940; Bisplinghoff,
+  Ashley & Halfman, sec. 5-7) psi(s) = 1 - 0.236 exp(-0.058 s) - 0.513 exp(-0.364 s)
+  - 0.171 exp(-2.42 s), the gust front at the section's leading edge: over k = 0.01-1 its
+  transform is within 0.022 of the Sears function (W. R. Sears, J. Aeronaut. Sci. 8, 1941),
+  against 0.086 for the two-exponential one of Sears & Sparks (1 - 0.5 exp(-0.13 s)
+  - 0.5 exp(-s); Leishman, *Principles of Helicopter Aerodynamics*, 2nd ed., 2006, ch. 8);
 - the non-circulatory (apparent-mass) loads of the wing halves (Theodorsen's terms in
   h_ddot, alpha_dot, alpha_ddot; Bisplinghoff et al., Eqs. 5-308, 5-309) act through an added
   mass matrix in the equations of motion;
@@ -33,14 +36,14 @@ AERO_MODELS: tuple[str, ...] = ("quasi-steady", "unsteady")
 #: R. T. Jones (NACA Report 681, 1940) approximation of Wagner's function:
 #: phi(s) = 1 - A1 exp(-b1 s) - A2 exp(-b2 s); (A1, b1, A2, b2).
 WAGNER_JONES: tuple[float, float, float, float] = (0.165, 0.0455, 0.335, 0.3)
-#: Sears & Sparks (1941) approximation of Küssner's function (gust front at the leading edge):
-#: psi(s) = 1 - B1 exp(-beta1 s) - B2 exp(-beta2 s); (B1, beta1, B2, beta2).
-KUSSNER_SEARS_SPARKS: tuple[float, float, float, float] = (0.5, 0.13, 0.5, 1.0)
+#: R. T. Jones (1940) approximation of Küssner's function (gust front at the leading edge):
+#: psi(s) = 1 - sum_j B_j exp(-beta_j s); (B1, beta1, B2, beta2, B3, beta3).
+KUSSNER_JONES: tuple[float, ...] = (0.236, 0.058, 0.513, 0.364, 0.171, 2.42)
 
 #: The surfaces with lag states, in the order of the lag block.
 LAG_SURFACES: tuple[str, ...] = ("wing_r", "wing_l", "tail", "fin")
-#: Lag states per surface: two of Wagner's function (1, 2), two of Küssner's (3, 4).
-LAGS_PER_SURFACE = 4
+#: Lag states per surface: two of Wagner's function (1, 2), three of Küssner's (3, 4, 5).
+LAGS_PER_SURFACE = 5
 #: Names of the lag states, "lag_<surface>_<k>".
 LAG_STATE_NAMES: tuple[str, ...] = tuple(
     f"lag_{s}_{k}" for s in LAG_SURFACES for k in range(1, LAGS_PER_SURFACE + 1))

@@ -62,7 +62,7 @@ from numba import njit
 
 from ..aerodynamics.parameters import AERO_INDEX as _AI
 from ..aerodynamics.parameters import AERO_PARAMETERS as _AP
-from ..aerodynamics.unsteady import KUSSNER_SEARS_SPARKS, WAGNER_JONES
+from ..aerodynamics.unsteady import KUSSNER_JONES, LAGS_PER_SURFACE, WAGNER_JONES
 from ..environment.atmosphere import isa_core
 from . import checks as ck
 from .eom import at_theta_w, borrow, stack_empty, state_trig
@@ -86,9 +86,9 @@ CTRL_AILERON, CTRL_RUDDER = 9, 10
 _CH, _CV = _AI["chord_h"], _AI["chord_v"]
 #: Indicial-function constants of the unsteady reading (:mod:`freewing.aerodynamics.unsteady`)
 _WA1, _WB1, _WA2, _WB2 = WAGNER_JONES
-_KA1, _KB1, _KA2, _KB2 = KUSSNER_SEARS_SPARKS
+_KA1, _KB1, _KA2, _KB2, _KA3, _KB3 = KUSSNER_JONES
 #: Offsets of the surfaces' lag states in the lag block (LAG_SURFACES order).
-LAG_WING_R, LAG_WING_L, LAG_TAIL, LAG_FIN = 0, 4, 8, 12
+LAG_WING_R, LAG_WING_L, LAG_TAIL, LAG_FIN = (LAGS_PER_SURFACE * i for i in range(4))
 #: Length of the control vector ctrl of the kernels (:meth:`freewing.model.Inputs.as_array`:
 #: elevator, thrust, hinge moment, wing gust u, v, w, tail gust u, v, w, aileron, rudder).
 N_CTRL = CTRL_RUDDER + 1
@@ -150,7 +150,7 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, 
     skips the aileron) and arm (m) the flapped strip's centre along the half's y axis from its
     ac (:func:`_aileron_loads`); lift is the half's lift without the aileron's.
     Unsteady reading (lag not empty): the circulatory lift follows the lagged angle
-    (:func:`_lagged`, states lag[k0:k0 + 4]) and the apparent-mass loads are added
+    (:func:`_lagged`, states lag[k0:k0 + 5]) and the apparent-mass loads are added
     (:func:`_apparent_mass`); the 3/4-chord downwash is always used then (Theodorsen)."""
     # J: partial velocities of the ac (wing axes), sum_k JC[k] b_k; columns 7 and 8: its air
     # velocity v and dv/dtheta_w at fixed omega and wind; W: the wing rotation R (wing ->
@@ -266,21 +266,22 @@ def _wing_half(x, basis, JC, RC, wind, wind_t, ap, rho, lift_factor, flap, arm, 
 def _lagged(alpha_qs, alpha_m, alpha_g, lag, k0, v_per_c, lag_dot, lag_ss):
     """The effective angle of the circulatory lift (rad) of the unsteady reading
     (:mod:`freewing.aerodynamics.unsteady`): alpha_qs - sum_i A_i (alpha_m - a_i)
-    - sum_j B_j (alpha_g - g_j), with the lagged angles (a_1, a_2, g_1, g_2) = lag[k0:k0 + 4]
-    of the motion's part alpha_m (Wagner, R. T. Jones) and of the gust's part alpha_g
-    (Küssner, Sears & Sparks). Fills their rates a_i' = (2 V / c) b_i (alpha_m - a_i) (and the
-    same with beta_j, alpha_g) into lag_dot and their steady values into lag_ss; v_per_c =
-    V / c (1/s). Lags at their steady values give alpha_qs exactly."""
-    a1, a2, g1, g2 = lag[k0], lag[k0 + 1], lag[k0 + 2], lag[k0 + 3]
-    d1, d2, e1, e2 = alpha_m - a1, alpha_m - a2, alpha_g - g1, alpha_g - g2
+    - sum_j B_j (alpha_g - g_j), with the lagged angles (a_1, a_2, g_1, g_2, g_3) =
+    lag[k0:k0 + 5] of the motion's part alpha_m (Wagner, R. T. Jones) and of the gust's part
+    alpha_g (Küssner, R. T. Jones). Fills their rates a_i' = (2 V / c) b_i (alpha_m - a_i)
+    (and the same with beta_j, alpha_g) into lag_dot and their steady values into lag_ss;
+    v_per_c = V / c (1/s). Lags at their steady values give alpha_qs exactly."""
+    d1, d2 = alpha_m - lag[k0], alpha_m - lag[k0 + 1]
+    e1, e2, e3 = alpha_g - lag[k0 + 2], alpha_g - lag[k0 + 3], alpha_g - lag[k0 + 4]
     rate = 2.0 * v_per_c
     lag_dot[k0] = rate * _WB1 * d1
     lag_dot[k0 + 1] = rate * _WB2 * d2
     lag_dot[k0 + 2] = rate * _KB1 * e1
     lag_dot[k0 + 3] = rate * _KB2 * e2
+    lag_dot[k0 + 4] = rate * _KB3 * e3
     lag_ss[k0] = lag_ss[k0 + 1] = alpha_m
-    lag_ss[k0 + 2] = lag_ss[k0 + 3] = alpha_g
-    return alpha_qs - (_WA1 * d1 + _WA2 * d2 + _KA1 * e1 + _KA2 * e2)
+    lag_ss[k0 + 2] = lag_ss[k0 + 3] = lag_ss[k0 + 4] = alpha_g
+    return alpha_qs - (_WA1 * d1 + _WA2 * d2 + _KA1 * e1 + _KA2 * e2 + _KA3 * e3)
 
 
 @_inline

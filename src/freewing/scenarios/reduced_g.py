@@ -84,11 +84,15 @@ class ReducedG:
 def setup(name: str = "zero-g", aircraft: Aircraft | None = None, g: float | None = None,
           damping_factor: float = 20.0, payload=(0.0, 0.0, 0.0), initial_s: float = 0.0,
           airspeed: float = 150.0, altitude: float = 0.0,
-          alpha_measurement: str = "inertial") -> ReducedG:
+          alpha_measurement: str = "inertial", aero_model: str = "quasi-steady") -> ReducedG:
     """The set-up of the module docstring; ``initial_s`` (rad/s) excites the wing mode,
     ``payload`` (m, fuselage axes from the fuselage cg) is where n_z is measured;
     ``alpha_measurement``: what the alpha controller measures (``"inertial"`` or ``"air"``,
-    :class:`freewing.control.AlphaController`; the same without wind)."""
+    :class:`freewing.control.AlphaController`; the same without wind). ``aero_model``: the
+    aerodynamic reading flown (:data:`freewing.aerodynamics.AERO_MODELS`; the paper's
+    "quasi-steady" by default); the extra hinge damping is the paper's, from the quasi-steady
+    wing's aerodynamic damping, under either (the same damper), and the unsteady reading
+    starts with its lag states at their steady values."""
     g_level = scenario_g(name, g)
     ac = Aircraft.reference() if aircraft is None else aircraft
     tr = trim(FreeWing(ac, payload=payload), airspeed=airspeed, altitude=altitude, alpha=0.0)
@@ -99,6 +103,9 @@ def setup(name: str = "zero-g", aircraft: Aircraft | None = None, g: float | Non
     x0[4] = theta0
     x0[13] = initial_s
     inputs = Inputs(elevator=tr.elevator, thrust=tr.thrust, hinge_moment=g_level * tr.hinge_moment)
+    if aero_model != "quasi-steady":
+        model = model.variant(aero_model=aero_model)
+        x0 = model.with_steady_lags(x0, inputs)
     return ReducedG(g_level, theta0, tr, model, x0, inputs, float(altitude), alpha_measurement)
 
 

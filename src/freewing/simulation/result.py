@@ -42,7 +42,7 @@ class SimulationResult:
     :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "dopri5", "rk4"
     or "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`;
     steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
-    those of the samples included); lag_states (n, 16): the aerodynamic lag states of the
+    those of the samples included); lag_states (n, 20): the aerodynamic lag states of the
     unsteady reading (:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`, rad), None for
     the quasi-steady one.
     ``result["n_z"]`` returns any state, controller state, control or output by name.
