@@ -54,7 +54,8 @@ def sears_le(k):
 
 def exponential_transfer(terms, k):
     """The transform of 1 - sum A exp(-b s) (its response to e^{iks}): 1 - sum A ik/(ik + b)."""
-    return 1.0 - sum(A * 1j * k / (1j * k + b) for A, b in zip(terms[::2], terms[1::2]))
+    pairs = zip(terms[::2], terms[1::2], strict=True)
+    return 1.0 - sum(A * 1j * k / (1j * k + b) for A, b in pairs)
 
 
 def indicial(transfer, s):
@@ -135,7 +136,8 @@ def theodorsen_loads(section, k, C, hdot, alpha):
     om = 2 * V * k / c
     hdd, ad, add = 1j * om * hdot, 1j * om * alpha, -om * om * alpha
     Q = hdot + V * alpha + b * (0.5 - a) * ad
-    lift = rho * span * (math.pi * b * b * (hdd + V * ad - b * a * add) + 2 * math.pi * V * b * C * Q)
+    lift = rho * span * (math.pi * b * b * (hdd + V * ad - b * a * add)
+                         + 2 * math.pi * V * b * C * Q)  # fmt: skip
     moment = rho * span * (math.pi * b * b * (b * a * hdd - V * b * (0.5 - a) * ad
                                               - b * b * (0.125 + a * a) * add)
                            + 2 * math.pi * V * b * b * (a + 0.5) * C * Q)  # fmt: skip
@@ -311,7 +313,7 @@ def test_mechanics_unchanged_without_aerodynamics():
     ac = fw.Aircraft.reference()
     qs = fw.FreeWing(ac, aerodynamics=False, damping=0.0)
     us = fw.FreeWing(ac, aerodynamics=False, damping=0.0, aero_model="unsteady")
-    for x, ctrl in _random_states(10, seed=5):
+    for x, _ in _random_states(10, seed=5):
         inputs = fw.Inputs(thrust=0.0, hinge_moment=0.0)
         full = np.r_[x, np.random.default_rng(1).normal(size=N_LAG) * 0.01]
         d_us = us.derivatives(full, inputs)
