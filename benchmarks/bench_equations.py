@@ -9,7 +9,9 @@ Prints one table. Every figure has its baseline measured in the same run:
 
 - compiled kernels (:func:`freewing.core.eom.state_derivative`, mechanics only,
   :func:`freewing.core.rhs.free_wing_rhs`, the full model with aerodynamics, and
-  :func:`freewing.core.rhs.free_wing_outputs`, that plus the outputs) timed inside a Numba
+  :func:`freewing.core.rhs.free_wing_outputs`, that plus the outputs, and
+  :func:`freewing.core.rhs.free_wing_rhs_unsteady`, the unsteady aerodynamic reading with its
+  20 lag states) timed inside a Numba
   loop of ``--calls`` evaluations over 64 different states (no Python call overhead, nothing
   loop-invariant to hoist), ns per evaluation, best of ``--repeat``; the same kernels called one
   at a time from Python, and ``FreeWing.derivatives``;
@@ -88,6 +90,18 @@ def _loop_free_wing_rhs(n, X, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aer
         rhs.free_wing_rhs(X[i % X.shape[0]], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
                           aero_on, locked, thrust_law, xdot, diag)
         acc += xdot[13]
+    return acc
+
+
+@njit
+def _loop_free_wing_rhs_unsteady(n, X, L, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
+                                 aero_on, locked, thrust_law, xdot, lag_dot, lag_ss, diag):
+    acc = 0.0
+    for i in range(n):
+        k = i % X.shape[0]
+        rhs.free_wing_rhs_unsteady(X[k], L[k], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
+                                   aero_on, locked, thrust_law, xdot, lag_dot, lag_ss, diag)
+        acc += xdot[13] + lag_dot[0]
     return acc
 
 
@@ -267,6 +281,18 @@ def main(argv=None):
                                           model.aerodynamics, model.locked, 0, model.payload,
                                           model.g, xdot, diag, outputs),
         n, rep)  # fmt: skip
+    # the unsteady aerodynamic reading (issue 25): 20 lag states, each state's lags near
+    # their steady values, gusts at wing and tail
+    unsteady = fw.FreeWing(fw.Aircraft.reference(), aero_model="unsteady")
+    inputs = fw.Inputs(elevator=ctrl[0], thrust=ctrl[1], gust=tuple(ctrl[3:6]),
+                       gust_tail=tuple(ctrl[6:9]))  # fmt: skip
+    L = np.array([unsteady.with_steady_lags(x, inputs)[14:] for x in X])
+    L += rng.normal(size=L.shape) * 0.002
+    lag_dot, lag_ss = np.empty(L.shape[1]), np.empty(L.shape[1])
+    t_us, c_us = best_ns_per_call(
+        lambda k: _loop_free_wing_rhs_unsteady(k, X, L, ctrl, *a.rhs_args(), model.damping,
+                                               True, False, 0, xdot, lag_dot, lag_ss, diag),
+        n, rep)  # fmt: skip
     n_py = max(2000, n // 50)
     t_base = best_us_per_python_call(lambda: base(x0, F), n_py // 10, rep)
     t_base_cse = best_us_per_python_call(lambda: base_cse(x0, F), n_py // 10, rep)
@@ -276,6 +302,8 @@ def main(argv=None):
         f"CPU {c_rhs:.0f} ns; target <= 1000 ns")
     row("free_wing_rhs with aileron and rudder deflected, compiled loop", f"{t_lat:.0f}", "ns",
         f"CPU {c_lat:.0f} ns; target <= 1000 ns; {t_lat / t_rhs:.2f}x the row above")
+    row("free_wing_rhs_unsteady (unsteady aerodynamics, 20 lag states)", f"{t_us:.0f}", "ns",
+        f"CPU {c_us:.0f} ns; target <= 1200 ns; {t_us / t_rhs:.2f}x free_wing_rhs")
     row("free_wing_outputs (rhs + outputs: the simulation loop's call)", f"{t_out:.0f}", "ns",
         f"CPU {c_out:.0f} ns")
     row("baseline: sympy.lambdify + numpy.linalg.solve (mechanics)", f"{t_base:.1f}", "us",

@@ -26,6 +26,8 @@ INPUT_NAMES: tuple[str, ...] = (
 
 #: Longitudinal states, outputs and inputs (symmetric flight).
 LONGITUDINAL_STATES = ("theta", "theta_w", "u", "w", "q", "s")
+#: Prefixes of the unsteady reading's longitudinal lag states (wing halves, tailplane).
+LONGITUDINAL_LAGS = ("lag_wing_", "lag_tail_")
 LONGITUDINAL_OUTPUTS = ("alpha", "alpha_inertial", "airspeed", "theta", "q", "theta_w", "s",
                         "n_x", "n_z", "alpha_wing", "altitude", "gamma")  # fmt: skip
 
@@ -118,6 +120,8 @@ def subsystem(lin: control.StateSpace, states, inputs=None, outputs=None) -> con
 
 def longitudinal(lin: control.StateSpace, include_position: bool = False) -> control.StateSpace:
     """Longitudinal subsystem: states (theta, theta_w, u, w, q, s) (+ x, z if
-    ``include_position``), longitudinal inputs and outputs."""
-    states = (("x", "z") if include_position else ()) + LONGITUDINAL_STATES
+    ``include_position``) and, with the unsteady aerodynamic reading, the lag states of the
+    wing halves and the tailplane (not the fin's); longitudinal inputs and outputs."""
+    lags = tuple(s for s in lin.state_labels if s.startswith(LONGITUDINAL_LAGS))
+    states = (("x", "z") if include_position else ()) + LONGITUDINAL_STATES + lags
     return subsystem(lin, states, LONGITUDINAL_INPUTS, LONGITUDINAL_OUTPUTS)

@@ -241,10 +241,16 @@ def gust_models(
     alpha: AlphaController | None = None,
     nz: NzController | None = None,
     turbulence: Dryden | None = None,
+    aero_model: str = "quasi-steady",
 ) -> GustModels:
     """Build the four closed-loop configurations (controller gains: paper Table 2 unless
-    given) and the gust field (paper: L = 300 m, sigma = 1 m/s, isotropic)."""
-    (free, t_free), (fixed, t_fixed) = free_and_fixed(aircraft, airspeed, altitude)
+    given) and the gust field (paper: L = 300 m, sigma = 1 m/s, isotropic). ``aero_model``:
+    the aerodynamic reading (:data:`freewing.aerodynamics.AERO_MODELS`; the paper's
+    quasi-steady by default); the unsteady one keeps the lag states of wing and tailplane in
+    the longitudinal models, and the extra hinge damping is the quasi-steady one's (the same
+    damper)."""
+    (free, t_free), (fixed, t_fixed) = free_and_fixed(aircraft, airspeed, altitude,
+                                                      aero_model=aero_model)  # fmt: skip
     damped = with_wing_damping(free, damping_factor, t_free.state, t_free.inputs)
     alpha = alpha or AlphaController()
     nz = nz or NzController()

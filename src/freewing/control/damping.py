@@ -18,14 +18,15 @@ from ..model import FreeWing, Inputs
 
 
 def hinge_force(model: FreeWing, x, inputs: Inputs | None = None) -> float:
-    """F_s (N m): generalized aerodynamic force about the hinge at state x (14,) and inputs
-    (None = all zero)."""
+    """F_s (N m): generalized aerodynamic force about the hinge at state x (14,; of an
+    unsteady model its 14 plant states: the quasi-steady loads, so that the paper's extra
+    damper is the same under either aerodynamic reading) and inputs (None = all zero)."""
     if not model.aerodynamics:
         raise ValueError("hinge_force needs the aerodynamic model (aerodynamics=True)")
     a = model.arrays
     F = np.zeros(7)
     ctrl = (inputs or Inputs()).as_array()
-    aero_forces(model.state(x), ctrl, a.JRC, a.JLC, a.RRC, a.RLC, a.ap, F, np.zeros(7),
+    aero_forces(model.state(x)[:14], ctrl, a.JRC, a.JLC, a.RRC, a.RLC, a.ap, F, np.zeros(7),
                 np.zeros(N_DIAG))  # fmt: skip
     return float(F[6])
 
