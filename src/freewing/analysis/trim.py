@@ -35,7 +35,8 @@ class TrimError(FreewingError):
 class TrimResult:
     """A trimmed flight condition. Angles rad, airspeed m/s, altitude m, thrust N, moments N m.
 
-    ``state`` (14,) in :data:`freewing.STATE_NAMES` order; ``inputs`` the trim controls;
+    ``state`` (n_states,) in the model's ``state_names`` order (:data:`freewing.STATE_NAMES`,
+    then the unsteady reading's lag states at their steady values); ``inputs`` the trim controls;
     ``residual``: ``max |omega_dot|`` at the solution (m/s^2 and rad/s^2 mixed).
     """
 
@@ -133,25 +134,27 @@ def trim(
             vals[k] = zi * scale[k]
         return vals
 
-    def state_of(v):
+    def state_of(v, u):
+        """The model's state (with the lag states at their steady values)."""
         q_rate = (load_factor - math.cos(v["gamma"])) * g / airspeed
-        return trim_state(airspeed, altitude, v["alpha"], v["gamma"], v["theta_w"], q_rate)
+        x = trim_state(airspeed, altitude, v["alpha"], v["gamma"], v["theta_w"], q_rate)
+        return model.with_steady_lags(x, u) if model.unsteady else x
 
     def residual(z):
         v = unpack(z)
-        x = state_of(v)
         u = Inputs(elevator=v["elevator"], thrust=v["thrust"], hinge_moment=v["hinge_moment"])
-        xdot = model.derivatives(x, u)
+        x = state_of(v, u)
+        xdot = model.evaluate(x, u)[0]
         return xdot[rows] / np.array([g, g, 1.0, 1.0][: len(rows)])
 
     z0 = np.array([guess[k] / scale[k] for k in free])
     with np.errstate(all="ignore"):
         sol = root(residual, z0, method="hybr", options={"xtol": 1e-13})
     vals = unpack(sol.x)
-    x = state_of(vals)
     u = Inputs(elevator=vals["elevator"], thrust=vals["thrust"],
                hinge_moment=vals["hinge_moment"])  # fmt: skip
-    xdot = model.derivatives(x, u)
+    x = state_of(vals, u)
+    xdot = model.evaluate(x, u)[0]
     res = float(np.max(np.abs(xdot[7:14])))
     # MINPACK may report "not making good progress" at a point that already solves the
     # equations to rounding; such a point is a trim
@@ -194,6 +197,11 @@ def _check_condition(airspeed, altitude, gamma, load_factor):
         raise TrimError(f"trim: altitude {altitude} m outside the ISA model range -2000..20000 m")
     if abs(gamma) >= math.pi / 2:
         raise TrimError(f"trim: |gamma| must be < pi/2 rad, got {gamma}")
+    from ..quantities import QUANTITIES
+
+    lf = QUANTITIES["load_factor"]
+    if not lf.low <= load_factor <= lf.high:
+        raise TrimError(f"trim: load_factor = {load_factor:g} g outside {lf.low:g}..{lf.high:g} g")
 
 
 def _check_fixed(**values) -> None:
