@@ -32,9 +32,8 @@ DISPLAY=$DISPLAY_NUM setsid dbus-run-session -- "$FGFS" --fdm=null \
     --native-fdm=socket,in,60,,5502,udp \
     --airport=PHNL --aircraft=c172p --timeofday=noon --geometry=800x500 \
     --disable-sound --disable-ai-traffic --disable-splash-screen --disable-real-weather-fetch \
-    --disable-clouds --disable-clouds3d --disable-random-objects --disable-random-vegetation \
-    --disable-random-buildings --disable-horizon-effect --disable-enhanced-lighting \
-    --disable-specular-highlight --fog-fastest --visibility=20000 \
+    --disable-clouds --disable-random-objects --disable-random-vegetation \
+    --disable-random-buildings --fog-fastest --visibility=20000 \
     --prop:/sim/rendering/shaders/quality-level=0 \
     --prop:/sim/menubar/visibility=false --launcher=false > "$WORK/fgfs.log" 2>&1 &
 FG=$!

@@ -33,14 +33,16 @@ def _history(tr, n):
 
 
 def _simulate_segments(model, tr, de, dm, **kw):
-    """fw.simulate (RK4 at DT) flown segment by segment with each block's held inputs."""
+    """fw.simulate (RK4 at DT) flown segment by segment with each block's held inputs (the
+    full model state: the lag states of the unsteady reading after the plant's)."""
     x = tr.state
     states = [x]
     for k in range(0, len(de), 40):
         inputs = fw.Inputs(elevator=de[k], thrust=tr.thrust, hinge_moment=dm[k])
         res = fw.simulate(model, x, 40 * DT, dt=DT, inputs=inputs, method="rk4", **kw)
-        states += list(res.states[1:])
-        x = res.states[-1]
+        full = res.states if res.lag_states is None else np.hstack([res.states, res.lag_states])
+        states += list(full[1:])
+        x = full[-1]
     return np.array(states)
 
 
@@ -184,3 +186,18 @@ def test_pacing_holds_the_steps_to_the_clock(setup):
     # a lower bound only (sleeping can only make it later): 40 steps of DT at 20x real time
     assert time.perf_counter() - t0 >= 40 * DT / 20.0 * 0.95
     assert st.overruns >= 0 and st.max_lag >= 0.0
+
+
+def test_stepper_flies_the_unsteady_reading_like_simulate():
+    model = fw.FreeWing(fw.Aircraft.reference(), aero_model="unsteady")
+    tr = fw.trim(model, airspeed=100.0, altitude=1500.0)
+    assert len(tr.state) == model.n_states > 14
+    de, dm = _history(tr, 200)
+    st = fw.Stepper(model, tr)
+    got = [tr.state]
+    for k in range(len(de)):
+        st.step(DT, {"elevator": de[k], "hinge_moment": dm[k]})
+        got.append(st.x.copy())
+    ref = _simulate_segments(model, tr, de, dm)
+    scale = np.ptp(ref, axis=0) + 1e-9
+    assert np.max(np.abs(np.array(got) - ref) / scale) < 1e-9

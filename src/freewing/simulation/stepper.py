@@ -101,8 +101,10 @@ class Stepper:
     """Step the free-wing model from outside (module docstring).
 
     model: a :class:`freewing.FreeWing` (any variant: locked wing, payload point, ...) or a
-    :class:`freewing.Aircraft` (then ``FreeWing(aircraft)``). start: a :class:`freewing.
-    TrimResult` (its state; its controls are the initial commands) or a state (14,).
+    :class:`freewing.Aircraft` (then ``FreeWing(aircraft)``), of either aerodynamic reading
+    (``aero_model="unsteady"``: the lag states are stepped too, :attr:`x` carries them after
+    the 14 plant states). start: a :class:`freewing.TrimResult` (its state; its controls are
+    the initial commands) or a state (``model.n_states``,).
     controls: the initial commands (a mapping by name or 5 values in :data:`CONTROL_NAMES`
     order; default the trim's, or zero for a plain state). dt: the default step (s);
     max_step: longest RK4 substep (s), longer intervals are split. gust: None or a
@@ -122,10 +124,6 @@ class Stepper:
                  tail_delay: float | None = None, pace: float | None = None):
         self.model = model if isinstance(model, FreeWing) else FreeWing(model)
         m = self.model
-        if getattr(m, "n_states", 14) != 14:
-            raise ConfigError(f"Stepper: the model has {m.n_states} states (aero_model "
-                              f"{getattr(m, 'aero_model', '?')!r}); the stepper flies the 14 "
-                              f"plant states of the quasi-steady reading so far")  # fmt: skip
         trim_inputs = getattr(start, "inputs", None)
         self.x0 = m.state(getattr(start, "state", start))
         self.dt = _positive("dt", dt)
@@ -165,8 +163,9 @@ class Stepper:
 
     # ------------------------------------------------------------------ state and commands
     def reset(self, state=None) -> StepSample:
-        """Back to the start (or to ``state`` (14,)) at time 0 with the initial commands, a new
-        turbulence record again (the same seed); returns the sample there."""
+        """Back to the start (or to ``state`` (``model.n_states``,)) at time 0 with the initial
+        commands and the same turbulence record again (the same seed); returns the sample
+        there."""
         self.x = self.x0.copy() if state is None else self.model.state(state)
         self.t = 0.0
         self.cmd = self._cmd0.copy()

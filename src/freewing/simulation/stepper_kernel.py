@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from ..core.aero import N_CTRL, N_DIAG
-from ..core.rhs import N_OUT, free_wing_outputs, free_wing_rhs, specific_force
+from ..core.rhs import N_OUT, free_wing_outputs_unsteady, specific_force
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
 from ..environment.turbulence import dryden_step_core
 from .loop import AIRSPEED, ATMOSPHERE, MIN_AIRSPEED, NONFINITE, gust_at
@@ -140,7 +140,9 @@ def _unpack_plant(flat):
 
 @_jit
 def step_kernel(x, cmd, t, dt, n_sub, plant, par, gust, out):
-    """Advance x (14,) in place from time t over dt (s) in n_sub RK4 substeps with the commands
+    """Advance x (14 + lag states,) in place from time t over dt (s) in n_sub RK4 substeps
+    (the model :func:`freewing.core.rhs.free_wing_outputs_unsteady`: the quasi-steady reading
+    when x has no lag states) with the commands
     cmd (5,) held, and fill ``out`` (:data:`N_SAMPLE`,) at the end (n_sub = 0, dt = 0: only
     the sample at x).
 
@@ -156,6 +158,7 @@ def step_kernel(x, cmd, t, dt, n_sub, plant, par, gust, out):
     REASONS`) of the first stage the model cannot be evaluated at: x and out are then left as
     they were.
     """
+    n = x.shape[0]  # 14 plant states, then the lag states of the unsteady reading (if any)
     MC, GC, JRC, JLC, RRC, RLC, ap = _unpack_plant(plant)
     damping, g = par[P_DAMPING], par[P_G]
     aero_on, locked, law = par[P_AERO] != 0.0, par[P_LOCKED] != 0.0, int(par[P_LAW])
@@ -165,9 +168,11 @@ def step_kernel(x, cmd, t, dt, n_sub, plant, par, gust, out):
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     o = np.empty(N_OUT)
-    K = np.empty((4, 14))
+    K = np.empty((4, n))
     y = x.copy()
-    tmp = np.empty(14)
+    tmp = np.empty(n)
+    lag_ss = np.empty(n - 14)
+    xdot = np.empty(n)
     clipped = _controls_into(cmd, lo, hi, base, ctrl)
     if clipped == BAD_COMMAND:
         return BAD_COMMAND
@@ -176,15 +181,17 @@ def step_kernel(x, cmd, t, dt, n_sub, plant, par, gust, out):
         t0 = t + k * h
         for j in range(4):
             c = 0.0 if j == 0 else (h if j == 3 else 0.5 * h)
-            for i in range(14):
+            for i in range(n):
                 tmp[i] = y[i] if j == 0 else y[i] + c * K[j - 1, i]
             _winds(ctrl, base, gust, gdt, t0 + c - t_rec, delay)
             r = _bad_state(tmp, ctrl, aero_on)
             if r != 0:
                 return r
-            free_wing_rhs(tmp, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked,
-                          law, K[j], diag)  # fmt: skip
-        for i in range(14):
+            kj = K[j]
+            free_wing_outputs_unsteady(tmp[:14], tmp[14:], ctrl, MC, GC, JRC, JLC, RRC, RLC,
+                                       ap, damping, aero_on, locked, law, payload, g, kj[:14],
+                                       kj[14:], lag_ss, diag, o)  # fmt: skip
+        for i in range(n):
             y[i] += h / 6.0 * (K[0, i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
             if not math.isfinite(y[i]):
                 return NONFINITE
@@ -193,13 +200,15 @@ def step_kernel(x, cmd, t, dt, n_sub, plant, par, gust, out):
     r = _bad_state(y, ctrl, aero_on)
     if r != 0:
         return r
-    xdot = out[RATES:RATES + 14]
-    free_wing_outputs(y, ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on, locked, law,
-                      payload, g, xdot, diag, o)  # fmt: skip
+    free_wing_outputs_unsteady(y[:14], y[14:], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping,
+                               aero_on, locked, law, payload, g, xdot[:14], xdot[14:], lag_ss,
+                               diag, o)  # fmt: skip
     out[TIME] = t1
-    for i in range(14):
+    for i in range(n):
         x[i] = y[i]
+    for i in range(14):
         out[STATE + i] = y[i]
+        out[RATES + i] = xdot[i]
     specific_force(y, xdot, mounts[0:3], g, out[ACCEL:ACCEL + 3])
     _quaternion(y[3], y[4], y[5], out[QUATERNION:QUATERNION + 4])
     wind = np.zeros(3)
