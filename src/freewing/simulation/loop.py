@@ -368,8 +368,7 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
             if alpha_servo:
                 b1, b2 = c0_rate, (c_e - c0 - c0_rate * dt) / (dt * dt)
             else:
-                b1 = (4.0 * c_mid - 3.0 * c0 - c_e) / dt
-                b2 = 2.0 * (c_e - 2.0 * c_mid + c0) / (dt * dt)
+                b1, b2 = quadratic_through(c0, c_mid, c_e, dt)
             y[SERVO] = _lag(servo0, dt, tau, c0, b1, b2, rate)
     return n_steps + 1, 0
 
@@ -456,6 +455,13 @@ def _alpha_rate(y, dy):
     """(alpha, d alpha/dt) of the inertial fuselage alpha = atan2(w, u), rad and rad/s."""
     u, w = y[7], y[9]
     return math.atan2(w, u), (u * dy[9] - w * dy[7]) / (u * u + w * w)
+
+
+@_jit
+def quadratic_through(c0, c_mid, c_end, H):
+    """(c1, c2) of the quadratic c(s) = c0 + c1 s + c2 s^2 through c0 at s = 0, c_mid at H/2
+    and c_end at H (Lagrange interpolation on three equally spaced points)."""
+    return (4.0 * c_mid - 3.0 * c0 - c_end) / H, 2.0 * (c_end - 2.0 * c_mid + c0) / (H * H)
 
 
 @_jit
