@@ -1,8 +1,9 @@
 #!/usr/bin/env python
-"""Mutation score of freewing's physics (core/ and analysis/) with cosmic-ray.
+"""Mutation score of freewing's physics (core/ and analysis/) and of the newer rooms (issue 30:
+"newer", "maneuver") with cosmic-ray.
 
     pip install ".[mutation]"
-    python scripts/mutation.py core --sample 120 --seed 18      # or: analysis, all
+    python scripts/mutation.py core --sample 120 --seed 18      # or: analysis, newer, maneuver
     python scripts/mutation.py core --sample 0                   # every mutant (hours)
     python scripts/mutation.py listed     # the issue's hand-made mutations: which tests fail
     python scripts/mutation.py core --rerun-survivors   # the last run's survivors, current tests
@@ -53,7 +54,22 @@ TESTS = {
     "analysis": ["tests/test_modes_naming.py", "tests/test_trim_conditions.py",
                  "tests/test_spectra_conditions.py", "tests/test_flight_characteristics.py",
                  "tests/test_spectra.py"],
+    # issue 30: the newer rooms' statistics, weather summary, claims and mission metrics ...
+    "newer": ["tests/test_criteria.py", "tests/test_stats_boundaries.py",
+              "tests/test_mission_metrics.py", "tests/test_mission_weather.py"],
+    # ... and the mission's phase machine (a Numba kernel: run with the JIT off)
+    "maneuver": ["tests/test_mission_phases.py", "tests/test_mission.py"],
 }  # fmt: skip
+#: What each target mutates (under src/freewing): a room, or a list of files.
+MODULES = {
+    "core": ["core"], "analysis": ["analysis"],
+    "newer": ["campaigns/stats.py", "campaigns/weather.py", "campaigns/weather_store.py",
+              "claims/paper_criteria.py", "claims/concept_criteria.py",
+              "scenarios/mission_metrics.py"],
+    "maneuver": ["simulation/maneuver.py"],
+}  # fmt: skip
+#: Targets whose mutants change Numba kernels: run with NUMBA_DISABLE_JIT=1 (module docstring).
+NO_JIT = ("core", "maneuver")
 
 #: The hand-made mutations of issue 18 (file, original text, mutated text, what it breaks), each
 #: run against the tests of ``LISTED_TESTS`` without -x, so every catching test is listed.
@@ -107,9 +123,9 @@ def _environment(target: str, work: Path) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(work / "src"), str(work / "scripts")])
     env["FREEWING_NUMBA_CACHE_ROOT"] = str(work / "numba-cache")
-    if target == "core":
+    if target in NO_JIT:
         env["NUMBA_DISABLE_JIT"] = "1"
-    else:  # analysis/ holds no kernels: compile them once for the whole run
+    else:  # no kernels among the mutated files: compile them once for the whole run
         digest = hashlib.sha256()
         for path in sorted((work / "src").rglob("*.py")):
             digest.update(path.read_bytes())
@@ -120,11 +136,12 @@ def _environment(target: str, work: Path) -> dict:
 
 def _config(target: str, work: Path, timeout: float) -> Path:
     tests = " ".join(TESTS[target])
-    plugin = "-p mutation_nojit " if target == "core" else ""
+    plugin = "-p mutation_nojit " if target in NO_JIT else ""
+    modules = ", ".join(f'"src/freewing/{m}"' for m in MODULES[target])
     cfg = work / f"{target}.toml"
     cfg.write_text(
         "[cosmic-ray]\n"
-        f'module-path = "src/freewing/{target}"\n'
+        f"module-path = [{modules}]\n"
         f"timeout = {timeout}\n"
         "excluded-modules = []\n"
         f'test-command = "{sys.executable} -m pytest -x -q -p no:cacheprovider {plugin}{tests}"\n'
@@ -225,7 +242,7 @@ def rerun_survivors(target: str, work_root: Path) -> dict:
                                  capture_output=True)  # fmt: skip
         if patched.returncode:
             sys.exit(f"job {s['job']}: the diff does not apply: {patched.stdout}")
-        plugin = ["-p", "mutation_nojit"] if target == "core" else []
+        plugin = ["-p", "mutation_nojit"] if target in NO_JIT else []
         proc = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p",
                                "no:cacheprovider", *plugin, "-rf", *TESTS[target]], cwd=work,
                               env=env, capture_output=True, text=True)  # fmt: skip
@@ -243,7 +260,7 @@ def rerun_survivors(target: str, work_root: Path) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("target", choices=["core", "analysis", "all", "listed"],
+    ap.add_argument("target", choices=[*MODULES, "all", "listed"],
                     help="listed: the hand-made mutations of issue 18 (LISTED)")
     ap.add_argument("--sample", type=int, default=120,
                     help="mutants per target, drawn at random (0 = all)")

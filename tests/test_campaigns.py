@@ -182,7 +182,9 @@ def test_interrupted_campaign_resumes_without_loss_or_repeat(tmp_path, sig, engi
     extra = (engine,) if engine == "--serial" else (engine, "--workers", "2")
     proc = subprocess.Popen(_cli(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=group)  # fmt: skip
-    deadline = time.monotonic() + 120
+    # hang guards, no speed: the first stored batch (a few seconds idle), the drain after the
+    # signal (the runs in flight, seconds), the rest of the campaign (under a minute idle)
+    deadline = time.monotonic() + 900
     while not list(out.glob("runs-*.parquet")) and time.monotonic() < deadline:
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.02)
@@ -190,12 +192,12 @@ def test_interrupted_campaign_resumes_without_loss_or_repeat(tmp_path, sig, engi
         os.killpg(proc.pid, sig)
     else:
         proc.send_signal(sig)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=900)
     assert proc.returncode == 130, err.decode()
     stored = len(load_rows(out))
     assert 0 < stored < 24, stored
     assert b"run the same command again" in err
-    done = subprocess.run(_cli(out, "--serial", "--json"), capture_output=True, timeout=300)
+    done = subprocess.run(_cli(out, "--serial", "--json"), capture_output=True, timeout=1800)
     assert done.returncode == 0, done.stderr.decode()
     summary = json.loads(done.stdout)
     assert summary["computed"] == 24 - stored and summary["rows"] == 24

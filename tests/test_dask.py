@@ -59,9 +59,11 @@ def test_campaign_survives_a_killed_worker(tmp_path, cluster):
         if busy:
             engine.client.run(os._exit, 1, workers=busy[:1], on_error="ignore")
             killed.append((busy[0], done))
-            deadline = time.monotonic() + 30  # the kill lands while the campaign runs
+            # hang guard, no speed: the scheduler drops the worker when its connection
+            # closes (well under a second idle), so the kill lands while the campaign runs
+            deadline = time.monotonic() + 300
             while busy[0] in engine.client.scheduler_info()["workers"]:
-                assert time.monotonic() < deadline
+                assert time.monotonic() < deadline, "the killed worker was never dropped"
                 time.sleep(0.05)
 
     res = run_campaign(spec, tmp_path / "k", engine=engine, batch=1, on_progress=kill_one,

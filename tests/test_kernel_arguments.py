@@ -171,7 +171,7 @@ def test_benchmark_compile_script_runs_to_the_end_with_an_empty_cache(tmp_path):
     now finish and print its timings."""
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba-cache")}
     res = subprocess.run([sys.executable, "-c", _compile_script()], capture_output=True,
-                         text=True, env=env, timeout=900)  # fmt: skip
+                         text=True, env=env, timeout=3600)  # hang guard: cold compile  # fmt: skip
     assert res.returncode == 0, res.stderr[-2000:]
     timings = json.loads(res.stdout.strip().splitlines()[-1])
     assert set(timings) == {"import", "coefficients", "derivatives", "kernels", "total"}

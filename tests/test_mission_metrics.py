@@ -152,3 +152,17 @@ def test_per_phase_rows(made_up):
         assert row["min_n_z_g"] == min(s["n_z"][i] for i in idx)
         assert row["altitude_change_m"] == pytest.approx(s["altitude"][idx[-1]]
                                                          - s["altitude"][idx[0]])
+
+
+@pytest.mark.parametrize("n", [0.0, 0.16, 0.38])
+@pytest.mark.parametrize(("V", "entry", "exit_"), [(150.0, 45.0, 45.0), (120.0, 50.0, 30.0)])
+def test_arc_bound_against_the_conserved_quantity(n, V, entry, exit_):
+    """At constant normal load n without drag, d gamma/dt = (n - cos gamma) g/V and dV/dt =
+    -g sin gamma conserve K = V (cos gamma - n) (d/dt of it is 0), so dt = K / (g (cos gamma -
+    n)^2) d(-gamma): the arc's duration is a quadrature, independent of the ODE solution."""
+    from scipy.integrate import quad
+
+    g0, ga, ge = 9.80665, math.radians(entry), math.radians(exit_)
+    K = V * (math.cos(ga) - n)
+    T, _ = quad(lambda x: K / (g0 * (math.cos(x) - n) ** 2), -ge, ga, epsabs=1e-12)
+    assert arc_bound(V, ga, ge, n) == pytest.approx(T, rel=1e-7)

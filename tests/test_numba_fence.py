@@ -40,7 +40,7 @@ def _import_eom(tmp_path, patch: str, env_extra=None):
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
            "PYTHONPATH": str(ROOT / "src"), **(env_extra or {})}  # fmt: skip
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          env=env, timeout=600)  # fmt: skip
+                          env=env, timeout=2400)  # hang guard: eom's kernels, cold  # fmt: skip
 
 
 @pytest.mark.parametrize("patch", [
@@ -75,8 +75,9 @@ def test_safe_kernels_compute_the_same(tmp_path):
             "print(json.dumps([list(map(float, xd)), float(o['n_z'])]))\n")
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "FREEWING_SAFE_KERNELS": "1",
            "PYTHONPATH": str(ROOT / "src")}  # fmt: skip
+    # hang guard: every kernel compiled cold with the safe (bounds-checked) build
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
-                         timeout=900)  # fmt: skip
+                         timeout=3600)  # fmt: skip
     assert res.returncode == 0, res.stderr[-2000:]
     import json
 

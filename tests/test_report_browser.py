@@ -78,7 +78,8 @@ def test_report_renders_every_image_without_errors(report, tmp_path):
            "--disable-component-update", "--disable-sync", "--no-first-run",
            "--host-resolver-rules=MAP * ~NOTFOUND", f"--user-data-dir={tmp_path / 'profile'}",
            "--virtual-time-budget=10000", "--dump-dom", probed.as_uri()]  # fmt: skip
-    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=180).stdout
+    # hang guard: one page rendered headless (seconds)
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=900).stdout
     found = re.search(r'<pre id="__probe">(.*?)</pre>', dom, re.S)
     assert found, f"the probe did not run; DOM starts {dom[:300]!r}"
     probe = json.loads(html.unescape(found.group(1)))

@@ -4,6 +4,7 @@ the library, the cache (hit, --fresh), errors before any work, and interrupted r
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import signal
 import subprocess
@@ -58,7 +59,7 @@ EXPECTED_VERDICTS = {
 }  # fmt: skip
 
 
-def cli(*args, timeout=600):
+def cli(*args, timeout=2400):  # hang guard: a cold run, about 1 min idle on 2 cores
     """Run ``python -m freewing *args`` in a fresh process: (return code, stdout, stderr)."""
     p = subprocess.run([sys.executable, "-m", "freewing", *args], capture_output=True,
                        text=True, timeout=timeout)  # fmt: skip
@@ -216,6 +217,12 @@ def test_interrupt_while_writing_keeps_the_old_report(cold, tmp_path, monkeypatc
 
 
 def test_sigterm_leaves_no_half_written_files(tmp_path):
+    """SIGTERM while the stages run (the second process computing one of its own): exit 130
+    and nothing half-written. The two waits bound no speed: the first only picks the moment
+    (the run has begun once its cache folder exists; if it is slower, the signal comes
+    earlier), the second is a hang guard on the shutdown (stop at the next bytecode, remove
+    the temporary files, terminate the second process: about 1 s idle; it once waited for the
+    second process's stage to finish, over 60 s at load 11 on 2 cores)."""
     out = tmp_path / "out"
     p = subprocess.Popen([sys.executable, "-m", "freewing", "reproduce", "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -223,11 +230,38 @@ def test_sigterm_leaves_no_half_written_files(tmp_path):
     while not (out / ".cache").is_dir() and time.monotonic() < deadline:
         time.sleep(0.05)  # the first stage has been stored: the run is under way
     p.send_signal(signal.SIGTERM)
-    _, err = p.communicate(timeout=60)
+    _, err = p.communicate(timeout=300)
     assert p.returncode == 130, err
     assert "interrupted" in err
     assert not (out / "report.html").exists()
     assert not list(Path(out).rglob("*.tmp"))
+
+
+def test_sigkill_leaves_no_second_process(tmp_path):
+    """kill -9 of a run while its second process computes: that process dies with it instead
+    of computing on as an orphan. Hang guards only: 300 s for the second process to be spawned
+    (a few seconds idle), 120 s for the kernel's SIGKILL of it to land (milliseconds)."""
+    import psutil
+
+    if len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("one core: the run has no second process")
+    p = subprocess.Popen([sys.executable, "-m", "freewing", "reproduce", "--out",
+                          str(tmp_path / "out")], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)  # fmt: skip
+    run = psutil.Process(p.pid)
+    deadline, workers = time.monotonic() + 300, []
+    while not workers and time.monotonic() < deadline and p.poll() is None:
+        workers = [c for c in run.children(recursive=True)
+                   if "spawn_main" in " ".join(c.cmdline())]  # fmt: skip
+        time.sleep(0.1)
+    assert workers, "no second process was started"
+    time.sleep(1.0)  # past its initializer
+    p.kill()
+    p.wait(timeout=60)
+    gone, alive = psutil.wait_procs(workers, timeout=120)
+    for w in alive:  # do not leave them to the next test
+        w.kill()
+    assert not alive
 
 
 def test_stage_cache_keys_misses_and_replacement(tmp_path):

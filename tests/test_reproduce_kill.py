@@ -29,7 +29,7 @@ from freewing.study.cache import StageCache
 MARK = b"\n<!-- B -->\n"
 
 
-def cli(*args, timeout=900):
+def cli(*args, timeout=2400):  # hang guard: a cold run, about 1 min idle on 2 cores
     return subprocess.run([sys.executable, "-m", "freewing", *map(str, args)],
                           capture_output=True, text=True, timeout=timeout)  # fmt: skip
 
@@ -131,7 +131,7 @@ def test_kill_9_leaves_one_complete_run(template, tmp_path):
     assert consistent(out) != "aircraft B"
     t0 = time.monotonic()
     proc, began = start(b_file, out)
-    proc.wait(timeout=900)
+    proc.wait(timeout=2400)  # hang guard, as cli()
     end = time.monotonic()
     assert proc.returncode == 0 and began is not None
     assert consistent(out) == "aircraft B"

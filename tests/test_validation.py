@@ -348,7 +348,7 @@ def test_workers_die_with_a_killed_coordinator(tmp_path, engine):
     proc = subprocess.Popen([sys.executable, str(script), engine], stdout=subprocess.PIPE,
                             stderr=subprocess.DEVNULL, text=True)  # fmt: skip
     assert proc.stdout.readline().strip() == "ready"
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600  # hang guard: the workers' start (seconds idle)
     kids = set()
     while time.monotonic() < deadline:  # both workers up (spawned lazily by some engines)
         kids = descendants(proc.pid)

@@ -43,8 +43,9 @@ def _compute_stage(name: str, aircraft):
 def _beside(cache, aircraft, todo):
     """{stage name: cached value or a Future of its StageResult} for the :data:`BESIDE`
     stages of ``todo``: those in the cache are loaded, the others submitted to a second
-    process (spawned: no state of this one is shared) if there are two cores, else left to
-    the main loop. Returns (values, pool or None)."""
+    process (spawned: no state of this one is shared; it ignores SIGINT and dies with this
+    process, even by SIGKILL: :func:`freewing.campaigns.lifetime.pool_worker_init`) if there
+    are two cores, else left to the main loop. Returns (values, pool or None)."""
     values, missing = {}, []
     for st in todo:
         if st.name in BESIDE:
@@ -58,7 +59,10 @@ def _beside(cache, aircraft, todo):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+    from ..campaigns.lifetime import pool_worker_init  # the worker dies with this process
+
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=pool_worker_init, initargs=(os.getpid(),))
     for name in missing:
         values[name] = pool.submit(_compute_stage, name, aircraft)
     return values, pool
@@ -74,6 +78,18 @@ def _paper() -> dict:
             "trim": {v.key: leaf(v) for v in TRIM},
             "claims": [{"key": c.key, "text": c.text, "ref": c.ref} for c in CLAIMS]}
 
+
+
+def _stop(pool) -> None:
+    """End the second process of an interrupted run at once: what it has not begun is
+    cancelled, what it computes is no longer wanted (an interrupted run writes nothing).
+    Without this the interpreter would wait at exit for its stage under way to finish."""
+    if pool is None:
+        return
+    workers = list((pool._processes or {}).values())  # no public call before Python 3.14
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in workers:
+        proc.terminate()
 
 
 @dataclass
@@ -116,8 +132,7 @@ def run_study(aircraft, meta: dict, cache_for: Callable, listener: Listener | No
             records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
             listener.finish(records[-1])
     except BaseException:
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+        _stop(pool)
         raise
     results = results_mod.build(meta, {k: v.data for k, v in outputs.items()})
     results["model"] = model_of(aircraft)
@@ -127,9 +142,11 @@ def run_study(aircraft, meta: dict, cache_for: Callable, listener: Listener | No
     try:  # the second process, if there is one, computes every other reading
         readings = run_readings(aircraft, {}, results, results["comparison"]["claims"],
                                 cache_for, listener, stage_data=done, pool=pool)
-    finally:
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+    except BaseException:
+        _stop(pool)
+        raise
+    if pool is not None:
+        pool.shutdown(wait=False)
     results["robustness"] = readings.table
     outputs["readings"] = StageResult({}, readings.figures)
     records.extend(readings.timings)
