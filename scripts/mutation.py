@@ -57,8 +57,9 @@ TESTS = {
     # issue 30: the newer rooms' statistics, weather summary, claims and mission metrics ...
     "newer": ["tests/test_criteria.py", "tests/test_stats_boundaries.py",
               "tests/test_mission_metrics.py", "tests/test_mission_weather.py"],
-    # ... and the mission's phase machine (a Numba kernel: run with the JIT off)
-    "maneuver": ["tests/test_mission_phases.py", "tests/test_mission.py"],
+    # ... and the mission's phase machine (a Numba kernel: run with the JIT off, where one
+    # mission costs about 15 s of CPU, so only the phase tests' three missions)
+    "maneuver": ["tests/test_mission_phases.py"],
 }  # fmt: skip
 #: What each target mutates (under src/freewing): a room, or a list of files.
 MODULES = {
