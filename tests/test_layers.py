@@ -122,11 +122,8 @@ def test_the_checker_sees_upward_imports(tmp_path):
 
 # --- issue 23: no import circle between two files of the package, inside a room or not -------
 
-#: Circles left for their owner to break, each a set of files (relative to the package). Issue
-#: 24's owner (helper H3) rewrites the weather store and removes this one; drop it at the merge.
-KNOWN_CIRCLES: tuple[frozenset[str], ...] = (
-    frozenset({"campaigns/weather.py", "campaigns/weather_store.py"}),
-)
+#: Circles tolerated, each a set of files (relative to the package): none.
+KNOWN_CIRCLES: tuple[frozenset[str], ...] = ()
 
 
 def _file_of(module: str, root: Path) -> Path | None:

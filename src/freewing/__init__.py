@@ -26,9 +26,10 @@ stays fast and never runs SymPy.
 Rooms (sub-packages and modules), lowest first; a room imports only from rooms below it
 (tests/test_layers.py checks every import, also those inside functions)::
 
-    errors -> io -> progress -> plotting -> environment -> validation -> config -> equations
-    -> aerodynamics -> core -> model -> control -> simulation -> analysis -> scenarios
-    -> campaigns -> claims -> rendering -> study -> report -> design -> cli -> __main__
+    errors -> quantities -> io -> store -> progress -> plotting -> environment -> validation
+    -> config -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis
+    -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design -> cli
+    -> __main__
 
 The report is four rooms, one job each: ``claims`` (what the paper says and how each claim is
 judged: a new claim touches only this room), ``rendering`` (the HTML page and the figures),
@@ -63,6 +64,9 @@ _EXPORTS = {
     "AlphaController": "freewing.control",
     "NzController": "freewing.control",
     "with_wing_damping": "freewing.control",
+    "StateSpaceController": "freewing.control",
+    "DesignPoint": "freewing.control",
+    "ControllerError": "freewing.control",
     # simulation
     "simulate": "freewing.simulation",
     "SimulationResult": "freewing.simulation",
