@@ -125,3 +125,90 @@ def test_flight_path_angle_and_load_at_each_transition(mission):
         i = ends[phase]
         assert nref[i] == pytest.approx(level, abs=1e-5), phase
         assert abs(nz[i] - level) < tracking, (phase, nz[i])
+
+
+def _schedule():
+    from freewing.scenarios.mission import MissionSpec
+    from freewing.scenarios.mission_flight import MissionSetup
+
+    return MissionSetup.build(MissionSpec())
+
+
+def test_each_hard_limit_ends_the_mission_just_beyond_it_and_not_at_it():
+    """The hard limits (maneuver._hard_limit), one at a time with every other far inside:
+    at the limit the run goes on, just beyond it it ends with that limit's code."""
+    from freewing.simulation.maneuver import END_REASONS, S, _hard_limit
+
+    sp = _schedule().sp.copy()
+    limits = {"floor": 100.0, "max_airspeed": 200.0, "max_dynamic_pressure": 20000.0,
+              "max_mach": 0.6, "max_load_factor": 3.0, "alpha_min": -0.3, "alpha_max": 0.3,
+              "wing_alpha_min": -0.2, "wing_alpha_max": 0.2, "theta_w_min": -0.4,
+              "theta_w_max": 0.4, "max_time": 100.0}
+    for k, v in limits.items():
+        sp[S[k]] = v
+
+    def code(t=10.0, alt=1000.0, V=150.0, q=10000.0, mach=0.4, n=1.0, alpha=0.0,
+             wing=(0.0, 0.0), theta_w=0.0):
+        y, out, diag = np.zeros(20), np.zeros(13), np.zeros(14)
+        y[2], y[6] = -alt, theta_w
+        out[0], out[1], out[8] = alpha, V, n
+        diag[2], diag[3], diag[4] = wing[0], wing[1], q
+        return END_REASONS[_hard_limit(t, y, out, diag, mach, sp)]
+
+    assert code() == "completed"  # 0: no limit crossed
+    eps = 1e-9
+    cases = [("altitude floor", "alt", 100.0, -eps), ("airspeed limit", "V", 200.0, eps),
+             ("dynamic-pressure limit", "q", 20000.0, eps), ("Mach limit", "mach", 0.6, eps),
+             ("load-factor limit", "n", 3.0, eps), ("fuselage-alpha limit", "alpha", 0.3, eps),
+             ("fuselage-alpha limit", "alpha", -0.3, -eps),
+             ("theta_w limit", "theta_w", 0.4, eps), ("theta_w limit", "theta_w", -0.4, -eps),
+             ("duration limit", "t", 100.0, eps)]
+    for reason, name, at, beyond in cases:
+        assert code(**{name: at}) == "completed", (reason, at)
+        assert code(**{name: at + beyond}) == reason, (reason, at + beyond)
+    for wing in ((0.2 + eps, 0.0), (0.0, 0.2 + eps), (-0.2 - eps, 0.0), (0.0, -0.2 - eps)):
+        assert code(wing=wing) == "wing-alpha limit", wing  # either half, either side
+    assert code(wing=(0.2, -0.2)) == "completed"
+
+
+@pytest.mark.parametrize(("V", "gamma_deg"), [(140.0, -45.0), (110.0, -30.0)])
+def test_pull_out_prediction_against_an_independent_point_mass(V, gamma_deg):
+    """maneuver.pull_out_prediction (semi-implicit Euler, 0.1 s) against scipy's solution of
+    the same point mass written here: d gamma/dt = (n - cos gamma) g/V, dV/dt = T/m - D/m -
+    g sin gamma, dh/dt = V sin gamma, D/m = (S/m) q (C_D0 + k C_L^2), C_L = n g/((S/m) q),
+    n the cosine ramp from the target to n_pull; to within the Euler method's 0.1 s step."""
+    from scipy.integrate import solve_ivp
+
+    from freewing.environment.atmosphere import isa
+    from freewing.simulation.maneuver import S, pull_out_prediction
+
+    setup = _schedule()
+    sp, s = setup.sp, setup.spec
+    alt, gamma = 2000.0, math.radians(gamma_deg)
+    tau = _ramp_time(s.target_g, s.n_pull, s.jerk)
+
+    def n_of(t):
+        x = min(max(t / tau, 0.0), 1.0)
+        return s.target_g + (s.n_pull - s.target_g) * 0.5 * (1.0 - math.cos(math.pi * x))
+
+    def rhs(t, z):
+        gam, v, h = z
+        q = 0.5 * isa(alt + h)[0] * v * v
+        cl = n_of(t) * G0 / (sp[S["area_over_mass"]] * q)
+        drag = sp[S["area_over_mass"]] * q * (sp[S["drag_cd0"]] + sp[S["drag_k"]] * cl * cl)
+        return [(n_of(t) - math.cos(gam)) * G0 / v,
+                sp[S["thrust_pull_out"]] / sp[S["mass"]] - drag - G0 * math.sin(gam),
+                v * math.sin(gam)]
+
+    def level(t, z):
+        return z[0] if t >= tau else -1.0
+
+    level.terminal, level.direction = True, 1
+    sol = solve_ivp(rhs, (0.0, 200.0), [gamma, V, 0.0], events=level, rtol=1e-10,
+                    atol=1e-10, max_step=0.05, dense_output=True)  # fmt: skip
+    lost = -sol.y[2].min()
+    peak = sol.y[1].max()
+    dh, vmax = pull_out_prediction(V, gamma, alt, G0, sp)
+    assert lost > 100.0 and peak > V  # a real pull-out: it dives and speeds up
+    assert dh == pytest.approx(lost, rel=0.03)
+    assert vmax == pytest.approx(peak, rel=0.01)
