@@ -251,7 +251,8 @@ def _check_limits(model: FreeWing, x, u: Inputs, vals: dict) -> None:
                        "rad"))  # fmt: skip
         checks.append(("hinge moment", u.hinge_moment, -lim.hinge_moment, lim.hinge_moment,
                        "N m"))  # fmt: skip
-    checks.append(("thrust", u.thrust, 0.0, model.aircraft.propulsion.max_thrust, "N"))
+    checks.append(("thrust", u.thrust, 0.0,
+                   model.aircraft.propulsion.thrust_available(-float(x[2])), "N"))
     if model.aerodynamics:
         d = model.diagnostics(x, u)
         lo, hi = np.radians(lim.wing_alpha_deg)

@@ -131,10 +131,23 @@ class Body(ConfigModel):
 
 class Propulsion(ConfigModel):
     """Thrust along the fuselage x axis through ``position`` [m] (fuselage axes from the
-    fuselage cg); max_thrust [N]."""
+    fuselage cg); max_thrust [N] at sea level (ISA); thrust_lapse_exponent [-]: the largest
+    thrust at density rho is max_thrust (rho / rho_0)^n (:meth:`thrust_available`). Default
+    n = 1: a turbojet's thrust, and a propeller's at constant speed (a piston engine's power),
+    proportional to density (J. D. Anderson, *Aircraft Performance and Design*, McGraw-Hill
+    1999, sec. 3.3-3.4); 0 holds the thrust at every altitude, about 0.7 suits a turbofan."""
 
     position: Vec3 = (0.0, 0.0, 0.0)
     max_thrust: Positive = 5000.0
+    thrust_lapse_exponent: float = Field(1.0, ge=0.0, le=2.0)
+
+    def thrust_available(self, altitude: float) -> float:
+        """Largest thrust (N) at geometric ``altitude`` (m, ISA, -2000..20000 m): max_thrust
+        (rho/rho_0)^n."""
+        from ..environment.atmosphere import isa_density_core
+
+        ratio = isa_density_core(float(altitude)) / isa_density_core(0.0)
+        return float(self.max_thrust * ratio**self.thrust_lapse_exponent)
 
 
 class Limits(ConfigModel):

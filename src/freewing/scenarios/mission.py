@@ -83,6 +83,12 @@ class MissionSpec:
     (:mod:`freewing.control.lateral`), and the turbulence has its v component. Turbulence:
     sigma (m/s, 0 = calm air), length_scale (m), seed; Dryden u, w (paper sec. IV.C) and v,
     sampled at gust_dt (s) along a northbound path, frozen field at the start airspeed.
+    climate: the turbulence of the standard at altitude (MIL-F-8785C,
+    :mod:`freewing.environment.turbulence_climate`) instead of a uniform field: sigma is
+    sigma_w at the start altitude, which fixes the turbulence level (its exceedance
+    probability there); sigma_u, sigma_v, sigma_w and the scale lengths follow that level's
+    values along the altitudes of the calm-air flight of the same mission (length_scale is
+    not used).
     """
 
     target_g: float = 0.0
@@ -110,6 +116,7 @@ class MissionSpec:
     length_scale: float = 300.0
     seed: int = 0
     gust_dt: float = 0.01
+    climate: bool = False
     aircraft: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
@@ -202,6 +209,13 @@ class MissionSpec:
         if not -2000.0 <= self.altitude <= 20000.0:
             raise ConfigError(f"altitude = {self.altitude:g} m outside the ISA model range "
                               "-2000..20000 m")  # fmt: skip
+        if self.climate:
+            from ..environment.turbulence_climate import MIN_ALTITUDE
+
+            if not self.floor_altitude >= MIN_ALTITUDE:
+                raise ConfigError(f"altitude floor {self.floor_altitude:g} m is below the "
+                                  f"turbulence model's range (>= {MIN_ALTITUDE:.4g} m, 10 ft)"
+                                  " that climate = True flies")  # fmt: skip
         speed = max_speed(self.aircraft, self.altitude)
         if self.airspeed >= speed * (1.0 - self.margin):
             raise ConfigError(f"airspeed = {self.airspeed:g} m/s is not below the speed limit "
@@ -236,7 +250,8 @@ def reachable_entry(spec: MissionSpec, dgamma: float = 0.002) -> dict:
     """The largest flight-path angle a pull-up at n_pull reaches before a limit, from a
     point-mass model: d gamma/dt = (n - cos gamma) g / V, dV/dt = (T - D)/m - g sin gamma with
     full thrust and the drag polar D = q S (C_D0 + k C_L^2), C_L = n W / (q S) (Anderson, *Aircraft
-    Performance and Design*, ch. 5), integrated in steps of gamma. Limits: the speed limits
+    Performance and Design*, ch. 5), integrated in steps of gamma; full thrust lapses with
+    density (:meth:`freewing.config.aero_sections.Propulsion.thrust_available`). Limits: the speed limits
     less the margin, and the wing's stall (C_L = n W / (q S) above C_L_alpha,w (alpha_w,max -
     alpha_0)). Returns {"gamma_max" rad, "limit": what stops it, "airspeed" m/s there}."""
     from ..aerodynamics.parameters import AERO_INDEX, aero_parameters_of
@@ -248,10 +263,11 @@ def reachable_entry(spec: MissionSpec, dgamma: float = 0.002) -> dict:
     k_ind = ap[AERO_INDEX["k_w"]]
     cl_max = ap[AERO_INDEX["CLa_w"]] * (math.radians(ac.limits.wing_alpha_deg[1])
                                         - ap[AERO_INDEX["alpha0_w"]])  # fmt: skip
-    m, g, n, T = ac.total_mass, 9.80665, spec.n_pull, ac.propulsion.max_thrust
+    m, g, n = ac.total_mass, 9.80665, spec.n_pull
     V, h, gam = spec.airspeed, spec.altitude, 0.0
     while gam < math.pi / 2 - dgamma:
         rho = isa_core(min(max(h, -2000.0), 20000.0))[0]
+        T = ac.propulsion.thrust_available(min(max(h, -2000.0), 20000.0))
         q = 0.5 * rho * V * V
         limit = None
         if n * m * g / (q * S) > cl_max:

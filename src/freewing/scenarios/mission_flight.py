@@ -6,6 +6,7 @@ and the result."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -97,6 +98,9 @@ class MissionSetup:
     sp: np.ndarray
     tail_delay: float
     trim: dict
+    #: (times s, altitudes m) of the calm-air flight (``spec.climate``: the turbulence follows
+    #: the standard's field of these altitudes), else None.
+    altitude_profile: tuple | None = None
 
     @classmethod
     def build(cls, spec: MissionSpec) -> MissionSetup:
@@ -149,7 +153,7 @@ class MissionSetup:
             "hinge_moment_per_g": hinge_per_g, "elevator_cl0": elevator_cl0,
             "elevator_per_cl": elevator_per_cl,
             "wing_loading": ac.total_mass * model.g / ac.wing.area,
-            "thrust_pull_up": ac.propulsion.max_thrust,
+            "thrust_pull_up": ac.propulsion.thrust_available(spec.altitude),
             "thrust_level": thrust_level,
             "thrust_pull_out": 0.0 if spec.pull_out_thrust is None else spec.pull_out_thrust,
             "level_time": spec.level_time, "recovery_time": spec.recovery_time,
@@ -173,8 +177,12 @@ class MissionSetup:
         sp = np.array([limits[k] for k in mv.SCHEDULE], float)
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]]
         trim_info.update(hinge_moment_per_g=hinge_per_g, thrust_level=thrust_level)
-        return cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
-                   trim_info)  # fmt: skip
+        setup = cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
+                    trim_info)  # fmt: skip
+        if not spec.climate:
+            return setup
+        calm = dataclasses.replace(setup, spec=spec.replace(sigma=0.0)).fly()
+        return dataclasses.replace(setup, altitude_profile=(calm.time, calm["altitude"]))
 
     def gust_record(self, seed: int | None = None) -> np.ndarray:
         """(k, 3) NED wind (m/s) at spacing gust_dt for the whole mission: Dryden u (north,
@@ -183,9 +191,28 @@ class MissionSetup:
         s = self.spec
         if s.sigma == 0.0:
             return np.zeros((0, 3))
+        seed = s.seed if seed is None else seed
+        if s.climate:
+            return self._climate_record(seed)
         turb = Dryden(length_scale=s.length_scale, sigma=s.sigma, airspeed=s.airspeed,
                       sigma_v=s.sigma if s.lateral else 0.0)  # fmt: skip
-        rec = turb.sample(s.max_time + 1.0, s.gust_dt, s.seed if seed is None else seed)
+        rec = turb.sample(s.max_time + 1.0, s.gust_dt, seed)
+        return np.ascontiguousarray(rec)
+
+    def _climate_record(self, seed) -> np.ndarray:
+        """The standard's field at the altitudes of the calm flight (``spec.climate``): the
+        level whose sigma_w at the start is ``spec.sigma``
+        (:func:`freewing.environment.turbulence_climate.field_along`); after the calm
+        flight's end its last altitude."""
+        from ..environment.turbulence_climate import exceedance_probability, field_along
+
+        s = self.spec
+        level = exceedance_probability(s.sigma, s.altitude)
+        t = Dryden.sample_times(s.max_time + 1.0, s.gust_dt)
+        h = np.interp(t, *self.altitude_profile)
+        rec = field_along(h, level, s.airspeed, s.gust_dt, seed)
+        if not s.lateral:
+            rec[:, 1] = 0.0
         return np.ascontiguousarray(rec)
 
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
