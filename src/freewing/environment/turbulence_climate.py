@@ -61,8 +61,8 @@ from numba import njit
 from freewing.errors import ConfigError
 
 __all__ = ["MAX_ALTITUDE", "MIN_ALTITUDE", "POE_ALTITUDES_FT", "POE_PROBABILITIES",
-           "POE_SIGMA_FT_S", "TurbulenceField", "W20_LEVELS_KT", "exceedance_probability",
-           "field_along", "low_altitude_field", "medium_high_sigma", "sigma_w",
+           "POE_SIGMA_FT_S", "FieldProfile", "TurbulenceField", "W20_LEVELS_KT", "exceedance_probability",
+           "field_along", "field_profile", "low_altitude_field", "medium_high_sigma", "sigma_w",
            "turbulence_field", "turbulence_level", "turbulence_probability",
            "varying_record_core", "w20_at_probability"]  # fmt: skip
 
@@ -267,16 +267,29 @@ L_BIN = 0.02
 ALTITUDE_STEP = 5.0
 
 
-def field_along(altitudes, probability: float, airspeed: float, dt: float, seed):
-    """Gust record (n, 3) of (u, v, w) in m/s at spacing ``dt`` (s) for a flight through
-    ``altitudes`` (n,) (m) in turbulence level ``probability``, at ``airspeed`` (m/s, frozen
-    field). The unit-intensity Dryden filters (:class:`~.turbulence.Dryden`, exact
-    discretisation) run with the scale lengths of the altitude of each sample, binned to
-    :data:`L_BIN` relative width (a bin's filter has its samples' mean L; the state carries
-    over at a switch),
-    the field evaluated every :data:`ALTITUDE_STEP` m and linear between; their output is scaled by the sample's sigma_u, sigma_v, sigma_w. With a constant
-    field it is :meth:`Dryden.sample` of that field's spectra: the same draws (``seed``: int
-    or Generator, ``rng.standard_normal((n, 5))``) give the unit record scaled."""
+class FieldProfile(NamedTuple):
+    """The deterministic part of :func:`field_along`: the unit filters' arrays (P_chol of the
+    first sample's filter, Ad and Q_chol stacked per scale-length bin, C), the bin of each
+    sample and its (sigma_u, sigma_v, sigma_w) (m/s)."""
+
+    P_chol: np.ndarray
+    Ad: np.ndarray
+    Q_chol: np.ndarray
+    C: np.ndarray
+    index: np.ndarray
+    scale: np.ndarray
+
+    def record(self, seed) -> np.ndarray:
+        """Gust record (n, 3) of the draws ``rng.standard_normal((n, 5))`` of ``seed``."""
+        noise = np.random.default_rng(seed).standard_normal((len(self.index),
+                                                             self.Ad.shape[1]))  # fmt: skip
+        return varying_record_core(self.P_chol, self.Ad, self.Q_chol, self.C, self.index,
+                                   self.scale, noise)  # fmt: skip
+
+
+def field_profile(altitudes, probability: float, airspeed: float, dt: float) -> FieldProfile:
+    """:class:`FieldProfile` of a flight through ``altitudes`` (n,) (m) sampled every ``dt``
+    (s) at ``airspeed`` (m/s) in turbulence level ``probability`` (:func:`field_along`)."""
     from freewing.environment.turbulence import Dryden
 
     h = np.clip(np.asarray(altitudes, dtype=float), MIN_ALTITUDE, MAX_ALTITUDE)
@@ -286,19 +299,31 @@ def field_along(altitudes, probability: float, airspeed: float, dt: float, seed)
     values = np.column_stack([np.interp(h, grid, col) for col in table.T])
     scale, lengths = values[:, :3], values[:, 3:]
     key = np.round(np.log(lengths) / math.log1p(L_BIN)).astype(np.int64)
-    uniq, index = np.unique(key, axis=0, return_inverse=True)
+    _, index = np.unique(key, axis=0, return_inverse=True)
+    index = np.ascontiguousarray(index.ravel())
     kernels = []
-    for b in range(len(uniq)):
-        L = lengths[index.ravel() == b].mean(axis=0)
+    for b in range(int(index.max()) + 1):
+        L = lengths[index == b].mean(axis=0)
         kernels.append(Dryden(length_scale=L[2], sigma=1.0, airspeed=airspeed, L_u=L[0],
                               L_v=L[1]).kernel_arrays(dt))  # fmt: skip
-    P0 = kernels[int(index[0])].P_chol
-    Ad = np.ascontiguousarray(np.stack([k.Ad for k in kernels]))
-    Lq = np.ascontiguousarray(np.stack([k.Q_chol for k in kernels]))
-    C = np.ascontiguousarray(kernels[0].C)
-    noise = np.random.default_rng(seed).standard_normal((len(h), Ad.shape[1]))
-    return varying_record_core(P0, Ad, Lq, C, np.ascontiguousarray(index.ravel()),
-                               np.ascontiguousarray(scale), noise)  # fmt: skip
+    return FieldProfile(kernels[int(index[0])].P_chol,
+                        np.ascontiguousarray(np.stack([k.Ad for k in kernels])),
+                        np.ascontiguousarray(np.stack([k.Q_chol for k in kernels])),
+                        np.ascontiguousarray(kernels[0].C), index,
+                        np.ascontiguousarray(scale))  # fmt: skip
+
+
+def field_along(altitudes, probability: float, airspeed: float, dt: float, seed):
+    """Gust record (n, 3) of (u, v, w) in m/s at spacing ``dt`` (s) for a flight through
+    ``altitudes`` (n,) (m) in turbulence level ``probability``, at ``airspeed`` (m/s, frozen
+    field). The unit-intensity Dryden filters (:class:`~.turbulence.Dryden`, exact
+    discretisation) run with the scale lengths of the altitude of each sample, binned to
+    :data:`L_BIN` relative width (a bin's filter has its samples' mean L; the state carries
+    over at a switch), the field evaluated every :data:`ALTITUDE_STEP` m and linear between;
+    their output is scaled by the sample's sigma_u, sigma_v, sigma_w. With a constant field it
+    is :meth:`Dryden.sample` of that field's spectra: the same draws (``seed``: int or
+    Generator, ``rng.standard_normal((n, 5))``) give the unit record scaled."""
+    return field_profile(altitudes, probability, airspeed, dt).record(seed)
 
 
 @njit(cache=True)

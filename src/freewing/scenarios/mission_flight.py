@@ -7,6 +7,7 @@ and the result."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -36,6 +37,11 @@ EXTRA_NAMES: tuple[str, ...] = mv.EXTRA_NAMES
 _INTEGRATOR_END = {0: "duration limit", loop.NONFINITE: "non-finite",
                    loop.ATMOSPHERE: "atmosphere", loop.AIRSPEED: "airspeed too low",
                    loop.BUDGET: "step budget", loop.STEP_SIZE: "step size"}  # fmt: skip
+
+
+#: Field profiles of climate missions (:meth:`MissionSetup.gust_record`) by sigma, start,
+#: airspeed, steps and calm altitude profile: the runs of one sigma share it.
+_PROFILES: dict = {}
 
 
 @dataclass
@@ -204,13 +210,20 @@ class MissionSetup:
         level whose sigma_w at the start is ``spec.sigma``
         (:func:`freewing.environment.turbulence_climate.field_along`); after the calm
         flight's end its last altitude."""
-        from ..environment.turbulence_climate import exceedance_probability, field_along
+        from ..environment.turbulence_climate import exceedance_probability, field_profile
 
         s = self.spec
-        level = exceedance_probability(s.sigma, s.altitude)
-        t = Dryden.sample_times(s.max_time + 1.0, s.gust_dt)
-        h = np.interp(t, *self.altitude_profile)
-        rec = field_along(h, level, s.airspeed, s.gust_dt, seed)
+        key = (s.sigma, s.altitude, s.airspeed, s.gust_dt, s.max_time,
+               hashlib.sha256(self.altitude_profile[1].tobytes()).hexdigest())  # fmt: skip
+        profile = _PROFILES.get(key)
+        if profile is None:
+            if len(_PROFILES) >= 64:
+                _PROFILES.clear()
+            level = exceedance_probability(s.sigma, s.altitude)
+            t = Dryden.sample_times(s.max_time + 1.0, s.gust_dt)
+            h = np.interp(t, *self.altitude_profile)
+            profile = _PROFILES[key] = field_profile(h, level, s.airspeed, s.gust_dt)
+        rec = profile.record(seed)
         if not s.lateral:
             rec[:, 1] = 0.0
         return np.ascontiguousarray(rec)
