@@ -49,9 +49,30 @@ from ..scenarios.mission import CONTROLS, MissionSpec
 from .stats import mean_interval, proportion_interval
 from .weather import BANDS, WEATHER_DT, WEATHER_MAX_TIME, WeatherSpec, delivered, run_weather
 
-#: Default sigma nodes (m/s): geometric, finest where the +-0.01 g and +-0.05 g bands are lost.
-DEFAULT_NODES = (0.02, 0.03, 0.045, 0.065, 0.09, 0.12, 0.16, 0.22, 0.3, 0.45, 0.7, 1.0, 1.5,
-                 2.2, 3.0)  # fmt: skip
+#: Largest probability of one stratum of :func:`balanced_nodes` (the grid's part of the
+#: interval is at most about this).
+STRATUM_WEIGHT = 0.02
+#: Largest sigma node of :func:`balanced_nodes`, m/s (no design delivers beyond).
+SIGMA_MAX = 3.0
+
+
+def balanced_nodes(altitude: float, weight: float = STRATUM_WEIGHT,
+                   sigma_max: float = SIGMA_MAX) -> tuple[float, ...]:
+    """Sigma nodes (m/s) at ``altitude`` (m) whose strata have probability ``weight`` each:
+    sigma_w of the levels P0 - weight, P0 - 2 weight, ... (P0 = P(any turbulence)), up to
+    ``sigma_max`` (the last node; the tail beyond is bounded by it)."""
+    from ..environment.turbulence_climate import (
+        exceedance_probability,
+        sigma_w,
+        turbulence_probability,
+    )
+
+    if not 0.0 < weight < 1.0:
+        raise ConfigError(f"weight = {weight!r} must be a probability within (0, 1)")
+    p0 = turbulence_probability(altitude)
+    p_end = exceedance_probability(sigma_max, altitude)
+    nodes = [sigma_w(altitude, p) for p in np.arange(p0 - weight, p_end, -weight)]
+    return tuple(sorted({round(s, 6) for s in nodes if 0.0 < s < sigma_max} | {sigma_max}))
 
 
 def availability_mission(**changes) -> MissionSpec:
@@ -65,7 +86,7 @@ def availability_mission(**changes) -> MissionSpec:
 @dataclass(frozen=True, eq=False)
 class AvailabilitySpec:
     """An availability estimate at ``mission.altitude``: ``runs`` turbulence realisations per
-    sigma node (m/s, ``nodes``) and case (control designs of :data:`CONTROLS`), root ``seed``;
+    sigma node (m/s, ``nodes``; None: :func:`balanced_nodes` of the altitude) and case (control designs of :data:`CONTROLS`), root ``seed``;
     a flight delivers ``threshold_s`` s within +-``tolerance`` g (0.01 or 0.05, the bands the
     mission measures); ``level``: confidence of the interval; ``controller``: a designed
     controller flown instead of the paper's loops (passed to the weather campaign)."""
@@ -76,7 +97,7 @@ class AvailabilitySpec:
     cases: tuple[str, ...] = ("alpha+nz",)
     threshold_s: float = 10.0
     tolerance: float = 0.01
-    nodes: tuple[float, ...] = DEFAULT_NODES
+    nodes: tuple[float, ...] | None = None
     level: float = 0.95
     controller: object = None
 
@@ -103,6 +124,8 @@ class AvailabilitySpec:
             raise ConfigError(f"threshold_s = {self.threshold_s!r} s must be > 0")
         if not 0.0 < float(self.level) < 1.0:
             raise ConfigError(f"level = {self.level!r} must be a probability within (0, 1)")
+        if self.nodes is None:
+            put(self, "nodes", balanced_nodes(h))
         nodes = tuple(sorted({float(s) for s in self.nodes}))
         if not nodes or not all(math.isfinite(s) and s > 0.0 for s in nodes):
             raise ConfigError(f"nodes = {self.nodes!r} must be finite sigmas > 0 m/s")
@@ -121,9 +144,9 @@ class AvailabilitySpec:
 
     def _weather(self, sigmas, runs) -> WeatherSpec:
         extra = {} if self.controller is None else {"controller": self.controller}
+        # the rows do not depend on the quality target: one campaign serves every target
         return WeatherSpec(mission=self.mission, sigmas=sigmas, runs=runs, seed=self.seed,
-                           cases=self.cases, threshold_s=self.threshold_s,
-                           tolerance=self.tolerance, **extra)  # fmt: skip
+                           cases=self.cases, **extra)
 
     def weather(self) -> WeatherSpec:
         """The weather campaign of the sigma nodes."""
@@ -230,7 +253,10 @@ def bracket(lower, upper, level: float, extremes: tuple[float, float] | None = N
     lo, hi = mean_interval(lower, level), mean_interval(upper, level)
     a = lo["ci"][0] if len(lower) > 1 else m_lo
     b = hi["ci"][1] if len(upper) > 1 else m_hi
-    return {"estimate": 0.5 * (m_lo + m_hi), "ci": [min(a, m_lo), max(b, m_hi)],
+    a, b = min(a, m_lo), max(b, m_hi)
+    if extremes is not None:  # a probability: within the possible range
+        a, b = max(a, extremes[0]), min(b, extremes[1])
+    return {"estimate": 0.5 * (m_lo + m_hi), "ci": [a, b],
             "lower_bound_mean": m_lo, "upper_bound_mean": m_hi, "grid_gap": m_hi - m_lo}
 
 

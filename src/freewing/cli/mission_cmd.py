@@ -31,6 +31,8 @@ ALTITUDE = typer.Option(1500.0, "--altitude", help="Altitude of the start [m].")
 FLOOR = typer.Option(None, "--floor", help="Altitude floor [m] (default: the aircraft's "
                      "envelope.min_altitude).")
 JERK = typer.Option(1.0, "--jerk", help="Largest load-factor rate of the transitions [g/s].")
+CONTROLLER = typer.Option(None, "--controller", help="Designed controller file "
+                          "(controller.json) flown instead of the paper's loops.")
 
 
 def _spec(config, **kw):
@@ -149,7 +151,8 @@ def plan_cmd(
     control: str = typer.Option("alpha+nz", "--control", help="none, alpha, alpha+nz or "
                                 "fixed."),
     speeds: str = typer.Option("80,90,100,110,120,130", "--speeds", help="Start airspeeds "
-                               "[m/s], comma-separated."),
+                               "[m/s], comma-separated (with --altitudes: equivalent "
+                               "airspeeds, default 70,80,90,100)."),
     angles_deg: str = typer.Option("30,40,45,50,60,70", "--angles-deg", help="Entry angles "
                                    "[deg], comma-separated."),
     n_pull: float = N_PULL,
@@ -157,10 +160,24 @@ def plan_cmd(
     floor: float | None = FLOOR,
     jerk: float = JERK,
     out: Path = typer.Option(Path("."), "--out", help="Folder for plan.png and plan.csv."),
+    altitudes: str | None = typer.Option(None, "--altitudes", help="Plan over these start "
+                                         "altitudes [m], comma-separated: per altitude the "
+                                         "best calm-air entry (--speeds as equivalent "
+                                         "airspeeds), its availability over the turbulence "
+                                         "climatology and the expected reduced-g time."),
+    cases: str = typer.Option("alpha+nz", "--cases", help="With --altitudes: the control "
+                              "designs (all, or some of none, alpha, alpha+nz, fixed)."),
+    runs: int = typer.Option(20, "--runs", help="With --altitudes: runs per sigma node."),
+    controller: Path | None = CONTROLLER,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
-    mission), the ballistic bound beside it, and the best plan within the limits."""
+    mission), the ballistic bound beside it, and the best plan within the limits; with
+    --altitudes, where to fly: availability and expected time per altitude."""
+    if altitudes is not None:
+        _plan_altitudes(config, target, out, altitudes, cases, runs, speeds, angles_deg,
+                        n_pull, controller, json_out)
+        return
     import pandas as pd
 
     from ..io import atomic_write
@@ -281,3 +298,152 @@ def weather_cmd(
         con.print(f"{case}: P >= {spec.level:g} up to {sig(c['sigma_available'])} (95 % "
                   f"lower bound: up to {sig(c['sigma_available_lower_bound'])})")
     con.print(f"folder {res.folder}; figure {', '.join(str(p) for p in res.figures)}")
+
+
+def _controller(path: Path | None):
+    """The designed controller of ``--controller FILE`` (the controller block, issue 27)."""
+    if path is None:
+        return None
+    try:
+        from ..control.statespace import StateSpaceController
+    except ImportError:
+        raise ConfigError(f"--controller {path}: designed controllers need the controller "
+                          "block (freewing.control.statespace, issue 27), not in this "
+                          "version") from None  # fmt: skip
+    return StateSpaceController.from_file(path)
+
+
+def _engine(serial: bool, processes: bool) -> str:
+    if serial and processes:
+        raise ConfigError("choose one of --serial, --processes")
+    return "serial" if serial else "processes" if processes else "auto"
+
+
+SERIAL = typer.Option(False, "--serial", help="Everything in this process.")
+PROCESSES = typer.Option(False, "--processes", help="Local process pool (no Dask).")
+
+
+@mission_app.command("availability")
+def availability_cmd(
+    config: Path | None = CONFIG_OPTION,
+    altitude: float = typer.Option(..., "--altitude", help="Altitude of the start [m]: the "
+                                   "turbulence of MIL-F-8785C there and along the mission."),
+    runs: int = typer.Option(40, "--runs", help="Turbulence realisations per sigma node and "
+                             "case (more runs later extend a campaign)."),
+    controller: Path | None = CONTROLLER,
+    cases: str = typer.Option("alpha+nz", "--cases", help="all, or some of none, alpha, "
+                              "alpha+nz, fixed (comma-separated)."),
+    target: str = TARGET,
+    threshold_s: float = typer.Option(10.0, "--threshold-s", help="Time within the band a "
+                                      "flight must give to deliver [s]."),
+    tolerance: float = typer.Option(0.01, "--tolerance", help="Quality band [g]: 0.01 or "
+                                    "0.05."),
+    airspeed: float | None = typer.Option(None, "--airspeed", help="Start true airspeed "
+                                          "[m/s] (default: the fastest of 100, 90, 80, 70, "
+                                          "60 m/s equivalent airspeed whose entry the "
+                                          "envelope allows at the altitude)."),
+    gamma_entry_deg: float = GAMMA,
+    n_pull: float = N_PULL,
+    weight: float = typer.Option(0.02, "--stratum-weight", help="Probability of each sigma "
+                                 "stratum (the grid's share of the interval)."),
+    seed: int = typer.Option(0, "--seed", help="Root seed."),
+    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
+                                    "./mission-availability-<altitude>); run again to "
+                                    "continue it."),
+    serial: bool = SERIAL,
+    processes: bool = PROCESSES,
+    workers: int | None = typer.Option(None, "--workers", help="Worker processes."),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+    json_out: bool = JSON_OPTION,
+) -> None:
+    """Availability at one altitude over the MIL-F-8785C turbulence climatology: the fraction
+    of the flights scheduled that give >= T s within the band, with its 95 % interval, and
+    the expected time within the band per flight [s]."""
+    from ..campaigns.availability import (
+        AvailabilitySpec,
+        availability_mission,
+        balanced_nodes,
+        run_availability,
+    )
+    from ..campaigns.availability_plan import entry_airspeed
+
+    ac = load_aircraft(config)
+    ctrl = _controller(controller)
+    mission = availability_mission(aircraft=ac, altitude=altitude, target_g=target,
+                                   gamma_entry_deg=gamma_entry_deg, n_pull=n_pull)
+    v = entry_airspeed(mission) if airspeed is None else airspeed
+    mission = mission.replace(airspeed=v)
+    spec = AvailabilitySpec(mission=mission, runs=runs, seed=seed, cases=_cases(cases),
+                            threshold_s=threshold_s, tolerance=tolerance,
+                            nodes=balanced_nodes(altitude, weight), controller=ctrl)
+    folder = out or Path(f"mission-availability-{altitude:g}")
+    res = run_availability(spec, folder, engine=_engine(serial, processes), workers=workers,
+                           progress=progress and not json_out)  # fmt: skip
+    s = res.summary
+    if json_out:
+        print_json({"folder": str(res.folder), "complete": res.complete,
+                    "computed": res.computed, "timing": res.timing, "spec": spec.as_dict(),
+                    "summary": s},
+                   units={"altitude_m": "m", "expected_time_s": "s", "availability": "-",
+                          "nodes": "m/s (sigma_w at the start)", "airspeed": "m/s"})
+        return
+    con = console()
+    con.print(f"altitude {altitude:g} m, start {v:.1f} m/s, gamma_entry {gamma_entry_deg:g} "
+              f"deg: P(any turbulence) = {s['turbulence_probability']:.3f}; "
+              f"{len(spec.nodes)} sigma nodes x {runs} runs")
+    for case, c in s["cases"].items():
+        a, t = c["availability"], c["expected_time_s"]
+        con.print(f"{case}: availability {a['estimate']:.3f} [{a['ci'][0]:.3f}, "
+                  f"{a['ci'][1]:.3f}] (grid share {a['grid_gap']:.3f}); expected "
+                  f"{t['estimate']:.2f} s within +-{tolerance:g} g per flight [{t['ci'][0]:.2f}, "
+                  f"{t['ci'][1]:.2f}] (calm air {c['calm_time_s']:.2f} s)")
+    con.print(f"folder {res.folder}; {res.computed} missions flown in "
+              f"{res.timing['wall_s']:.1f} s")
+
+
+def _plan_altitudes(config, target, out, altitudes, cases, runs, speeds, angles_deg, n_pull,
+                    controller, json_out):
+    from ..campaigns.availability_plan import (
+        DEFAULT_EAS,
+        plan_altitudes,
+        plot_plan_altitudes,
+    )
+
+    eas = DEFAULT_EAS if speeds == "80,90,100,110,120,130" else _floats(speeds, "--speeds")
+    if not out.is_dir():
+        raise ConfigError(f"--out {out}: folder does not exist")
+    result = plan_altitudes(out / "availability", _floats(altitudes, "--altitudes"),
+                            _cases(cases), runs, eas, _floats(angles_deg, "--angles-deg"),
+                            controller=_controller(controller),
+                            mission={"aircraft": load_aircraft(config), "target_g": target,
+                                     "n_pull": n_pull},
+                            progress=not json_out)  # fmt: skip
+    png = plot_plan_altitudes(result, out / "plan-altitudes.png")
+    if json_out:
+        print_json({**result, "files": [str(png)]})
+        return
+    from rich.table import Table
+
+    con = console()
+    for case, c in result["cases"].items():
+        t = Table(title=f"Where to fly ({case}): best calm entry per altitude, availability "
+                        f"and expected time within +-{result['tolerance_g']:g} g")
+        for col in ("h [m]", "V [m/s]", "gamma [deg]", "calm [s]", "availability",
+                    "expected [s]"):  # fmt: skip
+            t.add_column(col, justify="right")
+        for r in c["rows"]:
+            if r["status"] != "planned":
+                t.add_row(f"{r['altitude_m']:g}", "-", "-", "-", r["status"], "-")
+                continue
+            a, e = r["availability_ci"], r["expected_time_ci"]
+            t.add_row(f"{r['altitude_m']:g}", f"{r['airspeed']:.1f}",
+                      f"{r['gamma_entry_deg']:g}", f"{r['calm_time_s']:.2f}",
+                      f"{r['availability']:.3f} [{a[0]:.3f}, {a[1]:.3f}]",
+                      f"{r['expected_time_s']:.2f} [{e[0]:.2f}, {e[1]:.2f}]")
+        con.print(t)
+        b = c["best"]
+        con.print("no altitude gives a plan" if b is None else
+                  f"fly at {b['altitude_m']:g} m, {b['airspeed']:.1f} m/s, gamma_entry "
+                  f"{b['gamma_entry_deg']:g} deg: {b['expected_time_s']:.2f} s expected per "
+                  f"flight, availability {b['availability']:.3f}")
+    con.print(f"wrote {png}")
