@@ -2,8 +2,9 @@
 the gust velocities to the specific accelerations, their power spectral densities in Dryden
 turbulence, and the variances, each computed two independent ways.
 
-Configurations (:data:`CONFIGURATIONS`), all trimmed at the same condition with the thrust held
-at its trim value:
+Configurations (:data:`CONFIGURATIONS`), all trimmed at the same condition, thrust frozen at its
+trim value (the reading of the paper's Fig. 10) or holding n_x (``thrust="held"``, the paper's
+trajectories' thrust compensating drag, :class:`freewing.control.thrust.ThrustNxController`):
 
 - ``fixed``: the wing locked at its trim deflection;
 - ``free``: the free wing, uncontrolled;
@@ -40,14 +41,22 @@ from scipy.linalg import block_diag, schur, solve_continuous_lyapunov
 
 from ..aerodynamics.parameters import AERO_INDEX
 from ..control import AlphaController, NzController, with_wing_damping
+from ..control.thrust import ThrustNxController
 from ..environment.turbulence import Dryden
-from ..errors import FreewingError
+from ..errors import ConfigError, FreewingError
 from .linearize import linearize, longitudinal
 from .study import free_and_fixed
 
 CONFIGURATIONS = ("fixed", "free", "free+alpha", "free+alpha+moment")
 GUSTS = ("u", "w")
 RESPONSES = ("n_x", "n_z")
+#: How thrust acts in the gust analysis: "frozen" at trim (the paper's Fig. 10 as reproduced)
+#: or "held" (thrust holds n_x, :class:`freewing.control.thrust.ThrustNxController`).
+THRUST_READINGS = ("frozen", "held")
+#: Lowest frequency a reduced-g arc resolves, rad/s: 2 pi / 20 s, the arc of the reference
+#: mission (docs/mission.md, 21 s); the variance "a flight sees" is the PSD integral above it
+#: (:func:`band_variance_table`).
+FLIGHT_BAND = 2.0 * np.pi / 20.0
 PADE_ORDER = 4
 PADE_SECTIONS = 4
 #: Relative gust input into a neutral mode below which it counts as unexcited (the
@@ -241,9 +250,17 @@ def gust_models(
     alpha: AlphaController | None = None,
     nz: NzController | None = None,
     turbulence: Dryden | None = None,
+    thrust: str = "frozen",
 ) -> GustModels:
     """Build the four closed-loop configurations (controller gains: paper Table 2 unless
-    given) and the gust field (paper: L = 300 m, sigma = 1 m/s, isotropic)."""
+    given) and the gust field (paper: L = 300 m, sigma = 1 m/s, isotropic). ``thrust``
+    (:data:`THRUST_READINGS`): "frozen" at trim (the reading of the paper's Fig. 10), or
+    "held": thrust holds n_x in every configuration
+    (:class:`freewing.control.thrust.ThrustNxController`, the paper's trajectories' "thrust
+    compensating drag")."""
+    if thrust not in THRUST_READINGS:
+        raise ConfigError(f"thrust = {thrust!r} is unknown: expected one of "
+                          f"{', '.join(THRUST_READINGS)}")  # fmt: skip
     (free, t_free), (fixed, t_fixed) = free_and_fixed(aircraft, airspeed, altitude)
     damped = with_wing_damping(free, damping_factor, t_free.state, t_free.inputs)
     alpha = alpha or AlphaController()
@@ -253,11 +270,12 @@ def gust_models(
     plant_free = longitudinal(linearize(damped, t_free))
     plant_fixed = longitudinal(linearize(fixed, t_fixed))
     ca, cn = alpha.state_space(), nz.state_space()
+    ct = [ThrustNxController.for_aircraft(aircraft).state_space()] if thrust == "held" else []
     systems = {
-        "fixed": closed_loop(plant_fixed, [], inputs, outputs),
-        "free": closed_loop(plant_free, [], inputs, outputs),
-        "free+alpha": closed_loop(plant_free, [ca], inputs, outputs),
-        "free+alpha+moment": closed_loop(plant_free, [ca, cn], inputs, outputs),
+        "fixed": closed_loop(plant_fixed, ct, inputs, outputs),
+        "free": closed_loop(plant_free, ct, inputs, outputs),
+        "free+alpha": closed_loop(plant_free, [ca, *ct], inputs, outputs),
+        "free+alpha+moment": closed_loop(plant_free, [ca, cn, *ct], inputs, outputs),
     }
     delay = damped.arrays.ap[AERO_INDEX["downwash_arm"]] / airspeed
     turb = turbulence or Dryden(length_scale=300.0, sigma=1.0, airspeed=airspeed)
@@ -287,4 +305,26 @@ def variance_table(models: GustModels) -> list[dict]:
                 "var_nz_psd": models.variance_psd(conf, gust, "n_z"),
                 "var_nz_lyapunov": lyapunov(conf, gust, "n_z"),
             })  # fmt: skip
+    return rows
+
+
+def band_variance_table(models: GustModels, omega_min: float = FLIGHT_BAND) -> list[dict]:
+    """One row per configuration and gust component: the n_x and n_z variances (g^2) of the
+    PSD integral over omega >= ``omega_min`` (rad/s; default :data:`FLIGHT_BAND`), what a
+    flight of 2 pi / omega_min s sees (slower motion is a trend over one arc, not a
+    fluctuation), beside the whole variance (:func:`variance_table`, PSD route). An unstable
+    configuration is NaN."""
+    w = INTEGRATION_GRID[INTEGRATION_GRID >= omega_min]
+    weights = np.zeros_like(w)
+    weights[1:] += 0.5 * np.diff(w)
+    weights[:-1] += 0.5 * np.diff(w)
+    unstable = unstable_configurations(models)
+    rows = []
+    for conf in CONFIGURATIONS:
+        for gust in GUSTS:
+            row = {"configuration": conf, "gust": gust, "omega_min_rad_s": float(omega_min)}
+            for resp, key in (("n_x", "var_nx_band"), ("n_z", "var_nz_band")):
+                row[key] = (float("nan") if conf in unstable
+                            else float(weights @ models.psd(conf, gust, resp, w)))
+            rows.append(row)
     return rows

@@ -144,6 +144,10 @@ class AvailabilitySpec:
 
     def _weather(self, sigmas, runs) -> WeatherSpec:
         extra = {} if self.controller is None else {"controller": self.controller}
+        if extra and "controller" not in {f.name for f in fields(WeatherSpec)}:
+            raise ConfigError("controller: this weather campaign flies only the paper's loops "
+                              "(designed controllers arrive with the controller block, "
+                              "issue 27)")  # fmt: skip
         # the rows do not depend on the quality target: one campaign serves every target
         return WeatherSpec(mission=self.mission, sigmas=sigmas, runs=runs, seed=self.seed,
                            cases=self.cases, **extra)

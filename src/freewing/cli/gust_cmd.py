@@ -28,13 +28,20 @@ DAMPING_OPTION = typer.Option(
 )  # fmt: skip
 
 
-def _models(config, damping_factor):
+THRUST_OPTION = typer.Option(
+    "held", "--thrust",
+    help="held: thrust holds n_x (the paper's trajectories: thrust compensates drag); frozen: "
+         "thrust at trim (the reading of the paper's Fig. 10, as `freewing reproduce` shows).",
+)  # fmt: skip
+
+
+def _models(config, damping_factor, thrust="frozen"):
     """The gust models and a one-line note on every unstable closed loop (stderr)."""
     from ..analysis.spectra import gust_models, unstable_configurations
     from ..validation import number
 
     number("--damping-factor", damping_factor, 0.0, 1e4, low_open=True)
-    models = gust_models(load_aircraft(config), damping_factor=damping_factor)
+    models = gust_models(load_aircraft(config), damping_factor=damping_factor, thrust=thrust)
     unstable = unstable_configurations(models)
     for name, eig in unstable.items():
         typer.echo(f"note: configuration {name!r} has an unstable mode (eigenvalue "
@@ -67,27 +74,38 @@ def psd(
 def variance(
     config: Path | None = CONFIG_OPTION,
     damping_factor: float = DAMPING_OPTION,
+    thrust: str = THRUST_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Variances of n_x and n_z [g^2] per configuration and gust component, by integrating
-    the PSD and by the Lyapunov equation."""
-    from ..analysis.spectra import variance_table
+    the PSD and by the Lyapunov equation, and within the band a 20 s arc sees (omega >=
+    2 pi / 20 s)."""
+    from ..analysis.spectra import band_variance_table, variance_table
 
-    models, unstable = _models(config, damping_factor)
-    rows = variance_table(models)
+    models, unstable = _models(config, damping_factor, thrust)
+    rows, band = variance_table(models), band_variance_table(models)
     if json_out:
-        print_json({"variances": rows,
+        print_json({"thrust": thrust, "variances": rows, "band_variances": band,
                     "unstable": {k: [v.real, v.imag] for k, v in unstable.items()}},
-                   units={**VARIANCE_UNITS, "unstable": "1/s (real, imaginary part of the most "
-                          "unstable eigenvalue)"})  # fmt: skip
+                   units={**VARIANCE_UNITS, "var_nx_band": "g^2", "var_nz_band": "g^2",
+                          "omega_min_rad_s": "rad/s", "unstable": "1/s (real, imaginary part "
+                          "of the most unstable eigenvalue)"})  # fmt: skip
         return
-    t = table("Gust-induced variances [g²]: PSD integral and Lyapunov equation")
+    t = table(f"Gust-induced variances [g²] (thrust {thrust}): PSD integral and Lyapunov")
     for col in ("configuration", "gust", "σ²_nx PSD", "σ²_nx Lyap.", "σ²_nz PSD", "σ²_nz Lyap."):
         t.add_column(col, justify="left" if col == "configuration" else "right")
     for r in rows:
         t.add_row(r["configuration"], r["gust"], *(f"{r[k]:.4g}" for k in (
             "var_nx_psd", "var_nx_lyapunov", "var_nz_psd", "var_nz_lyapunov")))
     console().print(t)
+    b = table(f"Within the band a 20 s arc sees (ω ≥ {band[0]['omega_min_rad_s']:.3g} rad/s) "
+              "[g²]")  # fmt: skip
+    for col in ("configuration", "gust", "σ²_nx band", "σ²_nz band"):
+        b.add_column(col, justify="left" if col == "configuration" else "right")
+    for r in band:
+        b.add_row(r["configuration"], r["gust"], f"{r['var_nx_band']:.4g}",
+                  f"{r['var_nz_band']:.4g}")
+    console().print(b)
 
 
 @app.command()
