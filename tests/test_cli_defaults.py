@@ -28,6 +28,8 @@ TARGETS = {
     "mission": lambda: [fw.MissionSpec],
     "mission plan": lambda: [_plan(), fw.MissionSpec],
     "mission weather": lambda: [fw.WeatherSpec, _campaign_mission(), fw.run_weather],
+    "mission availability": lambda: [_availability()[0], _availability()[1](),
+                                     _availability()[2]],
     "sweep": lambda: [fw.Study, fw.sweep],
     "optimize": lambda: [fw.Study, fw.optimize],
 }
@@ -39,6 +41,16 @@ def _plan():
     from freewing.scenarios.mission_plan import plan
 
     return plan
+
+
+def _availability():
+    from freewing.campaigns.availability import (
+        AvailabilitySpec,
+        availability_mission,
+        run_availability,
+    )
+
+    return AvailabilitySpec, availability_mission, run_availability
 
 
 def _campaign_mission():

@@ -92,7 +92,7 @@ class AvailabilitySpec:
     controller flown instead of the paper's loops (passed to the weather campaign)."""
 
     mission: MissionSpec = field(default_factory=availability_mission)
-    runs: int = 60
+    runs: int = 40
     seed: int = 0
     cases: tuple[str, ...] = ("alpha+nz",)
     threshold_s: float = 10.0

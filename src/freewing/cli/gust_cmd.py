@@ -29,9 +29,10 @@ DAMPING_OPTION = typer.Option(
 
 
 THRUST_OPTION = typer.Option(
-    "held", "--thrust",
-    help="held: thrust holds n_x (the paper's trajectories: thrust compensates drag); frozen: "
-         "thrust at trim (the reading of the paper's Fig. 10, as `freewing reproduce` shows).",
+    "frozen", "--thrust",
+    help="frozen: thrust at trim (the reading of the paper's Fig. 10, as `freewing reproduce` "
+         "shows); held: thrust holds n_x through the engine lag (the paper's trajectories: "
+         "thrust compensates drag).",
 )  # fmt: skip
 
 
@@ -56,12 +57,13 @@ def psd(
     config: Path | None = CONFIG_OPTION,
     out: Path = out_option(Path("."), "Folder for the figures (PNG and SVG)."),
     damping_factor: float = DAMPING_OPTION,
+    thrust: str = THRUST_OPTION,
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
     gust transfer functions [g/(m/s)], four configurations (paper Fig. 10)."""
     from ..report.figures import psd_figure, save, transfer_figure
 
-    models, _ = _models(config, damping_factor)
+    models, _ = _models(config, damping_factor, thrust)
     formats = ("png", "svg")
     paths = save(psd_figure(models), out / "psd", formats) + save(transfer_figure(models),
                                                                   out / "transfer", formats)
@@ -91,7 +93,8 @@ def variance(
                           "omega_min_rad_s": "rad/s", "unstable": "1/s (real, imaginary part "
                           "of the most unstable eigenvalue)"})  # fmt: skip
         return
-    t = table(f"Gust-induced variances [g²] (thrust {thrust}): PSD integral and Lyapunov")
+    t = table(f"Gust-induced variances [g²], all frequencies (thrust {thrust}): PSD and "
+              "Lyapunov")
     for col in ("configuration", "gust", "σ²_nx PSD", "σ²_nx Lyap.", "σ²_nz PSD", "σ²_nz Lyap."):
         t.add_column(col, justify="left" if col == "configuration" else "right")
     for r in rows:

@@ -326,8 +326,8 @@ def availability_cmd(
     runs: int = typer.Option(40, "--runs", help="Turbulence realisations per sigma node and "
                              "case (more runs later extend a campaign)."),
     controller: Path | None = CONTROLLER,
-    cases: str = typer.Option("alpha+nz", "--cases", help="all, or some of none, alpha, "
-                              "alpha+nz, fixed (comma-separated)."),
+    cases: str | None = typer.Option(None, "--cases", help="all, or some of none, alpha, "
+                                     "alpha+nz, fixed (comma-separated; default alpha+nz)."),
     target: str = TARGET,
     threshold_s: float = typer.Option(10.0, "--threshold-s", help="Time within the band a "
                                       "flight must give to deliver [s]."),
@@ -368,7 +368,8 @@ def availability_cmd(
                                    gamma_entry_deg=gamma_entry_deg, n_pull=n_pull)
     v = entry_airspeed(mission) if airspeed is None else airspeed
     mission = mission.replace(airspeed=v)
-    spec = AvailabilitySpec(mission=mission, runs=runs, seed=seed, cases=_cases(cases),
+    chosen = {} if cases is None else {"cases": _cases(cases)}
+    spec = AvailabilitySpec(mission=mission, runs=runs, seed=seed, **chosen,
                             threshold_s=threshold_s, tolerance=tolerance,
                             nodes=balanced_nodes(altitude, weight), controller=ctrl)
     folder = out or Path(f"mission-availability-{altitude:g}")
