@@ -148,8 +148,8 @@ def plot_plan_altitudes(result: dict, path) -> Path:
                     f"+-{result['tolerance_g']:g} g)")  # fmt: skip
     ax_t.set_ylabel("expected time within the band per flight [s]")
     ax_t.set_xlabel("altitude of the start [km]")
-    ax_a.legend(fontsize=8, loc="lower right")
-    fig.suptitle(f"Availability over the MIL-F-8785C turbulence climatology, best calm-air "
-                 f"entry per altitude; {result['runs']} runs per sigma node (95 % intervals)",
-                 fontsize=9)  # fmt: skip
+    ax_a.legend(fontsize=8, loc="center left")
+    fig.suptitle(f"Availability over the MIL-F-8785C turbulence climatology\nbest calm-air "
+                 f"entry per altitude, {result['runs']} runs per sigma node, 95 % intervals",
+                 fontsize=10)  # fmt: skip
     return atomic_write(path, lambda p: fig.savefig(p, format="png", dpi=110))
