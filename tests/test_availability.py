@@ -87,3 +87,19 @@ def test_resumed_campaign_equals_uninterrupted(tmp_path):
 def test_bad_input_is_named(kw, match):
     with pytest.raises(ConfigError, match=match):
         _spec(**kw)
+
+
+def test_cli_availability_json_and_bad_altitude(tmp_path, capsys):
+    import json
+
+    from freewing.cli import main
+
+    assert main(["mission", "availability", "--altitude", "6000", "--runs", "2",
+                 "--stratum-weight", "0.05", "--serial", "--json", "--out",
+                 str(tmp_path / "a")]) == 0  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    a = d["summary"]["cases"]["alpha+nz"]["availability"]
+    assert 0.0 <= a["ci"][0] <= a["estimate"] <= a["ci"][1] <= 1.0
+    assert d["complete"] and (tmp_path / "a" / "availability.json").exists()
+    assert main(["mission", "availability", "--altitude", "30000", "--runs", "2"]) == 2
+    assert "altitude = 30000" in capsys.readouterr().err

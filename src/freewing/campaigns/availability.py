@@ -75,6 +75,18 @@ def balanced_nodes(altitude: float, weight: float = STRATUM_WEIGHT,
     return tuple(sorted({round(s, 6) for s in nodes if 0.0 < s < sigma_max} | {sigma_max}))
 
 
+def check_altitude(altitude) -> float:
+    """``altitude`` (m) as float; ConfigError unless within the turbulence model and the
+    compiled atmosphere (10 ft .. 20000 m)."""
+    from ..environment.turbulence_climate import MAX_ALTITUDE, MIN_ALTITUDE
+
+    h = float(altitude)
+    if not (MIN_ALTITUDE <= h <= min(MAX_ALTITUDE, 20000.0)):
+        raise ConfigError(f"altitude = {altitude!r} m is outside the range of the turbulence "
+                          f"and atmosphere models {MIN_ALTITUDE:.4g}..20000 m")  # fmt: skip
+    return h
+
+
 def availability_mission(**changes) -> MissionSpec:
     """The mission of an availability campaign: the weather campaign's (RK4 1/50 s, short
     level start and recovery) in the standard's field of its altitude (climate=True)."""
@@ -102,17 +114,12 @@ class AvailabilitySpec:
     controller: object = None
 
     def __post_init__(self):
-        from ..environment.turbulence_climate import MAX_ALTITUDE, MIN_ALTITUDE
-
         put = object.__setattr__
         if not isinstance(self.mission, MissionSpec):
             raise ConfigError(f"mission must be a MissionSpec, got {type(self.mission)}")
         if not self.mission.climate:
             put(self, "mission", self.mission.replace(climate=True))
-        h = self.mission.altitude
-        if not (MIN_ALTITUDE <= h <= min(MAX_ALTITUDE, 20000.0)):
-            raise ConfigError(f"altitude = {h!r} m is outside the range of the turbulence and "
-                              f"atmosphere models {MIN_ALTITUDE:.4g}..20000 m")  # fmt: skip
+        h = check_altitude(self.mission.altitude)
         tol = float(self.tolerance)
         if not tol > 0.0:
             raise ConfigError(f"tolerance = {self.tolerance!r} g: the quality band must be > 0")

@@ -358,10 +358,12 @@ def availability_cmd(
         AvailabilitySpec,
         availability_mission,
         balanced_nodes,
+        check_altitude,
         run_availability,
     )
     from ..campaigns.availability_plan import entry_airspeed
 
+    check_altitude(altitude)
     ac = load_aircraft(config)
     ctrl = _controller(controller)
     mission = availability_mission(aircraft=ac, altitude=altitude, target_g=target,
