@@ -27,8 +27,7 @@ import sys
 import tempfile
 import time
 
-from freewing.campaigns.availability import AvailabilitySpec, availability_mission, \
-    run_availability
+from freewing.campaigns.availability import AvailabilitySpec, availability_mission, run_availability
 from freewing.campaigns.weather import WeatherSpec, run_weather
 
 

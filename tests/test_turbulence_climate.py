@@ -3,7 +3,6 @@ probability-of-exceedance curves and the issue's anchors, a field along a path."
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 from hypothesis import given, settings

@@ -98,7 +98,8 @@ def availability_mission(**changes) -> MissionSpec:
 @dataclass(frozen=True, eq=False)
 class AvailabilitySpec:
     """An availability estimate at ``mission.altitude``: ``runs`` turbulence realisations per
-    sigma node (m/s, ``nodes``; None: :func:`balanced_nodes` of the altitude) and case (control designs of :data:`CONTROLS`), root ``seed``;
+    sigma node (m/s, ``nodes``; None: :func:`balanced_nodes` of the altitude) and case
+    (control designs of :data:`CONTROLS`), root ``seed``;
     a flight delivers ``threshold_s`` s within +-``tolerance`` g (0.01 or 0.05, the bands the
     mission measures); ``level``: confidence of the interval; ``controller``: a designed
     controller flown instead of the paper's loops (passed to the weather campaign)."""

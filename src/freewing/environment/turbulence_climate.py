@@ -61,7 +61,8 @@ from numba import njit
 from freewing.errors import ConfigError
 
 __all__ = ["MAX_ALTITUDE", "MIN_ALTITUDE", "POE_ALTITUDES_FT", "POE_PROBABILITIES",
-           "POE_SIGMA_FT_S", "FieldProfile", "TurbulenceField", "W20_LEVELS_KT", "exceedance_probability",
+           "POE_SIGMA_FT_S", "FieldProfile", "TurbulenceField", "W20_LEVELS_KT",
+           "exceedance_probability",
            "field_along", "field_profile", "low_altitude_field", "medium_high_sigma", "sigma_w",
            "turbulence_field", "turbulence_level", "turbulence_probability",
            "varying_record_core", "w20_at_probability"]  # fmt: skip
@@ -232,7 +233,7 @@ def turbulence_probability(altitude: float) -> float:
 
 def exceedance_probability(sigma: float, altitude: float) -> float:
     """P(sigma_w > ``sigma``) at ``altitude`` (m): the level whose sigma_w there is ``sigma``
-    (m/s), by bisection in log10 P (sigma_w falls monotonically with the level); 
+    (m/s), by bisection in log10 P (sigma_w falls monotonically with the level);
     :func:`turbulence_probability` for sigma = 0."""
     h = _altitude(altitude)
     s = float(sigma)

@@ -251,9 +251,10 @@ def reachable_entry(spec: MissionSpec, dgamma: float = 0.002) -> dict:
     point-mass model: d gamma/dt = (n - cos gamma) g / V, dV/dt = (T - D)/m - g sin gamma with
     full thrust and the drag polar D = q S (C_D0 + k C_L^2), C_L = n W / (q S) (Anderson, *Aircraft
     Performance and Design*, ch. 5), integrated in steps of gamma; full thrust lapses with
-    density (:meth:`freewing.config.aero_sections.Propulsion.thrust_available`). Limits: the speed limits
-    less the margin, and the wing's stall (C_L = n W / (q S) above C_L_alpha,w (alpha_w,max -
-    alpha_0)). Returns {"gamma_max" rad, "limit": what stops it, "airspeed" m/s there}."""
+    density (:meth:`freewing.config.aero_sections.Propulsion.thrust_available`). Limits: the
+    speed limits less the margin, and the wing's stall (C_L = n W / (q S) above C_L_alpha,w
+    (alpha_w,max - alpha_0)). Returns {"gamma_max" rad, "limit": what stops it, "airspeed" m/s
+    there}."""
     from ..aerodynamics.parameters import AERO_INDEX, aero_parameters_of
     from ..environment.atmosphere import isa_core
 
