@@ -47,7 +47,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..scenarios.mission import CONTROLS, MissionSpec
 from .stats import mean_interval, proportion_interval
-from .weather import BANDS, WEATHER_DT, WEATHER_MAX_TIME, WeatherSpec, delivered, run_weather
+from .weather import BANDS, WeatherSpec, campaign_mission, delivered, run_weather
 
 #: Largest probability of one stratum of :func:`balanced_nodes` (the grid's part of the
 #: interval is at most about this).
@@ -88,11 +88,10 @@ def check_altitude(altitude) -> float:
 
 
 def availability_mission(**changes) -> MissionSpec:
-    """The mission of an availability campaign: the weather campaign's (RK4 1/50 s, short
-    level start and recovery) in the standard's field of its altitude (climate=True)."""
-    base = {"method": "rk4", "dt": WEATHER_DT, "level_time": 0.5, "recovery_time": 1.0,
-            "max_time": WEATHER_MAX_TIME, "climate": True}  # fmt: skip
-    return MissionSpec(**{**base, **changes})
+    """The mission of an availability campaign: the weather campaign's
+    (:func:`~freewing.campaigns.weather.campaign_mission`) in the standard's field of its
+    altitude (climate=True), with ``changes``."""
+    return campaign_mission(**{"climate": True, **changes})
 
 
 @dataclass(frozen=True, eq=False)

@@ -15,6 +15,7 @@ from . import (  # noqa: F401  (each registers)
     design_cmd,
     equations_cmd,
     gust_cmd,
+    mission_cmd,
     reproduce_cmd,
     simulate_cmd,  # noqa: F401
 )
@@ -75,9 +76,7 @@ def _run(args: list[str]):
     except BaseException:
         common.remove_unused_folders()
         raise
-    if code:
-        common.remove_unused_folders()
-    common.CREATED.clear()
+    common.remove_unused_folders()  # those still empty: a failure, or nothing written
     return code
 
 

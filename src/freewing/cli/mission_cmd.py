@@ -9,8 +9,18 @@ from pathlib import Path
 import typer
 
 from ..errors import ConfigError
+from ..validation import MAX_RUNS
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    console,
+    load_aircraft,
+    out_option,
+    print_json,
+    results_folder,
+    writable_folder,
+)
 
 mission_app = typer.Typer(
     help="Whole reduced-g missions: level flight, pull-up, injection, arc, pull-out, recovery "
@@ -80,7 +90,7 @@ def mission(
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
+    out: Path = out_option(results_folder("mission"), "Folder for the PNG figures."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
     json_out: bool = JSON_OPTION,
 ) -> None:
@@ -159,7 +169,7 @@ def plan_cmd(
     altitude: float = ALTITUDE,
     floor: float | None = FLOOR,
     jerk: float = JERK,
-    out: Path = typer.Option(Path("."), "--out", help="Folder for plan.png and plan.csv."),
+    out: Path = out_option(results_folder("plan"), "Folder for plan.png and plan.csv."),
     altitudes: str | None = typer.Option(None, "--altitudes", help="Plan over these start "
                                          "altitudes [m], comma-separated: per altitude the "
                                          "best calm-air entry (--speeds as equivalent "
@@ -186,8 +196,6 @@ def plan_cmd(
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
                  floor=floor, jerk=jerk)
-    if not out.is_dir():
-        raise ConfigError(f"--out {out}: folder does not exist")
     result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
     frame = pd.DataFrame(result["rows"])
     csv = atomic_write(out / "plan.csv", lambda p: frame.to_csv(p, index=False))
@@ -236,8 +244,8 @@ def weather_cmd(
     gamma_entry_deg: float = GAMMA,
     airspeed: float = AIRSPEED,
     altitude: float = ALTITUDE,
-    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
-                                    "./mission-weather); run again to continue it."),
+    out: Path | None = out_option(None, "Campaign folder (default ./mission-weather); run "
+                                  "again to continue it."),
     serial: bool = typer.Option(False, "--serial", help="Everything in this process."),
     processes: bool = typer.Option(False, "--processes", help="Local process pool (no Dask)."),
     scheduler: str | None = typer.Option(None, "--scheduler", help="Existing Dask scheduler, "
@@ -245,6 +253,8 @@ def weather_cmd(
     workers: int | None = typer.Option(None, "--workers", help="Worker processes (default: the "
                                        "available cores)."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+    max_runs: int = typer.Option(MAX_RUNS, "--max-runs", help="Size limit of --runs (raise it "
+                                 "for a larger campaign); checked before anything is written."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Weather availability: P(>= T s within the band) against sigma for the free wing in its
@@ -262,7 +272,8 @@ def weather_cmd(
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
                        tolerance=tolerance)  # fmt: skip
-    res = run_weather(spec, out or Path("mission-weather"), engine=engine, workers=workers,
+    res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,
+                      workers=workers, max_runs=max_runs,
                       scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
     if json_out:
         print_json({"folder": str(res.folder), "complete": res.complete,
@@ -342,9 +353,9 @@ def availability_cmd(
     weight: float = typer.Option(0.02, "--stratum-weight", help="Probability of each sigma "
                                  "stratum (the grid's share of the interval)."),
     seed: int = typer.Option(0, "--seed", help="Root seed."),
-    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
-                                    "./mission-availability-<altitude>); run again to "
-                                    "continue it."),
+    out: Path | None = out_option(None, "Campaign folder (default "
+                                  "./mission-availability-<altitude>); run again to continue "
+                                  "it."),
     serial: bool = SERIAL,
     processes: bool = PROCESSES,
     workers: int | None = typer.Option(None, "--workers", help="Worker processes."),
@@ -374,7 +385,7 @@ def availability_cmd(
     spec = AvailabilitySpec(mission=mission, runs=runs, seed=seed, **chosen,
                             threshold_s=threshold_s, tolerance=tolerance,
                             nodes=balanced_nodes(altitude, weight), controller=ctrl)
-    folder = out or Path(f"mission-availability-{altitude:g}")
+    folder = writable_folder(out or Path(f"mission-availability-{altitude:g}"))
     res = run_availability(spec, folder, engine=_engine(serial, processes), workers=workers,
                            progress=progress and not json_out)  # fmt: skip
     s = res.summary
@@ -408,8 +419,6 @@ def _plan_altitudes(config, target, out, altitudes, cases, runs, speeds, angles_
     )
 
     eas = DEFAULT_EAS if speeds == "80,90,100,110,120,130" else _floats(speeds, "--speeds")
-    if not out.is_dir():
-        raise ConfigError(f"--out {out}: folder does not exist")
     result = plan_altitudes(out / "availability", _floats(altitudes, "--altitudes"),
                             _cases(cases), runs, eas, _floats(angles_deg, "--angles-deg"),
                             controller=_controller(controller),
