@@ -25,14 +25,15 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv", "lateral_psd.cs
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
         "settling.csv", "payload_psd.csv")  # fmt: skip
-#: 10 stages (three-axis, then the mission last), the 3 of the free-wing concept
+#: 11 stages (three-axis, the mission, then the availability last), the 3 of the free-wing concept
 #: (freewing.study.concept_stages) and one cached outcome per reading
 #: (freewing.study.readings.READINGS)
-N_STAGES = 10 + 3 + 4
+N_STAGES = 11 + 3 + 4
 #: 14 claims of freewing.claims.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
 N_CLAIMS = 14 + 3
-#: PNG-only figures of the "whole parabola" section (freewing.study.mission_stage).
-MISSION_FIGURES = ("mission", "mission_plan", "mission_weather")
+#: PNG-only figures of the "whole parabola" and "availability" sections
+#: (freewing.study.mission_stage, freewing.study.availability_stage).
+MISSION_FIGURES = ("mission", "mission_plan", "mission_weather", "availability")
 
 #: The verdict of every scored claim of "Against the paper" (freewing.claims) on the
 #: reference aircraft, pinned: a verdict that flips fails here and must be updated in the same

@@ -17,7 +17,12 @@ import math
 from pathlib import Path
 
 from ..scenarios.mission import CONTROLS
-from .availability import AvailabilitySpec, availability_mission, run_availability
+from .availability import (
+    AvailabilitySpec,
+    availability_mission,
+    balanced_nodes,
+    run_availability,
+)
 
 DEFAULT_ALTITUDES = (1000.0, 2000.0, 4000.0, 6000.0, 8000.0, 10000.0)
 DEFAULT_EAS = (70.0, 80.0, 90.0, 100.0)
@@ -58,12 +63,13 @@ def plan_altitudes(out, altitudes=DEFAULT_ALTITUDES, cases=("alpha+nz",), runs: 
                    eas=DEFAULT_EAS, angles_deg=DEFAULT_ANGLES_DEG, seed: int = 0,
                    controller=None, engine="auto", workers=None, mission=None,
                    threshold_s: float = 10.0, tolerance: float = 0.01,
-                   progress: bool = False) -> dict:
+                   progress: bool = False, weight: float | None = None) -> dict:
     """{"altitudes", "cases": {case: {"rows": one dict per altitude, "best": the row with the
     most expected time (None if no altitude has a reachable entry)}}, "band": the large
     aircraft's band (m)}. Each altitude's availability campaign is kept in
     ``out/<case>/h<altitude>`` (resumable). ``mission``: a dict of MissionSpec fields for
-    every mission (e.g. the aircraft, target_g)."""
+    every mission (e.g. the aircraft, target_g); ``weight``: probability of each sigma stratum
+    (None: :data:`~freewing.campaigns.availability.STRATUM_WEIGHT`)."""
     from ..errors import ConfigError
     from ..scenarios.mission_plan import plan
 
@@ -93,7 +99,8 @@ def plan_altitudes(out, altitudes=DEFAULT_ALTITUDES, cases=("alpha+nz",), runs: 
                     mission=base.replace(airspeed=best["airspeed"], climate=True,
                                          gamma_entry_deg=best["gamma_entry_deg"]),
                     runs=runs, seed=seed, cases=(case,), threshold_s=threshold_s,
-                    tolerance=tolerance, controller=controller)  # fmt: skip
+                    tolerance=tolerance, controller=controller,
+                    nodes=None if weight is None else balanced_nodes(h, weight))  # fmt: skip
                 res = run_availability(spec, out / case.replace("+", "_") / f"h{h:g}",
                                        engine=engine, workers=workers, progress=progress)
                 c = res.summary["cases"][case]

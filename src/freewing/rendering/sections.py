@@ -280,6 +280,62 @@ def mission(r: dict, fig) -> str:
     return out
 
 
+def availability(r: dict, fig) -> str:
+    """Beyond the paper: availability over the MIL-F-8785C turbulence climatology by altitude
+    per control design, and the gust variances with thrust holding n_x beside the paper's
+    frozen thrust (:mod:`freewing.study.availability_stage`); "" for results without it."""
+    a = r.get("availability")
+    if a is None:
+        return ""
+    levels = [num(x, 3) for x in a["levels"]]
+    out = ('<h2 id="availability">Beyond the paper: availability over the turbulence '
+           "climatology</h2><p>The fraction of scheduled flights that give at least "
+           f"{num(a['threshold'])} within ±{num(a['tolerance'])} of the target, integrated "
+           "over the probability of meeting each turbulence intensity at the altitude "
+           "(MIL-F-8785C: low-altitude model from W20, Fig. 7's probability-of-exceedance "
+           "curves and L = 1750 ft above 2000 ft); each flight meets one turbulence level, its "
+           "σ and L following the altitude; whole missions with realistic actuators, the "
+           "quasi-steady aerodynamic reading, thrust lapsing with density (docs/"
+           "availability.md).</p>")
+    out += table("Turbulence by altitude: P(any turbulence), σ_w exceeded with probability "
+                 "P, the scale length, and the full thrust there.",
+                 ["altitude", "P(any)", *(f"σ_w, P = {x}" for x in levels), "L_w", "thrust"],
+                 [[num(c["altitude"]), num(c["turbulence_probability"], 3),
+                   *(num(x) for x in c["sigma_w"]), num(c["L_w"]), num(c["thrust"])]
+                  for c in a["climate"]], set(range(0, len(levels) + 4)))  # fmt: skip
+    out += fig("availability", "Availability (top) and expected time within the band per "
+                               "flight (bottom) against the start altitude, best calm-air "
+                               "entry per altitude, per control design; shaded the large "
+                               "parabolic aircraft's band (20,000-34,000 ft).")
+    rows = []
+    for case, by_h in a["plan"].items():
+        for x in by_h:
+            ci, ce = x["availability_ci"], x["expected_time_ci"]
+            rows.append([escape(case), num(x["altitude"]), num(x["airspeed"]),
+                         num(x["gamma_entry_deg"]), num(x["calm_time"]),
+                         f"{num(x['availability'], 3)} [{num(ci[0], 3)}, {num(ci[1], 3)}]",
+                         f"{num(x['expected_time'])} [{num(ce[0])}, {num(ce[1])}]"])
+    out += table(f"Where to fly ({num(a['runs'])} runs per σ node, strata of probability "
+                 f"{num(a['weight'])}; 95 % intervals).",
+                 ["design", "altitude", "start", "γ_entry", "calm", "availability",
+                  "expected time"], rows, {1, 2, 3, 4})  # fmt: skip
+    g = {t: {(x["configuration"], x["gust"]): x for x in rows_}
+         for t, rows_ in a["gust"].items()}
+    keys = list(g["frozen"])
+    out += table(f"Gust response in 1 m/s Dryden turbulence: σ(n_x), σ(n_z) with thrust frozen "
+                 "(the paper's Fig. 10 reading, as in the gust section) and with thrust "
+                 f"holding n_x through the engine lag; whole / within ω ≥ "
+                 f"{num(a['omega_min'], 3)} (what a 20 s arc sees); a divergent mode leaves the "
+                 "variance unbounded.",
+                 ["configuration", "gust", "σ(n_x) frozen", "σ(n_x) held", "σ(n_z) frozen",
+                  "σ(n_z) held"],
+                 [[escape(c), escape(k), *(f"{num(g[t][c, k][f'sigma_{v}'], 3)} / "
+                                           f"{num(g[t][c, k][f'sigma_{v}_band'], 3)}"
+                                           for v in ("nx", "nz") for t in ("frozen", "held"))]
+                  for c, k in keys])  # fmt: skip
+    return out
+
+
 def three_axis(r: dict, fig) -> str:
     """Three-axis turbulence (u, v, w together): lateral PSDs and the three-axis quality with
     95 % confidence intervals over the realisations; "" for results without it."""

@@ -94,4 +94,6 @@ def build(meta: dict, data: dict) -> dict:
     }  # fmt: skip
     if "mission" in data:
         tree["mission"] = data["mission"]  # already leaves (freewing.study.mission_stage)
+    if "availability" in data:  # already leaves (freewing.study.availability_stage)
+        tree["availability"] = data["availability"]
     return tree

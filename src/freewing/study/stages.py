@@ -256,6 +256,15 @@ def _mission(aircraft, figures=True, **params) -> StageResult:
     return StageResult(*mission_study(aircraft, **params))
 
 
+def _availability(aircraft, figures=True, **params) -> StageResult:
+    """Beyond the paper: availability over the turbulence climatology by altitude and the gust
+    variances with thrust holding n_x (:func:`freewing.study.availability_stage.
+    availability_study`; always with its figure: no claim reads it)."""
+    from .availability_stage import availability_study
+
+    return StageResult(*availability_study(aircraft, **params))
+
+
 def _three_axis(aircraft, t_final, seeds, sigma, length, airspeed, damping_factor,
                 figures=True) -> StageResult:
     """Three-axis turbulence (:mod:`freewing.scenarios.three_axis`): quality over the
@@ -317,6 +326,8 @@ def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
         Stage("mission", "beyond the paper: the whole parabola, planning, weather",
               {"plan_speeds": (90.0, 110.0), "plan_angles_deg": (40.0, 60.0),
                "weather_runs": 6, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
+        Stage("availability", "beyond the paper: availability by altitude, thrust holding n_x",
+              {"altitudes": (1000.0, 4000.0, 8000.0), "runs": 4}, _availability),
     ]  # fmt: skip
     return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
             for s in out] + concept_stages(options, figures)
