@@ -103,3 +103,20 @@ def test_cli_availability_json_and_bad_altitude(tmp_path, capsys):
     assert d["complete"] and (tmp_path / "a" / "availability.json").exists()
     assert main(["mission", "availability", "--altitude", "30000", "--runs", "2"]) == 2
     assert "altitude = 30000" in capsys.readouterr().err
+
+
+def test_cli_plan_over_altitudes(tmp_path, capsys):
+    import json
+
+    from freewing.cli import main
+
+    assert main(["mission", "plan", "--altitudes", "6000", "--speeds", "100", "--angles-deg",
+                 "45", "--runs", "2", "--out", str(tmp_path), "--json"]) == 0  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    row = d["cases"]["alpha+nz"]["rows"][0]
+    assert row["status"] == "planned" and row["altitude_m"] == 6000.0
+    assert row["airspeed"] > 100.0  # 100 m/s equivalent is faster true airspeed up there
+    lo, hi = row["availability_ci"]
+    assert 0.0 <= lo <= row["availability"] <= hi <= 1.0
+    assert d["band_m"] == pytest.approx([6096.0, 10363.2])
+    assert (tmp_path / "plan-altitudes.png").stat().st_size > 10_000

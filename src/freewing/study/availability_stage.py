@@ -27,7 +27,7 @@ def _leaf(value, unit: str) -> dict:
 
 
 def availability_study(aircraft, altitudes=(1000.0, 4000.0, 8000.0), runs: int = 4,
-                       eas=(100.0,), angles_deg=(45.0, 60.0),
+                       eas=(80.0, 100.0), angles_deg=(30.0, 45.0, 60.0),
                        cases=("alpha+nz", "fixed"), weight: float = 0.05):
     """(data, figures, files) of the report section (module docstring)."""
     import numpy as np
