@@ -12,6 +12,9 @@ before timing); median and best of ``--reps``. Error: max over w, q, theta_w and
 n_z of max_t |x - x_ref| / range(x_ref) against the adaptive reference (scipy DOP853, rtol
 1e-10, over the same compiled right-hand side) sampled at 1/800 s.
 
+The same with the unsteady aerodynamic reading (``aero_model="unsteady"``, issue 25), its
+error against its own adaptive reference.
+
 Alternatives, same flight and error measure, ``simulate`` only (set-up and metrics out):
 the same integrator with the elevator servo through the RK stages, and fixed-step RK4 at the
 old default 1/800 s, at JSBSim's 1/120 s and at 1/80 s.
@@ -192,6 +195,14 @@ def main():
                                                            t_final=T_FINAL), args.reps)
         rows.append((f"freewing run_scenario defaults, {case}", med, best,
                      res.steps["evaluations"], range_error(res, refs[case])))
+    # the unsteady aerodynamic reading (issue 25), error against its own adaptive reference
+    run_scenario("zero-g", control="alpha+nz", t_final=T_FINAL, aero_model="unsteady")
+    ref_u = run_scenario("zero-g", control="alpha+nz", t_final=T_FINAL, method="adaptive",
+                         dt=DEFAULT_DT, aero_model="unsteady")  # fmt: skip
+    med, best, res = timed(lambda: run_scenario("zero-g", control="alpha+nz", t_final=T_FINAL,
+                                                aero_model="unsteady"), args.reps)
+    rows.append(("freewing run_scenario defaults, alpha+nz, aero_model='unsteady'", med, best,
+                 res.steps["evaluations"], range_error(res, ref_u)))
     sc = setup("zero-g")
     ctr = sc.controllers("alpha+nz")
     ref = refs["alpha+nz"]
