@@ -49,6 +49,13 @@ Loads, all as generalized forces by virtual work (partial velocities from the ge
   moment changes; antisymmetric deflections give equal and opposite hinge moments that the
   linkage of the halves cancels). All vanish in symmetric flight.
 
+The unsteady reading (:mod:`freewing.aerodynamics.unsteady`, :func:`add_unsteady_aero_forces`)
+keeps all of this and lags the circulatory lift of the wing halves, tailplane and fin
+(Wagner for the surface's own motion, Küssner for its gust; :func:`_lagged`, with the 3/4-chord
+downwash on the wing always) and adds Theodorsen's apparent-mass loads of the wing halves
+(:func:`_apparent_mass`); with its lag states at their steady values the loads are the
+quasi-steady ones exactly.
+
 Wind (gust) velocities are in geodetic (NED) axes; the air velocity of a point is its inertial
 velocity minus the wind. The wing sees ``gust_wing``, tailplane and fin ``gust_tail`` (equal
 unless a caller models the travel time of a frozen gust field from wing to tail).
