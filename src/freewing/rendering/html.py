@@ -84,7 +84,8 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
             sections.trajectories(results, fig), sections.encounter(results, fig),
             sections.gust(results, fig), concept_sections.section(results, fig),
             sections.three_axis(results, fig),
-            sections.mission(results, fig), sections.availability(results, fig)]
+            sections.mission(results, fig), sections.availability(results, fig),
+            sections.aerodynamics(results, fig)]
     listing = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)
     nav = " ".join(f'<a href="#{i}">{t}</a>' for i, t in (
         ("paper", "Against the paper"), ("modes", "Trim and modes"), ("steps", "Steps"),
@@ -93,6 +94,7 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
         *((("three-axis", "Three-axis"),) if "three_axis" in results else ()),
         ("mission", "Whole parabola"),
         *((("availability", "Availability"),) if "availability" in results else ()),
+        *((("aerodynamics", "Unsteady aerodynamics"),) if "aerodynamics" in results else ()),
         ("files", "Files")))
     ac = m["aircraft"]
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>freewing '

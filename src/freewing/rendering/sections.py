@@ -336,6 +336,49 @@ def availability(r: dict, fig) -> str:
     return out
 
 
+def aerodynamics(r: dict, fig) -> str:
+    """Beyond the paper: the paper's quasi-steady loads against the unsteady reading (Wagner,
+    Küssner, apparent mass; :mod:`freewing.study.aero_stage`); "" for results without it."""
+    a = r.get("aerodynamics")
+    if a is None:
+        return ""
+    out = ('<h2 id="aerodynamics">Beyond the paper: quasi-steady against unsteady '
+           "aerodynamics</h2><p>The paper's loads are quasi-steady: a change of incidence or a "
+           "gust gives its whole lift at once. The unsteady reading adds Wagner's lag of the "
+           "circulatory lift (R. T. Jones' two-term approximation), Küssner's lag of the gust "
+           "lift (Jones' three-term approximation) and Theodorsen's apparent mass, for each "
+           "wing half, the tailplane and the fin (docs/aerodynamics.md). The paper's "
+           "reproduction above keeps the quasi-steady loads; this section shows what the "
+           "unsteady reading changes.</p>")
+    out += table("Wing mode and short period (free wing, no controller): natural frequency, "
+                 "damping, and the wing mode's reduced frequency k = ω c̄ / 2V.",
+                 ["airspeed", "aerodynamic model", "wing mode ω0", "ζ", "k",
+                  "short period ω0", "ζ", "lag modes"],
+                 [[num(x["airspeed"]), escape(x["reading"]), num(x["wing_frequency"]),
+                   num(x["wing_damping"], 3), num(x["reduced_frequency"], 3),
+                   num(x["short_period_frequency"]), num(x["short_period_damping"], 3),
+                   num(x["lag_modes"])] for x in a["modes"]], {0, 2, 3, 4, 5, 6, 7})
+    by = {(x["configuration"], x["reading"]): x for x in a["gust"]}
+    confs = list(dict.fromkeys(x["configuration"] for x in a["gust"]))
+    readings = list(dict.fromkeys(x["reading"] for x in a["gust"]))
+
+    def cell(x):
+        if x["unstable"]:
+            re, im = (num(v, 3) for v in x["unstable_root"])
+            return f"{num(x['sigma_nz'], 3)} <b>unstable</b> (root {re} ± {im}j; not a variance)"
+        return num(x["sigma_nz"], 3)
+
+    out += table(f"σ(n_z) in Dryden turbulence of σ = {num(a['sigma'])}, L = "
+                 f"{num(a['length_scale'])}, u and w gusts, at {num(a['airspeed'])} (the "
+                 "configurations of Fig. 10).",
+                 ["configuration", *(f"σ(n_z), {escape(m)}" for m in readings)],
+                 [[escape(c), *(cell(by[c, m]) for m in readings)]
+                  for c in confs])  # fmt: skip
+    out += fig("aerodynamics", "Fig. 10's n_z PSDs, quasi-steady (solid) against unsteady "
+                               "(dashed): the fixed wing and the free wing with both loops.")
+    return out
+
+
 def three_axis(r: dict, fig) -> str:
     """Three-axis turbulence (u, v, w together): lateral PSDs and the three-axis quality with
     95 % confidence intervals over the realisations; "" for results without it."""

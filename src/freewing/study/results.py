@@ -96,4 +96,6 @@ def build(meta: dict, data: dict) -> dict:
         tree["mission"] = data["mission"]  # already leaves (freewing.study.mission_stage)
     if "availability" in data:  # already leaves (freewing.study.availability_stage)
         tree["availability"] = data["availability"]
+    if "aerodynamics" in data:  # already leaves (freewing.study.aero_stage)
+        tree["aerodynamics"] = data["aerodynamics"]
     return tree

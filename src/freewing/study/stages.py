@@ -265,6 +265,15 @@ def _availability(aircraft, figures=True, **params) -> StageResult:
     return StageResult(*availability_study(aircraft, **params))
 
 
+def _aerodynamics(aircraft, figures=True, **params) -> StageResult:
+    """Beyond the paper: the quasi-steady against the unsteady aerodynamic reading (wing mode,
+    sigma(n_z) in turbulence, Fig. 10's PSDs; :func:`freewing.study.aero_stage.
+    aerodynamics_study`; always with its figure: no claim reads it)."""
+    from .aero_stage import aerodynamics_study
+
+    return StageResult(*aerodynamics_study(aircraft, **params))
+
+
 def _three_axis(aircraft, t_final, seeds, sigma, length, airspeed, damping_factor,
                 figures=True) -> StageResult:
     """Three-axis turbulence (:mod:`freewing.scenarios.three_axis`): quality over the
@@ -328,6 +337,8 @@ def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
                "weather_runs": 6, "weather_sigmas": (0.05, 0.25, 1.0)}, _mission),
         Stage("availability", "beyond the paper: availability by altitude, thrust holding n_x",
               {"altitudes": (1000.0, 4000.0, 8000.0), "runs": 4}, _availability),
+        Stage("aerodynamics", "beyond the paper: quasi-steady against unsteady aerodynamics",
+              {"airspeed": 150.0}, _aerodynamics),
     ]  # fmt: skip
     return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
             for s in out] + concept_stages(options, figures)
