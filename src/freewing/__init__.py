@@ -27,8 +27,8 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
 (tests/test_layers.py checks every import, also those inside functions)::
 
     errors -> io -> progress -> plotting -> environment -> validation -> config -> equations
-    -> aerodynamics -> core -> model -> control -> simulation -> analysis -> scenarios
-    -> campaigns -> report -> design -> cli -> __main__
+    -> aerodynamics -> core -> model -> control -> simulation -> analysis -> synthesis
+    -> scenarios -> campaigns -> report -> design -> cli -> __main__
 
 The package itself (this file) holds only ``__version__`` and the lazy exports; any room may
 read ``__version__`` from it.
@@ -75,6 +75,9 @@ _EXPORTS = {
     "gust_models": "freewing.analysis",
     "GustModels": "freewing.analysis",
     "variance_table": "freewing.analysis",
+    # synthesis: controller design for gust rejection (issue 26)
+    "generalized_plant": "freewing.synthesis",
+    "GeneralizedPlant": "freewing.synthesis",
     # scenarios, and beyond the paper the whole parabolic mission
     "fly_mission": "freewing.scenarios",
     "MissionSpec": "freewing.scenarios",
