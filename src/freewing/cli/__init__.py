@@ -12,6 +12,7 @@ from . import (  # noqa: F401  (each registers)
     analysis_cmd,
     campaign_cmd,
     config_cmd,
+    control_cmd,
     design_cmd,
     equations_cmd,
     gust_cmd,

@@ -72,7 +72,8 @@ _PLANT_INPUTS = ("elevator", "thrust", "hinge_moment", "u_gust", "w_gust", "u_gu
 @dataclass(frozen=True)
 class GeneralizedPlant:
     """system: StateSpace with inputs ``disturbances + controls`` and outputs ``performance
-    + measurements`` (in these orders); trim: the design point; the signal-name tuples;
+    + measurements`` (in these orders); trim: the design point; aircraft: its
+    :class:`freewing.Aircraft`; the signal-name tuples;
     preview, tail_delay (s); settings: how it was built (actuators, sensors, aero_model,
     damping_factor, thrust); turbulence: the Dryden field of the gusts."""
 
@@ -82,6 +83,7 @@ class GeneralizedPlant:
     performance: tuple[str, ...]
     measurements: tuple[str, ...]
     trim: TrimResult
+    aircraft: object
     preview: float
     tail_delay: float
     turbulence: Dryden
@@ -285,4 +287,4 @@ def generalized_plant(
                 "aero_model": getattr(model, "aero_model", "quasi-steady"),
                 "damping_factor": damping_factor, "pade": list(pade)}
     return GeneralizedPlant(sys, tuple(disturbances), tuple(controls), tuple(perf),
-                            tuple(measured), trim, tau_p, tail_delay, turb, settings)
+                            tuple(measured), trim, ac, tau_p, tail_delay, turb, settings)

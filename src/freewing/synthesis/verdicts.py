@@ -37,6 +37,8 @@ REQUIRED_GAIN_MARGIN_DB = 6.0
 REQUIRED_PHASE_MARGIN_DEG = 35.0
 #: Frequency grid of the margins, rad/s.
 MARGIN_GRID = np.logspace(-3, 3.5, 700)
+#: The grid of design searches (the final verdict is on :data:`MARGIN_GRID`).
+COARSE_GRID = np.logspace(-2, 3, 160)
 
 
 def closed_loop(gp, K: control.StateSpace) -> control.StateSpace:
@@ -65,26 +67,64 @@ def rms(cl: control.StateSpace) -> dict[str, float]:
             for i, name in enumerate(cl.output_labels)}
 
 
+def frequency_response(sys: control.StateSpace, omega: np.ndarray) -> np.ndarray:
+    """C (j w I - A)^-1 B + D for every w of ``omega``: (len(omega), outputs, inputs)."""
+    A, B, C, D = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
+    if not A.size:
+        return np.broadcast_to(D, (len(omega), *D.shape)).astype(complex)
+    M = 1j * omega[:, None, None] * np.eye(A.shape[0]) - A
+    return C @ np.linalg.solve(M, np.broadcast_to(B, (len(omega), *B.shape))) + D
+
+
+def disk_margin(loop: np.ndarray) -> dict[str, float]:
+    """Balanced disk margin of a SISO loop given by its frequency response ``loop`` (negative
+    feedback): alpha = min_w 2 |1 + L| / |1 - L| (Seiler et al. 2020, skew 0: alpha =
+    1 / max |S - T| / 2), gain margin (1 + alpha/2) / (1 - alpha/2) (infinite for alpha >= 2),
+    phase margin 2 atan(alpha / 2); the same numbers as ``control.disk_margins`` on that
+    loop."""
+    alpha = float(np.min(2.0 * np.abs(1.0 + loop) / np.maximum(np.abs(1.0 - loop), 1e-300)))
+    gm = math.inf if alpha >= 2.0 else (1.0 + alpha / 2.0) / (1.0 - alpha / 2.0)
+    return {"disk_margin": alpha, "gain_margin_db": 20.0 * math.log10(gm) if gm < math.inf
+            else math.inf, "phase_margin_deg": math.degrees(2.0 * math.atan(alpha / 2.0))}
+
+
+def loop_at_a_time(L: np.ndarray) -> np.ndarray:
+    """(len(omega), n): the SISO loop seen at each break i of the MIMO loop ``L`` (negative
+    feedback, all other loops closed): l_i = [(I + L F_i)^-1 L]_ii, F_i = I with a 0 at
+    (i, i)."""
+    n = L.shape[1]
+    out = np.empty(L.shape[:2], complex)
+    for i in range(n):
+        F = np.eye(n)
+        F[i, i] = 0.0
+        out[:, i] = np.linalg.solve(np.eye(n) + L @ F, L)[:, i, i]
+    return out
+
+
 def loop_margins(gp, K: control.StateSpace, omega=MARGIN_GRID) -> dict[str, dict]:
     """{"input:<control>" | "output:<measurement>": {"disk_margin", "gain_margin_db",
     "phase_margin_deg"}} at each loop break (module docstring). A measurement the controls do
     not reach (e.g. the probe's gust) has no loop: infinite margins."""
-    P = gp.open_loop(K.input_labels, K.output_labels)
+    Pw = frequency_response(gp.open_loop(K.input_labels, K.output_labels), omega)
+    Kw = frequency_response(K, omega)
     out = {}
-    for where, L in (("input", -K * P), ("output", -P * K)):
-        labels = K.output_labels if where == "input" else K.input_labels
-        n = len(labels)
+    for where, L, labels in (("input", -Kw @ Pw, K.output_labels),
+                             ("output", -Pw @ Kw, K.input_labels)):  # fmt: skip
+        loops = loop_at_a_time(L)
         for i, name in enumerate(labels):
-            F = np.eye(n)
-            F[i, i] = 0.0
-            li = control.feedback(L, control.ss([], [], [], F), sign=-1)[i, i]
-            dm, dgm, dpm = control.disk_margins(li, omega, skew=0.0)
-            out[f"{where}:{name}"] = {
-                "disk_margin": float(dm),
-                "gain_margin_db": math.inf if not np.isfinite(dgm) else 20 * math.log10(dgm),
-                "phase_margin_deg": float(dpm),
-            }  # fmt: skip
+            out[f"{where}:{name}"] = disk_margin(loops[:, i])
     return out
+
+
+def loop_transfer(gp, K: control.StateSpace, where: str, name: str) -> control.StateSpace:
+    """The SISO loop at one break as a StateSpace (for ``control.disk_margins``, Bode and
+    Nichols plots): ``where`` "input" (a control) or "output" (a measurement)."""
+    P = gp.open_loop(K.input_labels, K.output_labels)
+    L, labels = (-K * P, K.output_labels) if where == "input" else (-P * K, K.input_labels)
+    i = list(labels).index(name)
+    F = np.eye(len(labels))
+    F[i, i] = 0.0
+    return control.feedback(L, control.ss([], [], [], F), sign=-1)[i, i]
 
 
 def margins_met(margins: dict) -> bool:
@@ -141,7 +181,7 @@ class Verdict:
 
 
 def verdict(gp, K: control.StateSpace, scales: dict[str, float] | None = None,
-            margins: bool = True) -> Verdict:
+            margins: bool = True, omega=MARGIN_GRID) -> Verdict:
     """The :class:`Verdict` of ``K`` on ``gp``; ``scales``: performance output -> weight of
     the cost (None: no cost)."""
     cl = closed_loop(gp, K)
@@ -151,6 +191,6 @@ def verdict(gp, K: control.StateSpace, scales: dict[str, float] | None = None,
         r = rms(cl) if stable else {k: math.inf for k in gp.performance}
     except UnstableLoopError:
         stable, r = False, {k: math.inf for k in gp.performance}
-    m = loop_margins(gp, K) if margins and stable else {}
+    m = loop_margins(gp, K, omega) if margins and stable else {}
     cost = math.inf if not stable else sum((w * r[k]) ** 2 for k, w in (scales or {}).items())
     return Verdict(stable, worst, r, m, stable and margins_met(m), cost)
