@@ -20,8 +20,8 @@ from freewing.campaigns import CampaignSpec, load_rows, run_campaign
 from freewing.campaigns.storage import MANIFEST, SEEDS, read_manifest, seal
 from freewing.errors import FreewingError
 from freewing.report import publish
-from freewing.report.cache import StageCache
-from freewing.report.stages import StageResult
+from freewing.study.cache import StageCache
+from freewing.study.stage import StageResult
 
 BASE = {"aircraft": "a", "version": "v", "source": "s"}
 
@@ -241,7 +241,7 @@ def test_rows_with_other_seeds_are_refused(campaign, tmp_path):
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from freewing.campaigns.storage import _parquet_bytes
+    from freewing.campaigns.chunk_store import parquet_bytes as _parquet_bytes
 
     spec, folder = campaign
     folder = copy_of(folder, tmp_path)

@@ -19,6 +19,16 @@ class _WorkflowGroup(TyperGroup):
         rank = {n: i for i, n in enumerate(WORKFLOW)}
         return sorted(names, key=lambda n: (rank.get(n, len(WORKFLOW)), names.index(n)))
 
+    def get_command(self, ctx, name):
+        """The command, with the one validation table attached to its options
+        (:func:`freewing.cli.checks.install`)."""
+        from .checks import install
+
+        command = super().get_command(ctx, name)
+        if command is not None:
+            install(command)
+        return command
+
 
 app = typer.Typer(
     name="freewing",
@@ -50,4 +60,3 @@ def _root(
                                  help="Print the version and exit."),
 ) -> None:
     """Flight dynamics of free-wing aircraft."""
-from . import mission_cmd  # noqa: E402,F401  (registers ``freewing mission``)
