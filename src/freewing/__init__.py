@@ -28,8 +28,8 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
 
     errors -> quantities -> io -> store -> progress -> plotting -> environment -> validation
     -> config -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis
-    -> synthesis -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design -> cli
-    -> __main__
+    -> synthesis -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design
+    -> cli -> __main__
 
 The report is four rooms, one job each: ``claims`` (what the paper says and how each claim is
 judged: a new claim touches only this room), ``rendering`` (the HTML page and the figures),

@@ -47,14 +47,12 @@ class AirData(ConfigModel):
     """The alpha/beta vanes on a nose boom, ahead of the wing: they also see the vertical gust
     before the wing does (preview). position [m] (2.5 m ahead of the cg: a 0.5 m boom on the
     ~4.2 m body); alpha_noise_rad, beta_noise_rad: RMS noise [rad] over the vane's bandwidth
-    (3.5e-4 = 0.02 deg: the resolution of a 14-bit vane encoder plus boom vibration; the
-    ~0.1 deg absolute accuracy of air-data vanes is a slowly varying bias, which a gust loop
-    does not see); time_constant_s: vane lag [s] (0.02: a light vane of ~8 Hz natural
-    frequency, well damped)."""
+    (1.7e-3 = 0.1 deg: vane resolution and boom vibration); time_constant_s: vane lag [s]
+    (0.02: a light vane of ~8 Hz natural frequency, well damped)."""
 
     position: Vec3 = (2.5, 0.0, 0.0)
-    alpha_noise_rad: NonNegative = 3.5e-4
-    beta_noise_rad: NonNegative = 3.5e-4
+    alpha_noise_rad: NonNegative = 1.7e-3
+    beta_noise_rad: NonNegative = 1.7e-3
     time_constant_s: Positive = 0.02
 
 
