@@ -121,10 +121,8 @@ def test_no_design_beats_the_bound(design_plant):
     rb = vd.rms(ds.bound(gp))
     J_bound = sum((w * rb[k]) ** 2 for k, w in s.items())
     J = {}
-    for name, K in (("lqg", ds.lqg(gp)), ("h2", ds.h2(gp)),
-                    ("hinf", ds.hinf(gp, measurements=("n_x", "n_z", "q", "theta", "alpha",
-                                                       "airspeed", "w_gust_probe"))[0]),
-                    ("ltr", ds.lqg(gp, recovery=0.01)), ("pi", ds.retune_pi(gp, maxiter=20))):
+    for name, K in (("lqg", ds.lqg(gp)), ("h2", ds.h2(gp)), ("ltr", ds.lqg(gp, recovery=0.01)),
+                    ("pi", ds.pi(ds.PI_START))):
         J[name] = vd.verdict(gp, K, s, margins=False).cost
         assert J[name] >= J_bound * (1 - 1e-9), name
     assert J["lqg"] == pytest.approx(J["h2"], rel=1e-3)

@@ -55,12 +55,17 @@ class ActuatorLimitError(DesignError):
 @dataclass(frozen=True)
 class Weights:
     """n_scale: g of payload n_z and n_x that cost one unit; gamma_scale: rad of flight path
-    per unit; effort: multiplies the actuator terms; command: the command weight per
+    per unit; effort: multiplies the actuator terms; rate: multiplies the actuator-rate terms
+    besides (the rate limits bind first: sensor noise reaches the actuators at high
+    frequency); elevator: multiplies the elevator's terms besides (a slow elevator loop keeps
+    its margin; the hinge motor does the fast work); command: the command weight per
     headroom."""
 
     n_scale: float = 0.01
     gamma_scale: float = 0.5
     effort: float = 1.0
+    rate: float = 1.0
+    elevator: float = 1.0
     command: float = 1e-3
 
 
@@ -106,8 +111,9 @@ def scales(gp, weights: Weights = Weights()) -> dict[str, float]:
          "gamma": 1.0 / weights.gamma_scale}
     for c, (pos, rate) in room.items():
         if f"{c}_rate" in gp.performance:
-            s[f"{c}_position"] = weights.effort * 3.0 / pos
-            s[f"{c}_rate"] = weights.effort * 3.0 / rate
+            k = weights.effort * (weights.elevator if c == "elevator" else 1.0)
+            s[f"{c}_position"] = k * 3.0 / pos
+            s[f"{c}_rate"] = k * weights.rate * 3.0 / rate
         s[f"{c}_command"] = weights.command * 3.0 / pos
     return s
 
@@ -207,26 +213,28 @@ def lqg(gp, weights: Weights = Weights(), measurements=None, name="lqg",
                      [f"estimate_{s}" for s in gp.system.state_labels])
 
 
-#: The (recovery, sensor_margin) pairs :func:`robust_lqg` tries, least robust first.
-ROBUSTNESS_GRID = tuple((q, r) for q in (1e-3, 1e-2, 1e-1, 1.0) for r in (1.0, 1e2, 1e4))
+#: The (effort, recovery, sensor_margin) triples :func:`robust_lqg` tries.
+ROBUSTNESS_GRID = ((1.0, 1e-2, 1.0), (1.0, 3e-3, 1.0), (3.0, 1e-2, 1.0), (10.0, 1e-2, 1.0),
+                   (1.0, 3e-2, 1.0), (3.0, 3e-2, 1.0))  # fmt: skip
 
 
 def robust_lqg(gp, weights: Weights = Weights(), measurements=None, name="lqg",
                grid=ROBUSTNESS_GRID) -> tuple[control.StateSpace, dict]:
-    """(K, {"recovery", "sensor_margin"}): the :func:`lqg` of least cost J among those of
-    ``grid`` that have the required disk margins at every loop break on ``gp`` and use each
-    actuator within its limits (3 sigma of position and rate); raises :class:`DesignError`
-    if none has."""
-    s = scales(gp, weights)
+    """(K, {"effort", "recovery", "sensor_margin"}): of the :func:`lqg` designs of ``grid``
+    (the effort weight times ``weights.effort``) that have the required disk margins at every
+    loop break on ``gp``, the one of least sigma(n_z); raises :class:`DesignError` if none
+    has."""
     best = None
-    for q, r in grid:
+    for effort, q, r in grid:
+        w = Weights(**{**weights.__dict__, "effort": weights.effort * effort})
         try:
-            K = lqg(gp, weights, measurements, name, recovery=q, sensor_margin=r)
+            K = lqg(gp, w, measurements, name, recovery=q, sensor_margin=r)
         except Exception:  # a Riccati equation without a stabilizing solution
             continue
-        v = verdict(gp, K, s, omega=COARSE_GRID)
-        if v.margins_met and within_limits(gp, v.rms) and (best is None or v.cost < best[0]):
-            best = (v.cost, K, {"recovery": q, "sensor_margin": r})
+        v = verdict(gp, K, scales(gp, w), omega=COARSE_GRID)
+        nz = v.rms.get("payload_n_z", math.inf)
+        if v.margins_met and (best is None or nz < best[0]):
+            best = (nz, K, {"effort": effort, "recovery": q, "sensor_margin": r})
     if best is None:
         raise DesignError(f"{name}: no loop-transfer recovery of {len(grid)} tried gives "
                           f"{REQUIRED_GAIN_MARGIN_DB:g} dB / {REQUIRED_PHASE_MARGIN_DEG:g} deg "

@@ -13,8 +13,9 @@ Designs (:data:`DESIGNS`): ``paper-pi`` (Table 2 on the aircraft's actuators), `
 (robust LQG without and with the probe's gust), ``h2`` (``h2syn``, every sensor: the
 output-feedback H2 optimum, whatever its margins), ``hinf`` (``hinfsyn``), and
 ``lqg-preview-reduced`` (``balred``). A design is *shipped* (written as a file) when its loop
-is stable, its margins meet 6 dB / 35 deg at every loop break and its 3 sigma actuator use is
-inside the limits; the recommended one is the shipped design of least sigma(n_z).
+is stable and its margins meet 6 dB / 35 deg at every loop break; a 3 sigma actuator use
+beyond a limit is flagged beside it (the limiter will act: the nonlinear flight of part 2
+says what it costs). The recommended design is the shipped one of least sigma(n_z).
 """
 
 from __future__ import annotations
@@ -30,12 +31,15 @@ from ..errors import FreewingError
 from ..model import FreeWing
 from . import designs as ds
 from .plant import GeneralizedPlant, generalized_plant
-from .verdicts import Verdict, rms, verdict
+from .verdicts import COARSE_GRID, Verdict, rms, verdict
 
 #: The sensors of the shipped designs: the hinge encoder is left out (its loop breaks lose
 #: their margins at the gains a gust-rejecting loop needs, docs/control.md).
 SENSORS = ("n_x", "n_z", "q", "theta", "alpha", "airspeed")
-DESIGNS = ("paper-pi", "pi-retuned", "lqg", "lqg-preview", "h2", "hinf", "lqg-preview-reduced")
+DESIGNS = ("paper-pi", "pi-retuned", "lqg", "lqg-preview", "h2", "lqg-preview-reduced", "hinf")
+#: The designs of ``freewing control design`` (hinf is left out: slycot's SB10AD gamma
+#: iteration on this plant did not return within minutes, docs/control.md).
+DEFAULT_DESIGNS = DESIGNS[:-1]
 #: Orders tried for the reduced design, smallest first.
 REDUCED_ORDERS = (8, 10, 12, 16, 20)
 #: Cost increase a reduction may bring (relative).
@@ -123,17 +127,17 @@ def _judge(res: DesignPointResult, name, K, method, settings, t0) -> Design:
         m = v.margins[worst]
         d.reason = (f"margins: {worst} {m['gain_margin_db']:.2f} dB / "
                     f"{m['phase_margin_deg']:.1f} deg")
-    elif over:
-        d.reason = f"3 sigma beyond the limit: {', '.join(over)}"
     else:
         d.shipped = True
+        if over:  # shipped, flagged: the rate limiter will act (part 2 flies it nonlinear)
+            d.reason = f"3 sigma beyond the limit: {', '.join(over)}"
     res.designs[name] = d
     return d
 
 
 def design_point(aircraft, airspeed=150.0, load_factor=1.0, altitude=0.0,
                  aero_model="quasi-steady", weights: ds.Weights = ds.Weights(),
-                 designs=DESIGNS, **plant_kw) -> DesignPointResult:
+                 designs=DEFAULT_DESIGNS, **plant_kw) -> DesignPointResult:
     """Every design of ``designs`` at one design point, judged against the bound."""
     unknown = [d for d in designs if d not in DESIGNS]
     if unknown:
@@ -156,7 +160,8 @@ def design_point(aircraft, airspeed=150.0, load_factor=1.0, altitude=0.0,
             try:
                 K, how = ds.robust_lqg(gpd, weights, meas, name)
             except ds.DesignError:
-                K, how = ds.lqg(gpd, weights, meas, name), {"recovery": 0.0}
+                K, how = ds.lqg(gpd, weights, meas, name), {"recovery": 0.0, "note": "no "
+                                                            "recovery met the margins"}
             _judge(res, name, K, "LQG (lqr + lqe) with loop-transfer recovery", how, t0)
         elif name == "h2":
             _judge(res, name, ds.h2(gpd, weights), "h2syn, every sensor", {}, t0)
@@ -187,3 +192,42 @@ def _reduced(res: DesignPointResult, full: Design, t0: float) -> None:
                       {"order": order, "from": K.nstates}, t0)
         if last.shipped and last.verdict.cost <= (1 + REDUCTION_TOLERANCE) * full.verdict.cost:
             return
+
+
+#: The settings of the scheduled design (the nominal point's robust LQG search, 150 m/s).
+DESIGN_SETTINGS = {"effort": 1.0, "recovery": 1e-2, "sensor_margin": 1.0}
+#: The schedule's design points over the zero-g arc: airspeeds (m/s) x load factors (g).
+SCHEDULE_AIRSPEEDS = (90.0, 105.0, 120.0, 135.0, 150.0)
+SCHEDULE_LOAD_FACTORS = (0.0, 1.0)
+
+
+@dataclass
+class SchedulePoint:
+    """One point of a schedule: its trim, the plant it was judged on, the controller and its
+    verdict (margins on the design search's grid)."""
+
+    trim: TrimResult
+    plant: GeneralizedPlant
+    controller: control.StateSpace
+    verdict: Verdict
+
+
+def schedule(aircraft, airspeeds=SCHEDULE_AIRSPEEDS, load_factors=SCHEDULE_LOAD_FACTORS,
+             altitude=0.0, weights: ds.Weights | None = None, settings: dict | None = None,
+             measurements=None, name="lqg-preview-scheduled") -> list[SchedulePoint]:
+    """The observer-form LQG at every (airspeed, n) of the grid, with one loop-transfer
+    recovery for all (``settings``: {"effort", "recovery", "sensor_margin"}, default
+    :data:`DESIGN_SETTINGS`), so that the controllers share their states (the plant's own)
+    and interpolate between points."""
+    how = {**DESIGN_SETTINGS, **(settings or {})}
+    weights = ds.Weights(effort=how.pop("effort")) if weights is None else weights
+    out = []
+    for n in load_factors:
+        for V in airspeeds:
+            tr, _, gpd = plants(aircraft, V, n, altitude)
+            meas = measurements or SENSORS + tuple(
+                m for m in ("w_gust_probe",) if m in gpd.measurements)
+            K = ds.lqg(gpd, weights, meas, name, **how)
+            v = verdict(gpd, K, ds.scales(gpd, weights), omega=COARSE_GRID)
+            out.append(SchedulePoint(tr, gpd, K, v))
+    return out
