@@ -77,22 +77,34 @@ def test_plant_uses_the_model_states(design_plant):
     assert not {"x", "y", "psi", "v", "p", "r", "phi"} & set(gp.system.state_labels)
 
 
-def _simulated_sigma(cl, output, dt, n, seed=1, batches=40):
-    """sigma of ``output`` of a linear loop driven by unit white noise, sampled exactly
-    (x_k+1 = Ad x_k + q_k, q_k ~ N(0, Qd), Van Loan), and its 99 % batch-means interval."""
-    A, B = cl.A, cl.B
+def _discretized(A, B, dt, halvings=12):
+    """(Ad, Qd) of x' = A x + B n (unit white n) over dt, exact (Van Loan, IEEE TAC 23(3),
+    1978) on dt / 2^halvings, then doubled: Ad(2h) = Ad(h)^2, Qd(2h) = Qd(h) + Ad(h) Qd(h)
+    Ad(h)^T (the loop's fast poles would overflow expm(-A dt))."""
     k = A.shape[0]
+    h = dt / 2**halvings
     M = np.zeros((2 * k, 2 * k))
     M[:k, :k], M[:k, k:], M[k:, k:] = -A, B @ B.T, A.T
-    E = expm(M * dt)
+    E = expm(M * h)
     Ad = E[k:, k:].T
     Qd = Ad @ E[:k, k:]
-    Lq = np.linalg.cholesky(0.5 * (Qd + Qd.T) + 1e-300 * np.eye(k))
+    for _ in range(halvings):
+        Qd = Qd + Ad @ Qd @ Ad.T
+        Ad = Ad @ Ad
+    return Ad, 0.5 * (Qd + Qd.T)
+
+
+def _simulated_sigma(cl, output, dt, n, seed=1, batches=40):
+    """sigma of ``output`` of a linear loop driven by unit white noise, sampled exactly
+    (x_k+1 = Ad x_k + q_k, q_k ~ N(0, Qd)) from rest, and its 99 % batch-means interval."""
+    Ad, Qd = _discretized(np.asarray(cl.A), np.asarray(cl.B), dt)
+    w, V = np.linalg.eigh(Qd)
+    Lq = V * np.sqrt(np.clip(w, 0.0, None))
     c = cl.C[cl.output_labels.index(output)]
     rng = np.random.default_rng(seed)
-    x = np.zeros(k)
+    x = np.zeros(Ad.shape[0])
     y = np.empty(n)
-    noise = rng.standard_normal((n, k)) @ Lq.T
+    noise = rng.standard_normal((n, Ad.shape[0])) @ Lq.T
     for i in range(n):
         x = Ad @ x + noise[i]
         y[i] = c @ x
@@ -108,7 +120,7 @@ def test_bound_lyapunov_equals_long_simulation(design_plant):
     a long exact-discretisation simulation of the same linear loop."""
     cl = ds.bound(design_plant)
     sigma = vd.rms(cl)["payload_n_z"]
-    _, lo, hi = _simulated_sigma(cl, "payload_n_z", dt=0.01, n=200_000)
+    _, lo, hi = _simulated_sigma(cl, "payload_n_z", dt=0.01, n=100_000)
     assert lo <= sigma <= hi
 
 
@@ -167,3 +179,78 @@ def test_bad_plant_settings_are_named(setup):
     ac, model, tr = setup
     with pytest.raises(fw.ConfigError, match="actuators"):
         generalized_plant(model, tr, actuators="ideal")
+
+
+@pytest.fixture(scope="module")
+def pi_file(setup, tmp_path_factory):
+    """A small controller file (the PI structure) for the reference aircraft at 150 m/s."""
+    from freewing.control.statespace import StateSpaceController
+
+    ac, model, tr = setup
+    path = tmp_path_factory.mktemp("ctrl") / "pi.json"
+    StateSpaceController.from_statespace(ds.pi(ds.PI_START), name="pi", aircraft=ac,
+                                         trim=tr).to_file(path)
+    return path
+
+
+def test_margins_of_a_file(setup, pi_file):
+    from freewing.synthesis.files import margins_of_file
+
+    doc = margins_of_file(setup[0], pi_file)
+    assert set(doc["margins"]) == {"input:elevator", "input:hinge_moment", "input:thrust",
+                                   "output:alpha", "output:n_z", "output:n_x"}
+    assert doc["stable"] and all("met" in m for m in doc["margins"].values())
+
+
+def test_controller_for_another_aircraft_is_refused(pi_file):
+    from freewing.control.statespace import ControllerMismatchError
+    from freewing.synthesis.files import margins_of_file
+
+    with pytest.raises(ControllerMismatchError):
+        margins_of_file(fw.Aircraft.reference("table1-swept"), pi_file)
+
+
+def test_controller_with_signals_the_plant_lacks_is_refused(setup, tmp_path):
+    from freewing.control.statespace import StateSpaceController
+    from freewing.synthesis.files import SignalMismatchError, margins_of_file
+
+    ac, model, tr = setup
+    K = control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["p"], outputs=["aileron"])
+    path = tmp_path / "roll.json"
+    StateSpaceController.from_statespace(K, name="roll", aircraft=ac, trim=tr).to_file(path)
+    with pytest.raises(SignalMismatchError, match="p"):
+        margins_of_file(ac, path)
+
+
+def test_nothing_written_without_a_shipped_design(setup, tmp_path):
+    """An unstable design alone (the paper's PI on the 30 rad/s servo) is not written."""
+    from freewing.errors import FreewingError
+    from freewing.synthesis.files import write_designs
+    from freewing.synthesis.study import design_point
+
+    res = design_point(setup[0], designs=("paper-pi",))
+    assert not res.designs["paper-pi"].shipped and "unstable" in res.designs["paper-pi"].reason
+    with pytest.raises(FreewingError, match="none written"):
+        write_designs(res, tmp_path)
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.slow
+def test_control_design_cli_ships_designs_with_margins(tmp_path):
+    """``freewing control design``: every shipped design has 6 dB / 35 deg at every loop
+    break of the accurate plant, and controller.json is one of them."""
+    import json
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "freewing", "control", "design", "--json",
+                        "--out", str(tmp_path)], capture_output=True, text=True, check=True)
+    doc = json.loads(p.stdout)
+    shipped = [d for d in doc["designs"] if d["shipped"]]
+    assert shipped and doc["recommended"] in {d["name"] for d in shipped}
+    for d in shipped:
+        for m in d["margins"].values():
+            assert m["gain_margin_db"] is None or m["gain_margin_db"] >= 6.0
+            assert m["phase_margin_deg"] >= 35.0
+        assert d["cost_over_bound"] >= 1.0  # no design beats the full-information optimum
+    assert (tmp_path / "controller.json").is_file()

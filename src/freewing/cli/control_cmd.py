@@ -33,7 +33,7 @@ def _row(s: dict) -> list[str]:
                                         f"{f(worst['phase_margin_deg'], '.0f')} deg")
     return [s["name"], str(s["order"]), f(s["sigma_nz"], ".4f"), f(s["sigma_nx"], ".4f"),
             f(s["cost_over_bound"], ".2f"), margin,
-            "yes" if s["shipped"] else f"no: {s['reason']}"]
+            ("yes" if s["shipped"] else "no") + (" *" if s["reason"] else "")]
 
 
 @control_app.command("design")
@@ -48,20 +48,24 @@ def design(
     """Design every controller at one point (aircraft actuators and sensors, Dryden
     sigma = 1 m/s, L = 300 m), judge each on the linear plant against the full-information
     H2 bound, write the shipped ones as OUT/<name>.json and the recommended one as
-    OUT/controller.json."""
+    OUT/controller.json, and the figures (cumulative sigma(n_z), sigma(n_z) against actuator
+    use, the recommended design's loops, the paper's PI root locus, band exits) as PNG."""
+    from ..synthesis.figures import all_figures
     from ..synthesis.files import write_designs
-    from ..synthesis.study import design_point
+    from ..synthesis.study import design_point, paper_plant
 
     ac = load_aircraft(config)
     res = design_point(ac, airspeed, load_factor, altitude)
     paths = write_designs(res, out)
+    figures = all_figures(res, out, paper_plant(ac, res.trim))
     rows = [d.summary(res.bound_cost) for d in res.designs.values()]
     doc = {"design_point": res.trim.as_dict(), "aero_model": "quasi-steady",
            "actuators_sensors": "aircraft file [actuators], [sensors]",
            "bound": {"sigma_nz": res.bound_rms["payload_n_z"],
                      "sigma_nx": res.bound_rms["payload_n_x"], "cost": res.bound_cost},
            "designs": rows, "recommended": res.recommended,
-           "files": {k: str(v) for k, v in paths.items()}}  # fmt: skip
+           "files": {k: str(v) for k, v in paths.items()},
+           "figures": [str(f) for f in figures]}  # fmt: skip
     if json_out:
         print_json(doc, {"sigma_nz": "g", "sigma_nx": "g", "cost": "-", "seconds": "s"})
         return
@@ -78,6 +82,11 @@ def design(
         t.add_row(*_row(s))
     c = console()
     c.print(t)
+    for s in rows:
+        if s["reason"]:
+            c.print(f"* {s['name']}: {s['reason']}")
+    c.print("aircraft actuators and sensors ([actuators], [sensors]); J/J_bound: the H2 cost "
+            "of the design weights over the full-information optimum's")
     c.print(f"recommended: {res.recommended} -> {paths['controller']}", soft_wrap=True)
 
 

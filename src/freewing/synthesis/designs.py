@@ -316,7 +316,7 @@ PI_START = {"elevator": (0.1, 0.1), "hinge_moment": PAPER_GAINS["hinge_moment"],
 
 
 def retune_pi(gp, weights: Weights = Weights(), start: dict | None = None,
-              name: str = "pi-retuned", maxiter: int = 200) -> control.StateSpace:
+              name: str = "pi-retuned", maxiter: int = 60) -> control.StateSpace:
     """The PI structure on every control of ``gp`` with gains minimising J subject to the
     required disk margins at every loop break (penalty), from ``start`` (None:
     :data:`PI_START`)."""

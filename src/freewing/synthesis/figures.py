@@ -46,8 +46,9 @@ def cumulative_psd(cl, output="payload_n_z", omega=OMEGA) -> np.ndarray:
 def cumulative_figure(res, path):
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for name, cl in _shown(res):
-        ax.semilogx(OMEGA, cumulative_psd(cl), label=name, lw=2.2 if name == "bound" else 1.4,
-                    ls="--" if name == "bound" else "-", color="k" if name == "bound" else None)
+        ax.loglog(OMEGA, cumulative_psd(cl), label=name, lw=2.2 if name == "bound" else 1.4,
+                  ls="--" if name == "bound" else "-", color="k" if name == "bound" else None)
+    ax.set_ylim(1e-4, None)
     ax.set_xlabel("frequency ω [rad/s]")
     ax.set_ylabel("cumulative σ(n_z) below ω [g]")
     ax.set_title(f"Where the payload's n_z lives ({res.trim.airspeed:g} m/s, n = "
@@ -72,10 +73,11 @@ def tradeoff_figure(res, path, efforts=np.logspace(-1.5, 1.0, 9)):
         pts.append((3 * r["hinge_moment_rate"] / rate_lim, r["payload_n_z"]))
     x, y = np.array(pts).T
     ax.loglog(x, y, "k--", lw=2, label="bound (full information, effort weight varied)")
-    for name, d in res.designs.items():
+    for (name, d), marker in zip(res.designs.items(), "osD^vP*X", strict=False):
         if d.verdict.stable:
             r = d.verdict.rms
-            ax.plot(3 * r["hinge_moment_rate"] / rate_lim, r["payload_n_z"], "o",
+            ax.plot(3 * r["hinge_moment_rate"] / rate_lim, r["payload_n_z"], marker,
+                    mfc="none", ms=9, mew=1.5,
                     label=name + ("" if d.shipped else " (not shipped)"))
     ax.axvline(1.0, color="0.5", lw=0.8, ls=":")
     ax.set_xlabel("hinge motor: 3σ torque rate / rate limit [-]")
@@ -100,6 +102,7 @@ def loops_figure(res, name, path):
         lab = f"{c}: {'inf' if not math.isfinite(g) else f'{g:.1f}'} dB / " \
               f"{m['phase_margin_deg']:.0f}°"
         mag, ph = 20 * np.log10(np.abs(loops[:, i])), np.degrees(np.unwrap(np.angle(loops[:, i])))
+        ph = ph - 360.0 * np.round((ph[np.argmin(np.abs(mag))] + 180.0) / 360.0)  # -180 at 0 dB
         a1.semilogx(OMEGA, mag, label=lab)
         a2.semilogx(OMEGA, ph)
         a3.plot(ph, mag)

@@ -114,6 +114,12 @@ def plants(aircraft, airspeed=150.0, load_factor=1.0, altitude=0.0,
     return tr, gp, gpd
 
 
+def paper_plant(aircraft, tr: TrimResult) -> GeneralizedPlant:
+    """The plant with the paper's idealisations at ``tr`` (instant controls, exact sensors,
+    thrust frozen): the one ``freewing variance`` closes its PI loops around."""
+    return generalized_plant(FreeWing(aircraft), tr, actuators="paper", sensors="exact")
+
+
 def _judge(res: DesignPointResult, name, K, method, settings, t0) -> Design:
     s = ds.scales(res.plant, res.weights)
     v = verdict(res.plant, K, s)

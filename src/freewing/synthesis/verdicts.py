@@ -24,6 +24,7 @@ loop break, the cost of the design weights, and the probability of leaving a ban
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import control
@@ -60,7 +61,11 @@ def rms(cl: control.StateSpace) -> dict[str, float]:
     """{performance output: RMS} of the closed loop driven by its unit-intensity white
     inputs; raises UnstableLoopError if the loop is unstable (its variance is unbounded)."""
     A, B, C = _stable_part(cl.A, cl.B, cl.C)
-    P = solve_continuous_lyapunov(A, -(B @ B.T))
+    with warnings.catch_warnings():
+        # a slow pair (flight path, speed) of eigenvalues summing to ~0: SciPy perturbs the
+        # coefficients and says so; the variance is that of the slow mode, as it should be
+        warnings.filterwarnings("ignore", "Input \"a\" has an eigenvalue pair", RuntimeWarning)
+        P = solve_continuous_lyapunov(A, -(B @ B.T))
     var = np.einsum("ij,jk,ik->i", C, P, C)
     direct = np.abs(cl.D).sum(axis=1) > 0.0
     return {name: (math.inf if direct[i] else math.sqrt(max(var[i], 0.0)))
