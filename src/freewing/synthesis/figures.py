@@ -134,7 +134,7 @@ def root_locus_figure(paper_plant, path, gains=np.linspace(0.05, 1.5, 30),
         K = ds.pi({c: (k * a, k * b) for c, (a, b) in ds.PAPER_GAINS.items()},
                   {"elevator": None, "hinge_moment": ds.PI_FILTER_S}).copy()
         s = servo(w, 0.7, "elevator")[0, :]
-        ser = control.append(s * K[0, :], K[1, :])
+        ser = control.append(s, control.ss([], [], [], [[1.0]])) * K
         ser = control.ss(ser.A, ser.B, ser.C, ser.D, inputs=["alpha_inertial", "n_z"],
                          outputs=["elevator", "hinge_moment"])
         return np.linalg.eigvals(closed_loop(paper_plant, ser).A)
