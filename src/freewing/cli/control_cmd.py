@@ -43,6 +43,9 @@ def design(
     airspeed: float = AIRSPEED,
     load_factor: float = LOAD,
     altitude: float = ALTITUDE,
+    with_schedule: bool = typer.Option(False, "--schedule", help="Also the robust LQG over "
+                                       "the arc (90-150 m/s x n = 0, 1) as one scheduled "
+                                       "file, OUT/lqg-preview-scheduled.json."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Design every controller at one point (aircraft actuators and sensors, Dryden
@@ -58,6 +61,11 @@ def design(
     res = design_point(ac, airspeed, load_factor, altitude)
     paths = write_designs(res, out)
     figures = all_figures(res, out, paper_plant(ac, res.trim))
+    if with_schedule:
+        from ..synthesis.files import write_schedule
+        from ..synthesis.study import schedule
+
+        paths["schedule"] = write_schedule(schedule(ac), ac, out)
     rows = [d.summary(res.bound_cost) for d in res.designs.values()]
     doc = {"design_point": res.trim.as_dict(), "aero_model": "quasi-steady",
            "actuators_sensors": "aircraft file [actuators], [sensors]",

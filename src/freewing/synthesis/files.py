@@ -5,6 +5,7 @@ several points (interpolated in airspeed and n_set by the controller itself)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from ..errors import FreewingError
@@ -87,3 +88,21 @@ def margins_of_file(aircraft, path=None, aero_model: str = "quasi-steady") -> di
 
 class SignalMismatchError(FreewingError):
     """A controller whose measurements or commands are not signals of the plant."""
+
+
+def write_schedule(points, aircraft, folder: Path, name: str = "lqg-preview-scheduled",
+                   aero_model: str = "quasi-steady") -> Path:
+    """Write the schedule ``points`` (:func:`freewing.synthesis.study.schedule`) as one
+    controller file ``FOLDER/<name>.json``, each point's verdict in ``meta["points"]``."""
+    from ..control.statespace import StateSpaceController
+
+    per_point = [{"airspeed": p.trim.airspeed, "n_set": p.trim.load_factor,
+                  "stable": p.verdict.stable, "sigma_nz_g": p.verdict.rms["payload_n_z"],
+                  "margins_met": p.verdict.margins_met} for p in points]  # fmt: skip
+    ctrls = [StateSpaceController.from_statespace(p.controller, name=name, aircraft=aircraft,
+                                                  trim=p.trim, aero_model=aero_model)
+             for p in points]  # fmt: skip
+    sched = StateSpaceController.schedule(ctrls, name=name)
+    sched = replace(sched, meta={**sched.meta, "method": "robust LQG at each point",
+                                 "points": per_point, "issue": 26})
+    return sched.to_file(Path(folder) / f"{name}.json")

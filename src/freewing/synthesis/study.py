@@ -202,6 +202,9 @@ def _reduced(res: DesignPointResult, full: Design, t0: float) -> None:
 
 #: The settings of the scheduled design (the nominal point's robust LQG search, 150 m/s).
 DESIGN_SETTINGS = {"effort": 1.0, "recovery": 1e-2, "sensor_margin": 1.0}
+#: The robust-LQG triples tried at each schedule point (a subset of
+#: :data:`freewing.synthesis.designs.ROBUSTNESS_GRID`).
+SCHEDULE_GRID = ((1.0, 1e-2, 1.0), (3.0, 1e-2, 1.0), (10.0, 1e-2, 1.0), (3.0, 3e-2, 1.0))
 #: The schedule's design points over the zero-g arc: airspeeds (m/s) x load factors (g).
 SCHEDULE_AIRSPEEDS = (90.0, 105.0, 120.0, 135.0, 150.0)
 SCHEDULE_LOAD_FACTORS = (0.0, 1.0)
@@ -219,21 +222,29 @@ class SchedulePoint:
 
 
 def schedule(aircraft, airspeeds=SCHEDULE_AIRSPEEDS, load_factors=SCHEDULE_LOAD_FACTORS,
-             altitude=0.0, weights: ds.Weights | None = None, settings: dict | None = None,
+             altitude=0.0, weights: ds.Weights = ds.Weights(), settings: dict | None = None,
              measurements=None, name="lqg-preview-scheduled") -> list[SchedulePoint]:
-    """The observer-form LQG at every (airspeed, n) of the grid, with one loop-transfer
-    recovery for all (``settings``: {"effort", "recovery", "sensor_margin"}, default
-    :data:`DESIGN_SETTINGS`), so that the controllers share their states (the plant's own)
-    and interpolate between points."""
-    how = {**DESIGN_SETTINGS, **(settings or {})}
-    weights = ds.Weights(effort=how.pop("effort")) if weights is None else weights
+    """The observer-form LQG at every (airspeed, n) of the grid: with ``settings``
+    ({"effort", "recovery", "sensor_margin"}) at every point, or (None) the robust search of
+    :data:`SCHEDULE_GRID` at each (:data:`DESIGN_SETTINGS` where none meets the margins:
+    flagged by the point's verdict). Whatever the recovery, the controllers' states are the
+    plant's own, so they interpolate between points."""
     out = []
     for n in load_factors:
         for V in airspeeds:
             tr, _, gpd = plants(aircraft, V, n, altitude)
             meas = measurements or SENSORS + tuple(
                 m for m in ("w_gust_probe",) if m in gpd.measurements)
-            K = ds.lqg(gpd, weights, meas, name, **how)
+            how = dict(settings or {})
+            if settings is None:
+                try:
+                    _, how = ds.robust_lqg(gpd, weights, meas, name, SCHEDULE_GRID)
+                except ds.DesignError:
+                    how = dict(DESIGN_SETTINGS)
+            wk = ds.Weights(**{**weights.__dict__,
+                               "effort": weights.effort * how.get("effort", 1.0)})
+            K = ds.lqg(gpd, wk, meas, name, recovery=how["recovery"],
+                       sensor_margin=how["sensor_margin"])
             v = verdict(gpd, K, ds.scales(gpd, weights), omega=COARSE_GRID)
             out.append(SchedulePoint(tr, gpd, K, v))
     return out
