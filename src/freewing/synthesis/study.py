@@ -222,12 +222,13 @@ class SchedulePoint:
 
 
 def schedule(aircraft, airspeeds=SCHEDULE_AIRSPEEDS, load_factors=SCHEDULE_LOAD_FACTORS,
-             altitude=0.0, weights: ds.Weights = ds.Weights(), settings: dict | None = None,
-             measurements=None, name="lqg-preview-scheduled") -> list[SchedulePoint]:
+             altitude=0.0, weights: ds.Weights = ds.Weights(),
+             settings: dict | None = DESIGN_SETTINGS, measurements=None,
+             name="lqg-preview-scheduled") -> list[SchedulePoint]:
     """The observer-form LQG at every (airspeed, n) of the grid: with ``settings``
-    ({"effort", "recovery", "sensor_margin"}) at every point, or (None) the robust search of
-    :data:`SCHEDULE_GRID` at each (:data:`DESIGN_SETTINGS` where none meets the margins:
-    flagged by the point's verdict). Whatever the recovery, the controllers' states are the
+    ({"effort", "recovery", "sensor_margin"}; default the nominal point's) at every point, or
+    (None) the robust search of :data:`SCHEDULE_GRID` at each (:data:`DESIGN_SETTINGS` where
+    none meets the margins); each point's verdict says whether its margins hold. Whatever the recovery, the controllers' states are the
     plant's own, so they interpolate between points."""
     out = []
     for n in load_factors:
