@@ -10,9 +10,9 @@ headroom from trim and its rate per a third of its rate limit (3 sigma at the li
 
 - :func:`bound`: the full-information H2 optimum, u = -F x with every state of the plant
   known (airframe, actuators, the gust field up to the probe): the state-feedback Riccati
-  solution (``scipy.linalg.solve_continuous_are`` with the cross term C1^T D12; Zhou, Doyle & Glover, *Robust and
-  Optimal Control*, sec. 14.8: full information adds nothing to state feedback in H2). No
-  controller on the same actuators has a lower J.
+  solution (``scipy.linalg.solve_continuous_are`` with the cross term C1^T D12; Zhou,
+  Doyle & Glover, *Robust and Optimal Control*, sec. 14.8: full information adds nothing
+  to state feedback in H2). No controller on the same actuators has a lower J.
 - :func:`lqg`: ``control.lqr`` + ``control.lqe`` (the Kalman filter of the plant's gusts and
   sensor noise), the observer-form controller x_k = x-hat in the plant's own coordinates (so
   that design points can be interpolated); with white disturbances this is the H2 optimum.

@@ -49,7 +49,6 @@ from ..analysis.linearize import linearize, subsystem
 from ..analysis.spectra import PADE_ORDER, PADE_SECTIONS, pade_delay
 from ..analysis.trim import TrimResult
 from ..control import with_wing_damping
-from ..core.rhs import G0
 from ..environment.turbulence import Dryden
 from ..errors import ConfigError
 from .network import Network, Signal

@@ -228,8 +228,9 @@ def schedule(aircraft, airspeeds=SCHEDULE_AIRSPEEDS, load_factors=SCHEDULE_LOAD_
     """The observer-form LQG at every (airspeed, n) of the grid: with ``settings``
     ({"effort", "recovery", "sensor_margin"}; default the nominal point's) at every point, or
     (None) the robust search of :data:`SCHEDULE_GRID` at each (:data:`DESIGN_SETTINGS` where
-    none meets the margins); each point's verdict says whether its margins hold. Whatever the recovery, the controllers' states are the
-    plant's own, so they interpolate between points."""
+    none meets the margins); each point's verdict says whether its margins hold. Whatever
+    the recovery, the controllers' states are the plant's own, so they interpolate between
+    points."""
     out = []
     for n in load_factors:
         for V in airspeeds:
