@@ -160,19 +160,20 @@ def root_locus_figure(paper_plant, path, gains=np.linspace(0.05, 1.5, 30),
     return save(fig, path)
 
 
-def exit_figure(res, path, T=np.linspace(0.0, 30.0, 121)):
+def exit_figure(res, path, T=np.logspace(-2.0, 1.5, 141)):
     """P(|n_z| leaves +-0.01 g within T) of each stable design and of the bound (Rice)."""
     fig, ax = plt.subplots(figsize=(7, 4.2))
     bw = res.plant.aircraft.sensors.accelerometer.bandwidth_rad_s
     for name, cl in _shown(res):
         s, sd = filtered_rate_rms(cl, "payload_n_z", bw)
-        ax.plot(T, exit_probability(s, sd, BAND, T), label=f"{name} (σ {s:.4f} g)",
+        ax.semilogx(T, exit_probability(s, sd, BAND, T), label=f"{name} (σ {s:.4f} g)",
                 lw=2.2 if name == "bound" else 1.4, ls="--" if name == "bound" else "-",
                 color="k" if name == "bound" else None)
     ax.set_xlabel("T [s]")
     ax.set_ylabel("P(|n_z| leaves ±0.01 g within T)")
     ax.set_ylim(-0.02, 1.02)
-    ax.set_title("Leaving the band (linear, Gaussian; Rice crossing rate)", fontsize=10)
+    ax.set_title("Leaving the band (linear, Gaussian; Rice crossing rate; n_z through the "
+                 "accelerometer's lag)", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     return save(fig, path)
