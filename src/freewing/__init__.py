@@ -9,6 +9,7 @@ The workflow, one call each (``import freewing as fw``)::
     fw.modes(lin)                         # modes: eigenmotions, named (fw.Mode)
     fw.step_response(model, tr)           # steps: nonlinear and linear (paper Figs. 4, 5)
     fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, compiled RK4 (fw.SimulationResult)
+    fw.Stepper(model, tr).step(1 / 400)   # stepper: one step at a time, with sensors (SITL)
     fw.run_scenario("zero-g")             # scenarios: the paper's reduced-g trajectories
     fw.fly_mission(fw.MissionSpec())      # mission: a whole parabola from level flight and back
     fw.gust_encounter()                   # gusts: one fw.Dryden turbulence field, three aircraft
@@ -29,7 +30,7 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
     errors -> quantities -> io -> store -> progress -> plotting -> environment -> validation
     -> config -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis
     -> synthesis -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design
-    -> cli -> __main__
+    -> bridges -> cli -> __main__
 
 The report is four rooms, one job each: ``claims`` (what the paper says and how each claim is
 judged: a new claim touches only this room), ``rendering`` (the HTML page and the figures),
@@ -71,6 +72,7 @@ _EXPORTS = {
     "simulate": "freewing.simulation",
     "SimulationResult": "freewing.simulation",
     "EndConditions": "freewing.simulation",
+    "Stepper": "freewing.simulation.stepper",
     # analysis
     "trim": "freewing.analysis",
     "TrimResult": "freewing.analysis",
