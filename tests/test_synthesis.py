@@ -254,3 +254,15 @@ def test_control_design_cli_ships_designs_with_margins(tmp_path):
             assert m["phase_margin_deg"] >= 35.0
         assert d["cost_over_bound"] >= 1.0  # no design beats the full-information optimum
     assert (tmp_path / "controller.json").is_file()
+
+
+@pytest.mark.slow
+def test_plant_under_the_unsteady_reading():
+    """Under aero_model="unsteady" the plant carries the longitudinal lag states of
+    model.state_names (not the fin's) and the bound exists."""
+    model = fw.FreeWing(fw.Aircraft.reference(), aero_model="unsteady")
+    gp = generalized_plant(model, fw.trim(model, airspeed=150.0), pade=(2, 1))
+    lags = [s for s in model.state_names if s.startswith("lag_") and "fin" not in s]
+    assert lags and set(lags) <= set(gp.system.state_labels)
+    assert gp.settings["aero_model"] == "unsteady"
+    assert 0.0 < vd.rms(ds.bound(gp))["payload_n_z"] < math.inf
