@@ -29,8 +29,8 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
 
     errors -> quantities -> io -> store -> progress -> plotting -> environment -> validation
     -> config -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis
-    -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design -> bridges
-    -> cli -> __main__
+    -> synthesis -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design
+    -> bridges -> cli -> __main__
 
 The report is four rooms, one job each: ``claims`` (what the paper says and how each claim is
 judged: a new claim touches only this room), ``rendering`` (the HTML page and the figures),
@@ -86,6 +86,9 @@ _EXPORTS = {
     "gust_models": "freewing.analysis",
     "GustModels": "freewing.analysis",
     "variance_table": "freewing.analysis",
+    # synthesis: controller design for gust rejection (issue 26)
+    "generalized_plant": "freewing.synthesis",
+    "GeneralizedPlant": "freewing.synthesis",
     # scenarios, and beyond the paper the whole parabolic mission
     "fly_mission": "freewing.scenarios",
     "MissionSpec": "freewing.scenarios",
