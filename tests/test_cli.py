@@ -43,14 +43,20 @@ def test_trim_below_stall_speed_says_stall(capsys):
 
 def test_modes_json(capsys):
     d = run_json(capsys, "modes", "--json")
-    assert set(d) == {"free", "fixed", "files", "units"}
+    assert set(d) == {"free", "fixed", "lateral_approximations", "stable", "files", "units"}
     for kind in ("free", "fixed"):
         for m in d[kind]:
-            assert set(m) == MODE_KEYS
+            assert set(m) == MODE_KEYS | {"unstable"}
             assert m["time_to_double"] is None or m["time_to_double"] > 0
-    names = {m["name"] for m in d["free"]}
+            assert m["unstable"] == (m["time_to_double"] is not None)
+    assert d["stable"] == {"free": False, "fixed": True}  # the free wing's speed divergence
+    assert {(r["wing"], r["mode"]) for r in d["lateral_approximations"]} == {
+        (w, m) for w in ("free", "fixed") for m in ("roll_subsidence", "dutch_roll", "spiral")}
+    names = [m["name"] for m in d["free"]]
+    assert len(names) == len(set(names)), names  # distinct names
+    names = set(names)
     # the reference's free-wing phugoid splits into two real speed modes
-    assert {"short_period", "speed_subsidence", "wing"} <= names
+    assert {"short_period", "speed_subsidence", "speed_divergence", "wing"} <= names
     assert "wing" not in {m["name"] for m in d["fixed"]}
 
 

@@ -44,7 +44,7 @@ def test_simulate_json_has_what_the_table_shows(capsys):
     from freewing.cli.simulate_cmd import JSON_KEYS
 
     assert main(["simulate", "zero-g", "--t-final", "2", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
+    rows = json.loads(capsys.readouterr().out)["cases"]
     for key in ("quasi_steady_time_s", "rms_deviation_late_g", "window_end_s",
                 "min_airspeed_m_s"):
         assert key in JSON_KEYS and all(key in r for r in rows)

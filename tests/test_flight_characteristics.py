@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 import freewing as fw
 from freewing.aerodynamics import estimation as est
 from freewing.analysis.linearize import INPUT_NAMES, linearize, longitudinal
-from freewing.analysis.modes import find, modes
+from freewing.analysis.modes import PHUGOID_MODES, find, modes
 from freewing.analysis.step import step_response
 from freewing.analysis.study import free_and_fixed
 from freewing.analysis.trim import TrimError, trim
@@ -176,7 +176,7 @@ def test_paper_findings_on_modes(lins):
     # the phugoid: an oscillation below 0.2 rad/s for the fixed wing; the free wing's splits
     # into two real roots below it (its lift is held by the hinge balance, not by the speed)
     assert find(fixed_modes, "phugoid").natural_frequency < 0.2
-    slow = [m for m in free_modes if m.name in ("phugoid", "speed_subsidence")]
+    slow = [m for m in free_modes if m.name in PHUGOID_MODES]
     assert len(slow) == 2 and all(m.natural_frequency < 0.2 for m in slow)
 
 

@@ -98,14 +98,25 @@ def test_other_names():
     _single(A, "q", 0.2)  # growing, a rate only (no measure): named by the last rule
     ms = modes(_system(A), airspeed=V)
     names = sorted(m.name for m in ms)
-    assert names == sorted(["neutral", "altitude", "wing_subsidence", "pitch_subsidence",
-                            "pitch_subsidence"]), names  # fmt: skip
+    assert names == sorted(["neutral", "altitude", "wing_subsidence", "pitch_divergence",
+                            "pitch_divergence"]), names  # fmt: skip
     growing = [m for m in ms if m.eigenvalue_real > 0.1]
     assert len(growing) == 2 and all(m.time_to_half == pytest.approx(-math.log(2) / 0.2)
                                      for m in growing)  # fmt: skip
+    assert all(m.unstable and m.label == "pitch divergence" for m in growing)
+    assert not any(m.unstable for m in ms if m not in growing)
     B = np.zeros((14, 14))
     _single(B, "u", -0.05)  # speed only, real
     assert [m.name for m in modes(_system(B), airspeed=V)] == ["speed_subsidence"]
+    _single(B, "u", 0.05)  # the same, growing: a divergence
+    assert [m.name for m in modes(_system(B), airspeed=V)] == ["speed_divergence"]
+
+
+def test_a_growing_oscillation_is_labelled_unstable():
+    A = np.zeros((14, 14))
+    _pair(A, "w", "p", 0.5, 3.0, 1.0)  # alpha pair, growing
+    (m,) = modes(_system(A), airspeed=V)
+    assert m.name == "short_period" and m.unstable and m.label == "short period (unstable)"
 
 
 def test_find_names_the_missing_mode(first):

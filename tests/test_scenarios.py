@@ -141,8 +141,12 @@ def test_figure(tmp_path, cases):
 
 def test_cli_json(capsys):
     assert main(["simulate", "partial-g", "--g", "0.38", "--t-final", "8", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    rows = doc["cases"]
     assert [r["case"] for r in rows] == ["none", "alpha", "alpha+nz"]
+    assert doc["units"]["rms_deviation_g"] == "g" and doc["files"] == []
+    # the uncontrolled free wing's speed divergence is flagged; the alpha loop removes it
+    assert [doc["stability"][c]["stable"] for c in ("none", "alpha")] == [False, True]
     assert all(set(r) == set(JSON_KEYS) for r in rows)
     assert rows[2]["settling_time_s"] > 0 and rows[2]["end_reason"] == "completed"
 

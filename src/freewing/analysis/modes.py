@@ -11,7 +11,10 @@ attack w/V, sideslip v/V and the attitude angles theta, phi, psi and the hinge a
 lateral oscillatory = dutch_roll, fast real = roll_subsidence, slow real = spiral. A
 longitudinal oscillation is the wing mode when the hinge angle relative to the fuselage
 dominates and the fuselage angles are small; the phugoid when the speed change dominates the
-angle of attack; else the short period. Zero eigenvalues of the position and heading
+angle of attack; else the short period. A real longitudinal root is a subsidence when it decays
+and a divergence when it grows (speed, pitch or wing: ``speed_divergence``, ...; Etkin & Reid
+sec. 6.2); a growing oscillation keeps its name and is flagged (:attr:`Mode.unstable`, "(unstable)"
+in its label). Zero eigenvalues of the position and heading
 integrators are removed first: states whose column of A is zero (x, y, psi: the equations do
 not depend on position and heading) only add zero eigenvalues. Altitude z stays (the density
 gradient couples it weakly) but is not used for naming, except for a mode that is nothing else.
@@ -33,7 +36,12 @@ MODE_LABELS = {"short_period": "short period", "phugoid": "phugoid", "wing": "wi
                "dutch_roll": "Dutch roll", "roll_subsidence": "roll subsidence",
                "spiral": "spiral", "wing_subsidence": "wing subsidence",
                "speed_subsidence": "speed subsidence", "pitch_subsidence": "pitch subsidence",
-               "altitude": "altitude (neutral)", "neutral": "neutral"}  # fmt: skip
+               "altitude": "altitude (neutral)", "neutral": "neutral",
+               "speed_divergence": "speed divergence", "pitch_divergence": "pitch divergence",
+               "wing_divergence": "wing divergence"}  # fmt: skip
+#: The modes that make up the phugoid: the oscillation, or the real roots it splits into (as
+#: for the free wing of the reference aircraft, whose lift is held by the hinge balance).
+PHUGOID_MODES: tuple[str, ...] = ("phugoid", "speed_subsidence", "speed_divergence")
 
 
 @dataclass(frozen=True)
@@ -55,9 +63,16 @@ class Mode:
     dominant: tuple[str, ...]
 
     @property
+    def unstable(self) -> bool:
+        """The mode grows (eigenvalue real part > :data:`ZERO_EIG`)."""
+        return self.eigenvalue_real > ZERO_EIG
+
+    @property
     def label(self) -> str:
-        """The name in words ("short period", "Dutch roll"), :data:`MODE_LABELS`."""
-        return MODE_LABELS.get(self.name, self.name.replace("_", " "))
+        """The name in words ("short period", "Dutch roll", "speed divergence"),
+        :data:`MODE_LABELS`; "(unstable)" added to a growing mode not named a divergence."""
+        text = MODE_LABELS.get(self.name, self.name.replace("_", " "))
+        return f"{text} (unstable)" if self.unstable and "divergence" not in text else text
 
     def as_dict(self, keys=None) -> dict:
         """The fields as a dict (all, or ``keys`` in that order)."""
@@ -94,9 +109,10 @@ def _name(lam: complex, meas: dict) -> str:
         if meas["theta_w"] > 2.0 * fuselage:
             return "wing"
         return "phugoid" if meas["speed"] > meas["alpha"] else "short_period"
+    kind = "divergence" if lam.real > ZERO_EIG else "subsidence"
     if meas["theta_w"] > 2.0 * fuselage:
-        return "wing_subsidence"
-    return "speed_subsidence" if meas["speed"] > meas["alpha"] else "pitch_subsidence"
+        return f"wing_{kind}"
+    return f"speed_{kind}" if meas["speed"] > meas["alpha"] else f"pitch_{kind}"
 
 
 def modes(lin: control.StateSpace, airspeed: float | None = None) -> list[Mode]:

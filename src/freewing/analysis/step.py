@@ -30,7 +30,8 @@ PAPER_STEPS = {"elevator": -0.005, "hinge_moment": 10.0}
 
 @dataclass(frozen=True)
 class StepResponse:
-    """Deviations from trim of :data:`STEP_OUTPUTS` (rad, m/s, rad/s, g) on ``time`` (s)."""
+    """Deviations from trim of :data:`STEP_OUTPUTS` (rad, m/s, rad/s, g) on ``time`` (s);
+    stability: that of the nonlinear run (:class:`freewing.simulation.stability.Stability`)."""
 
     input: str
     amplitude: float
@@ -40,6 +41,7 @@ class StepResponse:
     locked: bool
     end_reason: str = "completed"
     end_message: str = ""
+    stability: object = None
 
     def agreement(self, floor: float = 1e-10) -> dict:
         """Per output: ``max |nonlinear - linear| / max |linear|`` (0 = identical); outputs that
@@ -90,4 +92,4 @@ def step_response(
     resp = control.forced_response(lin, T=t, U=U)
     lin_out = {k: resp.outputs[OUTPUTS.index(k)] for k in STEP_OUTPUTS}
     return StepResponse(input, amplitude, t, nl, lin_out, model.locked, res.end_reason,
-                        res.end_message)  # fmt: skip
+                        res.end_message, res.stability)  # fmt: skip

@@ -8,15 +8,19 @@ from pathlib import Path
 
 import typer
 
+from ..analysis.modes import ZERO_EIG
 from .app import app
 from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
     TRIM_UNITS,
     console,
+    flag_unstable,
+    json_folder,
     load_aircraft,
     out_option,
     print_json,
+    stability_mark,
     table,
 )
 
@@ -24,7 +28,8 @@ MODE_KEYS = ("name", "label", "eigenvalue_real", "eigenvalue_imag", "damping",
              "natural_frequency", "period", "time_to_half", "time_to_double")  # fmt: skip
 MODE_UNITS = {"eigenvalue_real": "1/s", "eigenvalue_imag": "rad/s", "damping": "-",
               "natural_frequency": "rad/s", "period": "s", "time_to_half": "s",
-              "time_to_double": "s"}  # fmt: skip
+              "time_to_double": "s", "model_real": "1/s", "model_imag": "rad/s",
+              "textbook_real": "1/s", "textbook_imag": "rad/s"}  # fmt: skip
 
 
 @app.command()
@@ -73,6 +78,7 @@ def _mode_json(m) -> dict:
     d = m.as_dict()
     t = d.pop("time_to_half")
     return {**{k: d[k] for k in MODE_KEYS if k in d}, "label": m.label,
+            "unstable": m.eigenvalue_real > ZERO_EIG,
             "time_to_half": t if t is not None and t > 0 else None,
             "time_to_double": -t if t is not None and t < 0 else None}  # fmt: skip
 
@@ -88,17 +94,32 @@ def modes(
 ) -> None:
     """Eigenmotions of the free wing and of the same aircraft with the wing locked (eigenvalue
     1/s, damping, natural frequency rad/s, period s, time to half or double amplitude s)."""
-    from ..analysis import ZERO_EIG, free_and_fixed_modes
+    from ..analysis import free_and_fixed_modes
+    from ..analysis.lateral_modes import free_and_fixed_approximations
 
     result = free_and_fixed_modes(load_aircraft(config), airspeed=airspeed, altitude=altitude)
+    approx = free_and_fixed_approximations(load_aircraft(config), airspeed, altitude)
+    lateral = [(kind, m, approx[kind][m.name]) for kind, ms in result.items() for m in ms
+               if m.name in approx[kind]]  # fmt: skip
     written = []
     if out is not None:
         from ..report.figures import modes_figure, save
 
         written = save(modes_figure(result), out / "modes", ("png", "svg"))
+    unstable = {k: [m for m in v if m.eigenvalue_real > ZERO_EIG] for k, v in result.items()}
+    for kind, ms in unstable.items():
+        for m in ms:
+            typer.echo(f"warning: {kind} wing: unstable mode {m.label} "
+                       f"(λ = {_complex(m.eigenvalue_real, m.eigenvalue_imag)} 1/s, doubles in "
+                       f"{math.log(2) / m.eigenvalue_real:.4g} s)", err=True)  # fmt: skip
     if json_out:
         print_json({**{k: [_mode_json(m) for m in v] for k, v in result.items()},
-                    "files": [str(p) for p in written]}, units=MODE_UNITS)  # fmt: skip
+                    "lateral_approximations": [
+                        {"wing": kind, "mode": m.name, "model_real": m.eigenvalue_real,
+                         "model_imag": m.eigenvalue_imag, "textbook_real": a.real,
+                         "textbook_imag": a.imag} for kind, m, a in lateral],
+                    "stable": {k: not v for k, v in unstable.items()}},
+                   units=MODE_UNITS, files=written)  # fmt: skip
         return
     con = console()
     neutral = []
@@ -117,21 +138,15 @@ def modes(
                       f"{m.natural_frequency:.4g}",
                       "–" if m.period is None else f"{m.period:.4g}", _halve_or_double(m))
         con.print(t)
-    con.print(f"P: period; T½: time to half amplitude; ×2: an unstable mode's time to "
-              f"double; –: not oscillatory (P) or neutral (T½). Not shown: modes with |λ| < "
+    con.print(f"P: period; T½: time to half amplitude; ×2: an unstable mode's (a divergence "
+              f"or '(unstable)') time to double; –: not oscillatory (P) or neutral (T½). Not shown: modes with |λ| < "
               f"{ZERO_EIG:g} 1/s (neutral: {', '.join(neutral) or 'none'}).")  # fmt: skip
-    from ..analysis.lateral_modes import free_and_fixed_approximations
-
-    approx = free_and_fixed_approximations(load_aircraft(config), airspeed, altitude)
     t = table("lateral modes beside their textbook approximations")
     for col in ("wing", "mode", "model λ [1/s]", "textbook λ [1/s]"):
         t.add_column(col, justify="left" if col in ("wing", "mode") else "right")
-    for kind, ms in result.items():
-        for m in ms:
-            a = approx[kind].get(m.name)
-            if a is not None:
-                t.add_row(kind, m.label, _complex(m.eigenvalue_real, m.eigenvalue_imag),
-                          _complex(a.real, a.imag))
+    for kind, m, a in lateral:
+        t.add_row(kind, m.label, _complex(m.eigenvalue_real, m.eigenvalue_imag),
+                  _complex(a.real, a.imag))
     con.print(t)
     con.print("Textbook approximations (Etkin & Reid, Cook): roll L_p, spiral -E/D, dutch roll "
               "from the sideslip-yaw pair (freewing.analysis.lateral_modes).")
@@ -153,7 +168,8 @@ def step(
     t_final: float = typer.Option(30.0, "--t-final", help="Duration [s], > 0."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
     config: Path | None = CONFIG_OPTION,
-    out: Path = out_option(Path("."), "Folder for the figure (PNG and SVG)."),
+    out: Path | None = out_option(None, "Folder for the figure (PNG and SVG); default: the "
+                                  "current folder, none with --json."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);
@@ -174,19 +190,24 @@ def step(
                           altitude=altitude)  # fmt: skip
     a = next(iter(resp.values())).amplitude
     unit = "rad" if name == "elevator" else "N m"
-    paths = save(step_figure(resp, f"{name.replace('_', ' ')} step {a:+g} {unit}"),
-                 out / f"step_{name}", ("png", "svg"))  # fmt: skip
+    folder = json_folder(out, json_out, Path("."))
+    paths = [] if folder is None else save(
+        step_figure(resp, f"{name.replace('_', ' ')} step {a:+g} {unit}"),
+        folder / f"step_{name}", ("png", "svg"))  # fmt: skip
     agreements = {k: r.agreement() for k, r in resp.items()}
+    stability = flag_unstable({f"{k} wing": r for k, r in resp.items()})
     if json_out:
         print_json({"input": name, "amplitude": a, "t_final_s": t_final,
-                    "nonlinear_vs_linear": agreements, "files": [str(p) for p in paths]},
+                    "nonlinear_vs_linear": agreements},
                    units={"amplitude": unit, "nonlinear_vs_linear": "- (max |nonlinear - "
-                          "linear| / max |linear| per output)"})  # fmt: skip
+                          "linear| / max |linear| per output)"},
+                   stability=stability, files=paths)  # fmt: skip
         return
     t = table("Nonlinear vs linear: max |difference| / max |linear|")
     t.add_column("output")
-    for k in resp:
-        t.add_column(f"{k} wing", justify="right")
+    for k, r in resp.items():
+        mark = stability_mark(r)
+        t.add_column(f"{k} wing" + (f" ({mark})" if mark else ""), justify="right")
     for key in next(iter(agreements.values())):
         t.add_row(key, *[f"{agreements[k][key]:.2%}" for k in resp])
     c = console()

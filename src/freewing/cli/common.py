@@ -29,10 +29,12 @@ CONFIG_OPTION = typer.Option(
     None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft).",
     callback=checked_config, is_eager=True,
 )  # fmt: skip
-JSON_OPTION = typer.Option(
-    False, "--json", help="Print machine-readable JSON: everything the table shows, SI units "
-    "(rad), each number's unit in its key or in the \"units\" map."
-)  # fmt: skip
+#: The one rule of every ``--json`` (said in its help; tests/test_cli_json.py checks it).
+JSON_RULE = ("Print one JSON object instead of the table: everything the table shows, SI units "
+             "(rad), each number's unit in its key or in the \"units\" map, and the stability "
+             "of every run flown (\"stability\"); no files are written unless --out is given "
+             "(they are then listed under \"files\").")
+JSON_OPTION = typer.Option(False, "--json", help=JSON_RULE)
 
 #: Said of every ``--out`` in its help.
 OUT_RULE = "Created if missing; checked writable before any work."
@@ -109,10 +111,53 @@ def load_aircraft(config: Path | None):
     return aircraft
 
 
-def print_json(obj, units: dict | None = None) -> None:
-    """Print strict JSON (NaN/inf become null); ``units`` (key -> unit) is added as "units"."""
+def json_folder(out: Path | None, json_out: bool, default: Path | None) -> Path | None:
+    """The folder a command writes into under the one rule of ``--json`` (:data:`JSON_RULE`):
+    with ``--json``, only an explicit ``--out`` (None: write nothing); without, ``--out`` or
+    the command's ``default`` (created and checked, :func:`writable_folder`)."""
+    if out is not None or json_out:
+        return out
+    return writable_folder(default)
+
+
+def flag_unstable(runs: dict) -> dict:
+    """{name: stability} (:meth:`freewing.simulation.stability.Stability.as_dict`) of the runs
+    that carry one (``runs``: {name: a result with a ``stability``}); one "warning:" line on
+    stderr for each that is not stable, naming it and saying why."""
+    flagged = {}
+    for name, run in runs.items():
+        st = getattr(run, "stability", None)
+        if st is None:
+            continue
+        flagged[name] = st.as_dict()
+        if not st.stable:
+            typer.echo(f"warning: {name}: {st.reason}", err=True)
+    return flagged
+
+
+def stability_mark(run) -> str:
+    """A table cell: "" for a stable run, else "unstable" or "diverged"."""
+    st = getattr(run, "stability", None)
+    if st is None or st.stable:
+        return ""
+    return "diverged" if st.diverged else "unstable"
+
+
+def print_json(obj, units: dict | None = None, stability: dict | None = None,
+               files=None) -> None:
+    """Print one strict JSON object (NaN/inf become null): ``obj`` with ``units`` (key ->
+    unit) as "units", ``stability`` (:func:`flag_unstable`) as "stability" (its units added
+    to "units") and the paths ``files`` (if given) as "files"."""
+    obj = dict(obj)
+    if stability is not None:
+        from ..simulation.stability import STABILITY_UNITS
+
+        obj["stability"] = stability
+        units = {**(units or {}), **STABILITY_UNITS}
+    if files is not None:
+        obj["files"] = [str(p) for p in files]
     if units is not None:
-        obj = {**obj, "units": units}
+        obj["units"] = units
     typer.echo(json.dumps(json_safe(obj), indent=2, allow_nan=False))
 
 

@@ -2,13 +2,21 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import typer
 
 from .app import app
-from .common import CONFIG_OPTION, out_option, table, writable_folder
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    flag_unstable,
+    json_folder,
+    out_option,
+    print_json,
+    stability_mark,
+    table,
+)
 from .common import console as make_console
 
 #: Keys of each object printed by ``--json`` (units in the names; m_s: m/s).
@@ -17,6 +25,9 @@ JSON_KEYS = ("case", "settling_time_s", "rms_deviation_g", "peak_deviation_g",
              "min_airspeed_m_s", "window_end_s", "window_end_reason", "end_reason")  # fmt: skip
 #: JSON key -> the metric it shows, where they differ.
 _METRIC = {"min_airspeed_m_s": "min_airspeed"}
+#: Units of the keys of ``--json`` whose unit is not in the key.
+JSON_UNITS = {"g_level": "g", "rms_deviation_g": "g", "peak_deviation_g": "g",
+              "rms_deviation_late_g": "g", "tolerance_g": "g"}  # fmt: skip
 
 
 @app.command()
@@ -25,8 +36,7 @@ def simulate(
     g: float | None = typer.Option(None, "--g", help="g-level 0..1 (partial-g; default 0.38)."),
     config: Path | None = CONFIG_OPTION,
     t_final: float = typer.Option(30.0, "--t-final", help="Simulated time per case, s."),
-    json_out: bool = typer.Option(False, "--json", help="Print the metrics of the three cases "
-                                  "as one JSON list (null for a time that never came)."),
+    json_out: bool = JSON_OPTION,
     out: Path | None = out_option(None, "Folder for the figure (PNG, SVG) and the runs "
                                   "(Parquet, sampled at 50 Hz unless --full-rate); default: "
                                   "the current folder, none with --json."),
@@ -49,8 +59,7 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
 
     if g is not None:  # at 1 g there is no reduced-gravity window to measure
         number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
-    if out is None and not json_out:
-        out = writable_folder(Path("."))
+    out = json_folder(out, json_out, Path("."))
     g_level = scenario_g(scenario, g)
     number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
     aircraft = load_aircraft(config) if config is not None else None
@@ -63,9 +72,13 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
         rate = None if full_rate else KEPT_RATE
         written += [r.to_parquet(out / f"{stem}-{case}.parquet", rate=rate)
                     for case, r in results.items()]  # fmt: skip
+    stability = flag_unstable(results)
     if json_out:
-        print(json.dumps([{k: r.metrics[_METRIC.get(k, k)] for k in JSON_KEYS}
-                          for r in results.values()]))  # fmt: skip
+        tol = next(iter(results.values())).metrics["tolerance_g"]
+        print_json({"scenario": scenario, "g_level": g_level, "tolerance_g": tol,
+                    "cases": [{k: r.metrics[_METRIC.get(k, k)] for k in JSON_KEYS}
+                              for r in results.values()]},
+                   units=JSON_UNITS, stability=stability, files=written)  # fmt: skip
         return
     console = make_console()
     tab = table(f"{scenario} at {g_level:g} g: payload n_z")
@@ -79,8 +92,9 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
         tab.add_column(head, justify="left" if head == "case" else "right")
     for r in results.values():
         m = r.metrics
-        tab.add_row(*("–" if m[k] is None else (fmt.format(m[k]) if fmt else str(m[k]))
-                        for _, k, fmt in cols))  # fmt: skip
+        mark = stability_mark(r)
+        tab.add_row(m["case"] + (f" ({mark})" if mark else ""),
+                    *("–" if m[k] is None else fmt.format(m[k]) for _, k, fmt in cols[1:]))
     console.print(tab)
     ends = ", ".join(f"{c} {r.metrics['window_end_s']:.1f} s ({r.metrics['window_end_reason']})"
                      for c, r in results.items())  # fmt: skip

@@ -25,6 +25,7 @@ from ..simulation import maneuver as mv
 from ..simulation.events import EndConditions
 from ..simulation.result import CONTROL_NAMES, CONTROLLER_STATE_NAMES
 from ..simulation.simulate import integrate, prepare
+from ..simulation.stability import Stability, judge, start_eigenvalues
 from .mission import MissionSpec
 
 #: Controller states of a mission: those of every simulation
@@ -47,8 +48,10 @@ class MissionResult:
     :data:`freewing.simulation.maneuver.END_REASONS`, or the integrator's end ("duration
     limit" at max_time, "non-finite", "atmosphere", "airspeed too low", "step budget", "step
     size");
-    metrics: :func:`freewing.scenarios.mission_metrics.mission_metrics`. ``result["n_z"]``
-    returns any signal by name."""
+    metrics: :func:`freewing.scenarios.mission_metrics.mission_metrics`; stability: a
+    :class:`freewing.simulation.stability.Stability` (the closed loop of the level flight
+    linearized at the start; diverged if the state blew up). ``result["n_z"]`` returns the
+    time or any signal by name."""
 
     spec: MissionSpec
     time: np.ndarray
@@ -62,8 +65,11 @@ class MissionResult:
     end_reason: str
     trim: dict
     metrics: dict = field(default_factory=dict)
+    stability: Stability | None = None
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if name == "time":
+            return self.time
         for group in (self.outputs, self.controls, self.extras):
             if name in group:
                 return group[name]
@@ -206,6 +212,7 @@ class MissionSetup:
                       s.method, off, maneuver=(self.fw, self.sp, mv.initial_state(self.sp,
                                                                                phase)))
         run = run._replace(y0=y)
+        start = start_eigenvalues(y, run.cfg)  # before the schedule changes cfg
         n = run.n_steps + 1
         X = np.full((n, mv.N_EXTRA), math.nan)
         LOG = np.full((mv.N_PHASES, 3), math.nan)
@@ -231,7 +238,8 @@ class MissionSetup:
             state_derivatives=D[idx], controls=dict(zip(CONTROL_NAMES, C[idx].T, strict=True)),
             outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
             extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
-            end_reason=end, trim=self.trim)  # fmt: skip
+            end_reason=end, trim=self.trim,
+            stability=judge(start, end, float(T[-1]) if kept else 0.0, s.max_time))  # fmt: skip
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:

@@ -13,6 +13,7 @@ from ..errors import FreewingError
 from ..io import atomic_write
 from ..model import STATE_NAMES
 from .loop import AUGMENTED_CONTROLLER_STATES
+from .stability import Stability
 
 #: Controls actually applied: elevator (rad), thrust (N), hinge moment (N m), aileron, rudder
 #: (rad).
@@ -41,8 +42,11 @@ class SimulationResult:
     :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "dopri5", "rk4"
     or "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`;
     steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
-    those of the samples included).
-    ``result["n_z"]`` returns any state, controller state, control or output by name.
+    those of the samples included); stability: a
+    :class:`~freewing.simulation.stability.Stability` (unstable at the start, diverged, why;
+    None for a result built by hand).
+    ``result["n_z"]`` returns the time or any state, controller state, control or output by
+    name (the columns of :meth:`to_frame`).
     """
 
     time: np.ndarray
@@ -57,8 +61,23 @@ class SimulationResult:
     dt: float
     metrics: dict | None = field(default=None)
     steps: dict | None = field(default=None)
+    stability: Stability | None = field(default=None)
+
+    @property
+    def stable(self) -> bool:
+        """Neither unstable at the start nor diverged (:attr:`stability`; True if not
+        assessed)."""
+        return self.stability is None or self.stability.stable
+
+    @property
+    def diverged(self) -> bool:
+        """The run's state blew up, or it was unstable at the start and ended early at an
+        envelope limit (:attr:`stability`)."""
+        return self.stability is not None and self.stability.diverged
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if name == "time":
+            return self.time
         if name in self.outputs:
             return self.outputs[name]
         if name in self.controls:
@@ -67,7 +86,8 @@ class SimulationResult:
             return self.states[:, STATE_NAMES.index(name)]
         if name in CONTROLLER_STATE_NAMES:
             return self.controller_states[:, CONTROLLER_STATE_NAMES.index(name)]
-        raise KeyError(f"{name!r} is not a state, controller state, control or output")
+        raise KeyError(f"{name!r} is not the time, a state, controller state, control or "
+                       f"output")
 
     @property
     def end_time(self) -> float:
@@ -93,6 +113,7 @@ class SimulationResult:
             outputs={k: v[idx] for k, v in self.outputs.items()},
             end_reason=self.end_reason, end_message=self.end_message, method=self.method,
             dt=float(np.median(np.diff(self.time[idx]))), metrics=self.metrics,
+            steps=self.steps, stability=self.stability,
         )  # fmt: skip
 
     def to_frame(self):
@@ -111,7 +132,9 @@ class SimulationResult:
     def _metadata(self) -> str:
         return json.dumps({"end_reason": self.end_reason, "end_message": self.end_message,
                            "method": self.method, "dt": self.dt, "metrics": self.metrics,
-                           "steps": self.steps})
+                           "steps": self.steps,
+                           "stability": None if self.stability is None
+                           else self.stability.as_dict()})
 
     def to_csv(self, path, rate: float | None = None) -> Path:
         """Write a CSV file atomically: one JSON metadata comment line, then the frame;
@@ -160,6 +183,7 @@ class SimulationResult:
         outputs = {k: (states[:, STATE_NAMES.index(k)] if k in STATE_NAMES
                        else frame[k].to_numpy(float)) for k in OUTPUTS}  # fmt: skip
         n = len(frame)
+        meta["stability"] = Stability.from_dict(meta.get("stability"))
         # files written before the lateral loops have only the paper's four controller states
         # and no aileron or rudder columns: those read as their never-changed value, 0
         controller = np.column_stack([frame[k].to_numpy(float) if k in frame else np.zeros(n)

@@ -50,6 +50,7 @@ from . import loop
 from .events import REASONS, EndConditions, describe
 from .maneuver import N_EXTRA
 from .result import CONTROL_NAMES, SimulationResult
+from .stability import assess
 
 #: RK4 step (s), and the sample spacing of "rk4" and "adaptive" runs and of Dryden records.
 DEFAULT_DT = 1.0 / 800.0
@@ -119,7 +120,7 @@ def simulate(
     run = prepare(model, x0, t_final, dt, controllers, inputs, gust, seed, gust_dt, tail_delay,
                   method, end, max_steps)
     T, Y, D, C, Out, reason, stats = integrate(run, method, rtol, atol, exact_servo)
-    return make_result(T, Y, D, C, Out, reason, run.ev, method, run.dt, stats)
+    return make_result(T, Y, D, C, Out, reason, run.ev, method, run.dt, stats, run)
 
 
 def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
@@ -225,8 +226,11 @@ def rk4_reason(kept, reason, n_steps, max_steps):
     return loop.BUDGET if reason == 0 and n_steps > max_steps else reason
 
 
-def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationResult:
-    """A :class:`SimulationResult` of the kept samples (arrays are used, not copied)."""
+def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats,
+                run: Prepared | None = None) -> SimulationResult:
+    """A :class:`SimulationResult` of the kept samples (arrays are used, not copied); with the
+    :class:`Prepared` ``run``, its :attr:`~SimulationResult.stability` is assessed
+    (:func:`freewing.simulation.stability.assess`)."""
     if len(T) == 0:
         why = ("its airspeed is zero (the aerodynamic model needs V > 0)"
                if reason == loop.AIRSPEED else "it gives non-finite derivatives or outputs")
@@ -238,6 +242,8 @@ def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationRes
         end_message=describe(reason, float(T[-1]), Y[-1], ev), method=method, dt=dt,
         steps={"accepted": int(stats[0]), "rejected": int(stats[1]),
                "evaluations": int(stats[2])},
+        stability=None if run is None else assess(run.y0, run.cfg, reason, float(T[-1]),
+                                                  run.dt * run.n_steps),
     )  # fmt: skip
 
 
