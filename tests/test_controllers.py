@@ -199,3 +199,31 @@ def test_paper_gain_with_a_slow_servo_is_unstable(trimmed):
     assert slow.end_reason in ("fuselage-alpha", "wing-alpha", "theta_w")
     fast = simulate(damped, x0, 10.0, controllers=[AlphaController()], inputs=tr.inputs)
     assert fast.end_reason == "completed" and abs(fast["alpha"][-1]) < 1e-4
+
+
+def test_the_alpha_controller_docstring_states_the_computed_short_periods(trimmed):
+    """The short-period eigenvalues the module docstring gives per servo lag are those of the
+    linearised closed loop (recomputed here, not typed): 0.05, 0.02, 0.01, 0.005 s, an ideal
+    elevator (1e-6 s) and no controller, in that order, to the printed two decimals."""
+    import re
+
+    from freewing.analysis.modes import modes
+    from freewing.analysis.spectra import closed_loop
+    from freewing.control import controllers
+
+    model, tr = trimmed
+    lin = fw.linearize(fw.with_wing_damping(model, 20.0, tr.state, tr.inputs), tr)
+    stated = [complex(float(a), float(b)) for a, b in
+              re.findall(r"([+-]\d+\.\d+) \+- (\d+\.\d+)j", controllers.__doc__)]  # fmt: skip
+    computed = []
+    for tau in (0.05, 0.02, 0.01, 0.005, 1e-6):
+        cl = closed_loop(lin, [fw.AlphaController(servo_tau=tau).state_space()], [], [])
+        lam = np.linalg.eigvals(cl.A)
+        band = lam[(lam.imag > 10.0) & (lam.imag < 25.0)]  # the short period moved up by K_P
+        assert len(band) == 1
+        computed.append(complex(band[0]))
+    sp = next(m for m in modes(lin) if m.name == "short_period")
+    computed.append(complex(sp.eigenvalue_real, sp.eigenvalue_imag))
+    assert len(stated) == len(computed)
+    for a, b in zip(stated, computed, strict=True):
+        assert abs(a.real - b.real) <= 0.006 and abs(a.imag - b.imag) <= 0.006, (a, b)

@@ -40,6 +40,8 @@ def test_gust_cli_json(capsys):
     import json
 
     assert main(["gust", "--t-final", "5", "--seed", "2", "--json"]) == 0
-    d = json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    d = doc["cases"]
     assert set(d) == {"free", "fixed", "free+alpha"}
     assert d["free"]["end_reason"] == "completed"
+    assert doc["files"] == [] and all(doc["stability"][c]["stable"] for c in d)

@@ -50,6 +50,13 @@ def test_arc_without_aerodynamics_is_ballistic(V, gamma_deg):
     assert np.abs(res["n_z"][sel]).max() < 1e-6
 
 
+def test_the_bound_bounds_the_flown_stretch():
+    """Issue 22: at 80 m/s, 30 deg the stretch within 0.01 g (11.63 s) exceeded the point-mass
+    time at the target itself (11.62 s); the bound at the band's top holds."""
+    m = fly(airspeed=80.0, gamma_entry_deg=30.0).metrics
+    assert m["duration_nz_10mg_s"] <= m["arc_bound_s"] < m["duration_nz_10mg_s"] + 0.5
+
+
 def test_point_mass_bound_partial_g_is_longer_than_ballistic():
     """At a constant normal load n > 0 the arc between the same angles lasts longer than the
     ballistic one (gamma turns slower), and the integration reproduces n = 0."""
@@ -220,5 +227,6 @@ def test_cli_mission_json_and_bad_input(capsys, tmp_path):
                  "--out", str(tmp_path), "--json"]) == 0  # fmt: skip
     plan = json.loads(capsys.readouterr().out)
     assert plan["best"]["gamma_entry_deg"] == 20.0
+    assert all(r["duration_nz_10mg_s"] <= r["bound_s"] for r in plan["rows"] if r["completed"])
     assert plan["rows"][1]["status"].startswith("not flown: gamma_entry = 60 deg")
     assert (tmp_path / "plan.csv").exists() and (tmp_path / "plan.png").exists()

@@ -136,11 +136,10 @@ def flag_unstable(runs: dict) -> dict:
 
 
 def stability_mark(run) -> str:
-    """A table cell: "" for a stable run, else "unstable" or "diverged"."""
+    """A table cell: "" for a stable run, else its verdict: "diverged", "unstable" or "slow
+    divergence" (:attr:`freewing.simulation.stability.Stability.verdict`)."""
     st = getattr(run, "stability", None)
-    if st is None or st.stable:
-        return ""
-    return "diverged" if st.diverged else "unstable"
+    return "" if st is None or st.stable else st.verdict
 
 
 def print_json(obj, units: dict | None = None, stability: dict | None = None,

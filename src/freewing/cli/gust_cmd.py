@@ -11,9 +11,12 @@ from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
     console,
+    flag_unstable,
+    json_folder,
     load_aircraft,
     out_option,
     print_json,
+    stability_mark,
     table,
 )
 
@@ -37,28 +40,72 @@ def _models(config, damping_factor):
     models = gust_models(load_aircraft(config), damping_factor=damping_factor)
     unstable = unstable_configurations(models)
     for name, eig in unstable.items():
-        typer.echo(f"note: configuration {name!r} has an unstable mode (eigenvalue "
+        typer.echo(f"warning: configuration {name!r} has an unstable mode (eigenvalue "
                    f"{eig.real:.4g}{eig.imag:+.4g}j 1/s): its variances are unbounded (Lyapunov "
                    "NaN); its PSD is |H(jω)|² S_gg, the paper's frequency-domain quantity, "
                    "not the spectrum of a stationary response", err=True)
     return models, unstable
 
 
+#: Units of ``freewing psd --json``.
+PSD_UNITS = {"peak_psd_nz": "g^2 s/rad", "peak_frequency": "rad/s", "var_nz_psd": "g^2",
+             "var_nx_psd": "g^2"}  # fmt: skip
+
+
 @app.command()
 def psd(
     config: Path | None = CONFIG_OPTION,
-    out: Path = out_option(Path("."), "Folder for the figures (PNG and SVG)."),
+    out: Path | None = out_option(None, "Folder for the figures (PNG and SVG); default: the "
+                                  "current folder, none with --json."),
     damping_factor: float = DAMPING_OPTION,
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar on "
+                                  "stderr."),
+    json_out: bool = JSON_OPTION,
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
-    gust transfer functions [g/(m/s)], four configurations (paper Fig. 10)."""
-    from ..report.figures import psd_figure, save, transfer_figure
+    gust transfer functions [g/(m/s)], four configurations (paper Fig. 10); the table: each
+    PSD's peak and its frequency, and the variances."""
+    import numpy as np
 
-    models, _ = _models(config, damping_factor)
-    formats = ("png", "svg")
-    paths = save(psd_figure(models), out / "psd", formats) + save(transfer_figure(models),
-                                                                  out / "transfer", formats)
+    from ..analysis.spectra import CONFIGURATIONS, GUSTS
+    from ..progress import progress_bar
+
+    folder = json_folder(out, json_out, Path("."))
+    omega = np.logspace(-3.0, 2.5, 2000)  # rad/s, the figure's grid
+    paths, rows = [], []
+    with progress_bar("psd", 3 if folder is not None else 2, progress) as advance:
+        models, unstable = _models(config, damping_factor)
+        advance(note="closed loops")
+        for conf in CONFIGURATIONS:
+            for gust in GUSTS:
+                s_nz = models.psd(conf, gust, "n_z", omega)
+                k = int(np.argmax(s_nz))
+                rows.append({"configuration": conf, "gust": gust,
+                             "peak_psd_nz": float(s_nz[k]), "peak_frequency": float(omega[k]),
+                             "var_nz_psd": models.variance_psd(conf, gust, "n_z"),
+                             "var_nx_psd": models.variance_psd(conf, gust, "n_x"),
+                             "unstable": conf in unstable})  # fmt: skip
+        advance(note="spectra")
+        if folder is not None:
+            from ..report.figures import psd_figure, save, transfer_figure
+
+            formats = ("png", "svg")
+            paths = save(psd_figure(models), folder / "psd", formats) + save(
+                transfer_figure(models), folder / "transfer", formats)
+            advance(note="figures")
+    if json_out:
+        print_json({"rows": rows}, units=PSD_UNITS, files=paths)
+        return
+    t = table("Gust spectra (Dryden u, w): peak of S_nz, its frequency, variances")
+    for col in ("configuration", "gust", "peak [g² s/rad]", "at ω [rad/s]", "σ²_nz [g²]",
+                "σ²_nx [g²]"):
+        t.add_column(col, justify="left" if col in ("configuration", "gust") else "right")
+    for r in rows:
+        t.add_row(r["configuration"] + (" (unstable)" if r["unstable"] else ""), r["gust"],
+                  *(f"{r[k]:.4g}" for k in ("peak_psd_nz", "peak_frequency", "var_nz_psd",
+                                            "var_nx_psd")))  # fmt: skip
     con = console()
+    con.print(t)
     for p in paths:
         con.print(f"wrote {p}", soft_wrap=True)
 
@@ -97,8 +144,9 @@ def gust(
     t_final: float = typer.Option(60.0, "--t-final", help="Duration [s]."),
     sigma: float = typer.Option(1.0, "--sigma", help="Gust intensity sigma [m/s]."),
     length_scale: float = typer.Option(300.0, "--length-scale", help="Scale length L [m]."),
-    out: Path = out_option(Path("."), "Folder for the figure (PNG, SVG) and the runs (Parquet, "
-                           "sampled at 50 Hz unless --full-rate)."),
+    out: Path | None = out_option(None, "Folder for the figure (PNG, SVG) and the runs "
+                                  "(Parquet, sampled at 50 Hz unless --full-rate); default: "
+                                  "the current folder, none with --json."),
     full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
                                    "(800 Hz) in the Parquet files (about 16 times larger)."),
     json_out: bool = JSON_OPTION,
@@ -117,20 +165,26 @@ def gust(
 
     runs = gust_encounter(load_aircraft(config), t_final=t_final, seed=seed, sigma=sigma,
                           length_scale=length_scale)  # fmt: skip
-    if json_out:
-        print_json({case: {"end_reason": r.end_reason, **r.metrics} for case, r in runs.items()})
-        return
-    paths = plot_gust_encounter(runs, out / f"gust_seed{seed}")
+    folder = json_folder(out, json_out, Path("."))
+    paths = [] if folder is None else plot_gust_encounter(runs, folder / f"gust_seed{seed}")
     for case, r in runs.items():
-        paths.append(r.to_parquet(out / f"gust_seed{seed}_{case.replace('+', '_')}.parquet",
-                                  rate=None if full_rate else KEPT_RATE))  # fmt: skip
+        if folder is not None:
+            paths.append(r.to_parquet(folder / f"gust_seed{seed}_{case.replace('+', '_')}"
+                                      ".parquet", rate=None if full_rate else KEPT_RATE))
+    stability = flag_unstable(runs)
+    if json_out:
+        print_json({"cases": {case: {"end_reason": r.end_reason, **r.metrics}
+                              for case, r in runs.items()}},
+                   stability=stability, files=paths)  # fmt: skip
+        return
     t = table(f"Dryden turbulence, seed {seed}: standard deviations")
     for col in ("case", "σ n_z [g]", "σ n_x [g]", "σ α [rad]", "σ α_wing [rad]",
                 "σ δe [rad]", "end"):
         t.add_column(col, justify="left" if col in ("case", "end") else "right")
     for case, r in runs.items():
         m = r.metrics
-        t.add_row(case, *(f"{m[k]:.4g}" for k in ("std_n_z_g", "std_n_x_g", "std_alpha_rad",
+        mark = stability_mark(r)
+        t.add_row(case + (f" ({mark})" if mark else ""), *(f"{m[k]:.4g}" for k in ("std_n_z_g", "std_n_x_g", "std_alpha_rad",
                                                   "std_alpha_wing_rad", "std_elevator_rad")),
                   r.end_reason)  # fmt: skip
     c = console()

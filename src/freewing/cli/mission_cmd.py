@@ -10,7 +10,17 @@ import typer
 
 from ..errors import ConfigError
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    console,
+    flag_unstable,
+    json_folder,
+    load_aircraft,
+    print_json,
+    stability_mark,
+    table,
+)
 
 mission_app = typer.Typer(
     help="Whole reduced-g missions: level flight, pull-up, injection, arc, pull-out, recovery "
@@ -78,7 +88,8 @@ def mission(
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
-    out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
+    out: Path | None = typer.Option(None, "--out", help="Folder for the figures (PNG, SVG); "
+                                    "default: the current folder, none with --json."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
     json_out: bool = JSON_OPTION,
 ) -> None:
@@ -97,49 +108,70 @@ def mission(
     if twin and control != "fixed":
         others["fixed wing"] = fly(spec.replace(control="fixed"))
     paths = []
-    if figures:
-        if not out.is_dir():
-            raise ConfigError(f"--out {out}: folder does not exist")
-        paths = [plot_mission(res, out / "mission.png", others),
-                 plot_controls(res, out / "mission-controls.png")]
+    folder = json_folder(out, json_out, Path(".")) if figures else None
+    if folder is not None:
+        if not folder.is_dir():
+            raise ConfigError(f"--out {folder}: folder does not exist")
+        paths = [plot_mission(res, folder / "mission.png", others),
+                 plot_controls(res, folder / "mission-controls.png")]
+        paths += [p.with_suffix(".svg") for p in paths]
+    stability = flag_unstable({spec.control: res, **others})
     if json_out:
         print_json({"spec": spec.as_dict(), "end_reason": res.end_reason,
                     "metrics": res.metrics, "trim": res.trim,
-                    "twin": {k: r.metrics for k, r in others.items()},
-                    "figures": [str(p) for p in paths]})  # fmt: skip
+                    "twin": {k: r.metrics for k, r in others.items()}},
+                   units=MISSION_UNITS, stability=stability, files=paths)  # fmt: skip
         return
     _print_run(res, others, paths)
 
 
-def _print_run(res, others, paths):
-    from rich.table import Table
+#: The payload metrics of the ``mission`` table: key, label with unit, format.
+METRIC_ROWS = (
+    ("duration_nz_10mg_s", "time within ±0.01 g of n_t [s]", "{:.2f}"),
+    ("duration_nz_50mg_s", "time within ±0.05 g of n_t [s]", "{:.2f}"),
+    ("duration_vec_10mg_s", "time |n − n_t| ≤ 0.01 g, 3 axes [s]", "{:.2f}"),
+    ("arc_rms_nz_g", "arc RMS n_z − n_t [g]", "{:.4f}"),
+    ("arc_peak_nz_g", "arc peak |n_z − n_t| [g]", "{:.4f}"),
+    ("entry_transient_s", "entry transient [s]", "{:.2f}"),
+    ("arc_bound_s", "point-mass bound of the arc [s]", "{:.2f}"),
+    ("peak_load_g", "peak load factor [g]", "{:.3f}"),
+    ("altitude_lost_m", "altitude lost [m]", "{:.1f}"),
+    ("altitude_gained_m", "altitude gained [m]", "{:.1f}"),
+    ("peak_airspeed", "peak airspeed [m/s]", "{:.1f}"),
+    ("peak_dynamic_pressure", "peak dynamic pressure [Pa]", "{:.0f}"),
+    ("peak_mach", "peak Mach [-]", "{:.3f}"),
+)  # fmt: skip
+#: Units of the ``mission --json`` keys whose unit is not in the key.
+MISSION_UNITS = {"target_g": "g", "n_pull": "g", "peak_airspeed": "m/s",
+                 "peak_dynamic_pressure": "Pa", "peak_mach": "-", "airspeed": "m/s",
+                 "gamma": "rad", "altitude": "m", "arc_rms_nz_g": "g", "arc_peak_nz_g": "g",
+                 "arc_rms_vec_g": "g", "arc_peak_vec_g": "g", "hinge_moment": "N m",
+                 "elevator": "rad", "thrust": "N", "wing_deflection": "rad",
+                 "duration_s": "s", "start_s": "s", "end_s": "s"}  # fmt: skip
 
+
+def _print_run(res, others, paths):
     con = console()
-    t = Table(title=f"Mission ({res.spec.control}, target {res.spec.target_g:g} g): "
-                    f"{res.end_reason}")  # fmt: skip
+    t = table(f"Mission ({res.spec.control}, target n_t = {res.spec.target_g:g} g): "
+              f"{res.end_reason}")  # fmt: skip
     for col in ("phase", "start [s]", "end [s]", "ended by", "n_z range [g]"):
-        t.add_column(col)
+        t.add_column(col, justify="right" if "[s]" in col else "left")
     for p in res.metrics["phases"]:
         t.add_row(p["phase"], f"{p['start_s']:.2f}", f"{p['end_s']:.2f}", p["ended_by"],
-                  f"{p['min_n_z_g']:.3f} .. {p['max_n_z_g']:.3f}")  # fmt: skip
+                  f"{p['min_n_z_g']:.3f} … {p['max_n_z_g']:.3f}")  # fmt: skip
     con.print(t)
     runs = {res.spec.control: res, **{k: r for k, r in others.items()}}
-    m = Table(title="Payload metrics")
+    m = table("Payload metrics")
     m.add_column("metric")
-    for k in runs:
-        m.add_column(k, justify="right")
-    for key, fmt in (("duration_nz_10mg_s", "{:.2f}"), ("duration_nz_50mg_s", "{:.2f}"),
-                     ("duration_vec_10mg_s", "{:.2f}"), ("arc_rms_nz_g", "{:.4f}"),
-                     ("arc_peak_nz_g", "{:.4f}"), ("entry_transient_s", "{:.2f}"),
-                     ("arc_bound_s", "{:.2f}"), ("peak_load_g", "{:.3f}"),
-                     ("altitude_lost_m", "{:.1f}"), ("altitude_gained_m", "{:.1f}"),
-                     ("peak_airspeed", "{:.1f}"), ("peak_dynamic_pressure", "{:.0f}"),
-                     ("peak_mach", "{:.3f}")):  # fmt: skip
-        m.add_row(key, *("-" if r.metrics[key] is None else fmt.format(r.metrics[key])
-                         for r in runs.values()))  # fmt: skip
+    for k, r in runs.items():
+        mark = stability_mark(r)
+        m.add_column(k + (f" ({mark})" if mark else ""), justify="right")
+    for key, label, fmt in METRIC_ROWS:
+        m.add_row(label, *("–" if r.metrics[key] is None else fmt.format(r.metrics[key])
+                           for r in runs.values()))  # fmt: skip
     con.print(m)
-    if paths:
-        con.print(f"wrote {', '.join(str(p) for p in paths)}")
+    for p in paths:
+        con.print(f"wrote {p}", soft_wrap=True)
 
 
 @mission_app.command("plan")
@@ -156,11 +188,13 @@ def plan_cmd(
     altitude: float = ALTITUDE,
     floor: float | None = FLOOR,
     jerk: float = JERK,
-    out: Path = typer.Option(Path("."), "--out", help="Folder for plan.png and plan.csv."),
+    out: Path | None = typer.Option(None, "--out", help="Folder for plan.csv and the figure "
+                                    "plan.png, plan.svg; default: the current folder, none "
+                                    "with --json."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
-    mission), the ballistic bound beside it, and the best plan within the limits."""
+    mission), the point-mass bound beside it, and the best plan within the limits."""
     import pandas as pd
 
     from ..io import atomic_write
@@ -169,35 +203,60 @@ def plan_cmd(
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
                  floor=floor, jerk=jerk)
-    if not out.is_dir():
-        raise ConfigError(f"--out {out}: folder does not exist")
+    folder = json_folder(out, json_out, Path("."))
+    if folder is not None and not folder.is_dir():
+        raise ConfigError(f"--out {folder}: folder does not exist")
     result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
-    frame = pd.DataFrame(result["rows"])
-    csv = atomic_write(out / "plan.csv", lambda p: frame.to_csv(p, index=False))
-    png = plot_plan(result, out / "plan.png")
+    paths = []
+    if folder is not None:
+        frame = pd.DataFrame(result["rows"])
+        paths = [atomic_write(folder / "plan.csv", lambda p: frame.to_csv(p, index=False)),
+                 plot_plan(result, folder / "plan.png")]
+        paths.append(paths[-1].with_suffix(".svg"))
     if json_out:
-        print_json({**result, "files": [str(csv), str(png)]})
+        print_json(result, units=PLAN_UNITS, files=paths)
         return
-    from rich.table import Table
+    _print_plan(result, base, paths)
 
-    t = Table(title=f"Plan ({control}, target {base.target_g:g} g): time within 0.01 g [s]")
-    for col in ("V [m/s]", "gamma_entry [deg]", "0.01 g [s]", "0.05 g [s]", "bound [s]",
-                "arc ended by / status"):  # fmt: skip
-        t.add_column(col)
-    for r in result["rows"]:
-        t.add_row(f"{r['airspeed']:g}", f"{r['gamma_entry_deg']:g}",
-                  f"{r['duration_nz_10mg_s']:.2f}", f"{r['duration_nz_50mg_s']:.2f}",
-                  "-" if r["bound_s"] is None else f"{r['bound_s']:.2f}",
-                  r["arc_ended_by"] if r["completed"] else
-                  "entry not reachable" if str(r["status"]).startswith("not flown")
-                  else f"ended: {r['status']}")
+
+#: Units of the ``mission plan --json`` keys whose unit is not in the key.
+PLAN_UNITS = {"airspeed": "m/s", "injection_airspeed": "m/s", "peak_airspeed": "m/s",
+              "target_g": "g"}  # fmt: skip
+
+
+def _print_plan(result, base, paths) -> None:
+    """The plan as a pivot table (entry angle down, start airspeed across: the time within
+    0.01 g, "–" where the entry cannot be reached, "×" after a limit), then the best plan."""
+    rows = result["rows"]
+    speeds = sorted({r["airspeed"] for r in rows})
+    angles = sorted({r["gamma_entry_deg"] for r in rows})
+    cell = {(r["gamma_entry_deg"], r["airspeed"]): r for r in rows}
+    t = table(f"Plan ({base.control}, target {base.target_g:g} g): time within ±0.01 g [s] "
+              "by entry angle and start airspeed")
+    t.add_column("γ_entry [°] \\ V [m/s]")
+    for v in speeds:
+        t.add_column(f"{v:g}", justify="right")
+
+    def show(r):
+        if r is None or str(r["status"]).startswith("not flown"):
+            return "–"
+        mark = "" if r["completed"] else " ×"
+        return f"{r['duration_nz_10mg_s']:.2f}{mark}"
+
+    for g in angles:
+        t.add_row(f"{g:g}", *(show(cell.get((g, v))) for v in speeds))
     con = console()
     con.print(t)
+    con.print("–: the entry angle cannot be reached within the limits (not flown); ×: the "
+              "mission ended at a hard limit (not a plan). --json gives every column, with the "
+              f"bound ({result['bound']}) and what ended each arc.")
     b = result["best"]
     con.print("no plan completes within the limits" if b is None else
-              f"best plan: {b['airspeed']:g} m/s, gamma_entry {b['gamma_entry_deg']:g} deg: "
-              f"{b['duration_nz_10mg_s']:.2f} s within 0.01 g (bound {b['bound_s']:.2f} s)")
-    con.print(f"wrote {csv}, {png}")
+              f"best plan: {b['airspeed']:g} m/s, γ_entry {b['gamma_entry_deg']:g}°: "
+              f"{b['duration_nz_10mg_s']:.2f} s within ±0.01 g (point-mass bound "
+              f"{b['bound_s']:.2f} s)")
+    for p in paths:
+        con.print(f"wrote {p}", soft_wrap=True)
 
 
 @mission_app.command("weather")

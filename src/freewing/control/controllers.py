@@ -14,11 +14,12 @@ augmented state is the 14 plant states followed by the four controller states of
   rate limited: d delta/dt = clip((sat(delta_c) - delta)/tau, +-rate).
 
   Default servo_tau = 0.005 s, not the textbook 0.05 s (20/(s + 20), e.g. Stevens & Lewis):
-  on the reference aircraft K_P = 5 puts the alpha-loop crossover near 19 rad/s, where a
-  0.05 s lag leaves no phase margin -- the linearised closed loop (150 m/s, x20 hinge damping)
-  has its short period at +1.8 +- 16.6j 1/s (unstable); 0.02 s gives -0.12 +- 18.6j, 0.01 s
-  -1.5 +- 19.0j (decaying no faster than the uncontrolled -1.4 +- 8.7j), 0.005 s
-  -2.3 +- 18.9j and an ideal elevator (the paper's, which models none) -3.0 +- 18.7j.
+  on the reference aircraft K_P = 5 puts the alpha-loop crossover near 18 rad/s, where a
+  0.05 s lag leaves no phase margin. The linearised closed loop (150 m/s, x20 hinge damping;
+  tests/test_controllers.py recomputes these figures) has its short period at
+  +2.00 +- 15.90j 1/s with a 0.05 s servo (unstable), +0.10 +- 17.73j with 0.02 s (unstable),
+  -1.16 +- 18.00j with 0.01 s, -1.83 +- 17.92j with 0.005 s and -2.46 +- 17.69j with an ideal
+  elevator (the paper's, which models none); uncontrolled it is -0.80 +- 8.22j.
 - :class:`NzController` -- the hinge-moment actuator holds the normal specific acceleration
   n_z at the payload. With the sensor reading n_m (a first-order lag of n_z, ``sensor_tau``
   default 0.02 s, which also breaks the algebraic loop n_z -> moment -> n_z) and

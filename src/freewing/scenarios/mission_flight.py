@@ -239,7 +239,8 @@ class MissionSetup:
             outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
             extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
             end_reason=end, trim=self.trim,
-            stability=judge(start, end, float(T[-1]) if kept else 0.0, s.max_time))  # fmt: skip
+            stability=judge(start, end, float(T[-1]) if kept else 0.0,
+                            float(T[-1]) if kept else s.max_time))  # fmt: skip
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:

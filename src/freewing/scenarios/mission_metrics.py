@@ -10,7 +10,10 @@ Mission: altitude lost and gained (m, from the start), peak and least n_z (g), t
 excess of n_z over n_pull in pull-up, pull-out and recovery (g), peak airspeed (m/s), q-bar
 (Pa) and Mach, the injection state (at the arc's start), and the point-mass bound
 (:func:`arc_bound`) from the start of the longest 0.01 g n_z stretch (else the arc's start) to
--gamma_exit: the longest the arc could last from there.
+-gamma_exit at the band's top, n_t + 0.01 g: the longest a drag-free point mass whose n_z stays
+within the band can stay in the arc from there (a larger n turns the path down more slowly; at
+n_t itself the estimate can fall short of the flown stretch by the band's width, e.g. 11.63 s
+flown against 11.62 s at 80 m/s, 30 deg).
 """
 
 from __future__ import annotations
@@ -100,7 +103,8 @@ def mission_metrics(res) -> dict:
                           "gamma": float(res["gamma"][k]), "altitude": float(alt[k])}
         # the bound from where the 0.01 g window starts (else the arc start) to -gamma_exit
         kb = np.flatnonzero(t >= w0)[0] if math.isfinite(w0) else k
-        m["arc_bound_s"] = arc_bound(float(V[kb]), float(res["gamma"][kb]), s.gamma_exit, nt)
+        m["arc_bound_s"] = arc_bound(float(V[kb]), float(res["gamma"][kb]), s.gamma_exit,
+                                     nt + TOLERANCES["10mg"])  # fmt: skip
         m["arc_duration_s"] = float(ph["arc"]["end_s"] - ta)
     else:
         m.update(entry_transient_s=None, entry_peak_deviation_g=None, injection=None,

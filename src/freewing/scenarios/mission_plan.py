@@ -5,9 +5,10 @@ Every grid point is a whole mission on the full nonlinear model (:func:`freewing
 mission_flight.fly`). A point whose entry angle cannot be reached before a limit
 (:meth:`~freewing.scenarios.mission.MissionSpec.check`) is listed with the reason and not
 flown; a mission ended by a hard limit is listed with it and is not a plan. Beside each run
-the point-mass bound of its arc (:func:`freewing.scenarios.mission_metrics.arc_bound`: for 0 g
-the ballistic (V sin gamma + V cos gamma tan gamma_exit) / g = 2 V sin gamma / g for a
-symmetric arc) from the state where its 0.01 g window starts.
+the point-mass bound of its arc (:func:`freewing.scenarios.mission_metrics.arc_bound`: a
+drag-free point mass at the top of the 0.01 g band, n_t + 0.01 g, from the state where its
+0.01 g window starts to -gamma_exit; near the ballistic (V sin gamma + V cos gamma tan
+gamma_exit) / g for 0 g).
 """
 
 from __future__ import annotations
@@ -63,7 +64,6 @@ def plan(base: MissionSpec | None = None, speeds=DEFAULT_SPEEDS,
             rows.append(row)
     done = [r for r in rows if r["completed"]]
     best = max(done, key=lambda r: r["duration_nz_10mg_s"]) if done else None
-    bound = ("ballistic, 2 V sin(gamma)/g" if base.target_g == 0.0
-             else f"point mass at {base.target_g:g} g")  # fmt: skip
+    bound = f"drag-free point mass at {base.target_g + 0.01:g} g, the band's top"
     return {"rows": rows, "best": best, "target_g": base.target_g, "control": base.control,
             "bound": bound, "base": base.as_dict()}

@@ -61,11 +61,25 @@ class Stability:
     with real part > :data:`GROWTH_RATE_FLOOR`, fastest growth first (one of each complex
     pair, the one with positive imaginary part); diverged: the run's state blew up, or it was
     unstable at the start and ended early at an envelope limit (module docstring); reason: one
-    line saying why it is not stable ("" when stable)."""
+    line saying why it is not stable ("" when stable); duration: the run's planned duration
+    (s), against which :attr:`verdict` tells a fast instability from a slow divergence."""
 
     unstable_eigenvalues: tuple[complex, ...] = field(default=())
     diverged: bool = False
     reason: str = ""
+    duration: float | None = None
+
+    @property
+    def verdict(self) -> str:
+        """"stable", "diverged", "unstable" (an amplitude doubles within the run's duration)
+        or "slow divergence" (unstable, but slower: doubling takes longer than the run)."""
+        if self.diverged:
+            return "diverged"
+        if not self.unstable_eigenvalues:
+            return "stable"
+        fastest = math.log(2.0) / self.unstable_eigenvalues[0].real
+        slow = self.duration is not None and fastest > self.duration
+        return "slow divergence" if slow else "unstable"
 
     @property
     def unstable_at_start(self) -> bool:
@@ -80,8 +94,9 @@ class Stability:
     def as_dict(self) -> dict:
         """JSON-ready: stable, diverged, unstable_at_start, reason, and per unstable eigenvalue
         its real and imaginary parts (1/s) and time to double (s)."""
-        return {"stable": self.stable, "diverged": self.diverged,
+        return {"stable": self.stable, "verdict": self.verdict, "diverged": self.diverged,
                 "unstable_at_start": self.unstable_at_start, "reason": self.reason,
+                "duration_s": self.duration,
                 "unstable_eigenvalues": [
                     {"real_1_s": lam.real, "imag_1_s": lam.imag,
                      "time_to_double_s": math.log(2.0) / lam.real}
@@ -93,23 +108,26 @@ class Stability:
         if d is None:
             return None
         lams = tuple(complex(e["real_1_s"], e["imag_1_s"]) for e in d["unstable_eigenvalues"])
-        return cls(lams, bool(d["diverged"]), str(d["reason"]))
+        return cls(lams, bool(d["diverged"]), str(d["reason"]), d.get("duration_s"))
 
 
 #: The units of :meth:`Stability.as_dict` (for a command's "units" map).
 STABILITY_UNITS = {"real_1_s": "1/s", "imag_1_s": "rad/s", "time_to_double_s": "s"}
 
 
-def describe_eigenvalues(lams) -> str:
-    """"+0.413 ± 35.59j 1/s (oscillation, doubles in 1.68 s), ..." for unstable eigenvalues."""
+def describe_eigenvalues(lams, duration: float | None = None) -> str:
+    """"+0.413 ± 35.59j 1/s (an oscillation, its amplitude doubles in 1.68 s), ..." for unstable
+    eigenvalues; a doubling slower than ``duration`` (s) says so."""
     parts = []
     for lam in lams:
         double = math.log(2.0) / lam.real
+        slow = (f", longer than the run's {duration:.3g} s"
+                if duration is not None and double > duration else "")  # fmt: skip
         if abs(lam.imag) > 0.0:
             parts.append(f"{lam.real:+.4g} ± {abs(lam.imag):.4g}j 1/s (an oscillation, its "
-                         f"amplitude doubles in {double:.3g} s)")  # fmt: skip
+                         f"amplitude doubles in {double:.3g} s{slow})")  # fmt: skip
         else:
-            parts.append(f"{lam.real:+.4g} 1/s (a divergence, doubles in {double:.3g} s)")
+            parts.append(f"{lam.real:+.4g} 1/s (a divergence, doubles in {double:.3g} s{slow})")
     return "; ".join(parts)
 
 
@@ -178,10 +196,10 @@ def judge(lams, end: str, t_end: float, t_final: float) -> Stability:
     parts = []
     if lams:
         parts.append("unstable at the start: the closed loop linearized at t = 0 has "
-                     + describe_eigenvalues(lams))
+                     + describe_eigenvalues(lams, t_final))
     if diverged:
         parts.append(f"diverged: the run ended at t = {t_end:.4g} s ({end})")
-    return Stability(lams, diverged, "; ".join(parts))
+    return Stability(lams, diverged, "; ".join(parts), float(t_final))
 
 
 def assess(y0, cfg, reason: int, t_end: float, t_final: float) -> Stability:
