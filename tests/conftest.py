@@ -83,3 +83,17 @@ def _key_numba_cache() -> None:
 
 
 _key_numba_cache()
+
+
+import pytest  # noqa: E402  (after the cache is keyed, so that nothing imports Numba before)
+
+
+@pytest.fixture(scope="session")
+def reproduced(tmp_path_factory) -> Path:
+    """The folder of one ``reproduce`` run of the reference study (report.html, results.json),
+    shared by the tests that read the report (the browser test, the README's examples)."""
+    from freewing.report.reproduce import reproduce
+
+    out = tmp_path_factory.mktemp("reproduced") / "results"
+    reproduce(out=out)
+    return out

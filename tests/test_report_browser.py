@@ -20,7 +20,6 @@ import subprocess
 import pytest
 
 from freewing.report.markup import NOISE_FLOOR
-from freewing.report.reproduce import reproduce
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 
@@ -61,10 +60,8 @@ def browser() -> str:
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("browser") / "results"
-    reproduce(out=out)
-    return out / "report.html"
+def report(reproduced):
+    return reproduced / "report.html"
 
 
 def test_report_renders_every_image_without_errors(report, tmp_path):

@@ -65,16 +65,21 @@ def test_the_readme_turbulence_case_is_flagged_and_its_fix_is_not(trimmed):
     assert calm.stable and calm.stability.reason == ""
 
 
-def test_off_equilibrium_only_fast_oscillations_count():
-    """The injection into the zero-g arc is no equilibrium: the arc's slow kinematic roots are
-    not flagged; the uncontrolled run's trim, an equilibrium, keeps its speed divergence."""
+def test_off_a_steady_path_only_fast_oscillations_count():
+    """The injection into the zero-g arc is no steady flight: the arc's slow kinematic roots
+    are not flagged; the trim, also with the paper's elevator step, keeps its speed
+    divergence."""
     run = fw.run_scenario("zero-g", control="alpha", t_final=0.5)
     assert run.stable
     model = fw.FreeWing(fw.Aircraft.reference())
     tr = fw.trim(model, airspeed=150.0)
-    level = fw.simulate(model, tr.state, 0.5, inputs=tr.inputs)
-    (lam,) = level.stability.unstable_eigenvalues
-    assert lam.imag == 0.0 and math.log(2) / lam.real == pytest.approx(33.09, abs=0.05)
+    step = fw.Inputs(elevator=tr.elevator - 0.005, thrust=tr.thrust,
+                     hinge_moment=tr.hinge_moment)  # fmt: skip
+    for inputs, doubling in ((tr.inputs, (33.04, 33.14)), (step, (20.0, 60.0))):
+        level = fw.simulate(model, tr.state, 0.5, inputs=inputs)
+        (lam,) = level.stability.unstable_eigenvalues
+        assert lam.imag == 0.0 and doubling[0] < math.log(2) / lam.real < doubling[1]
+        assert level.stability.verdict == "slow divergence"  # against the run's 0.5 s
 
 
 def test_a_run_that_blows_up_or_leaves_the_envelope_unstable_has_diverged():

@@ -7,10 +7,11 @@ A run is flagged (:class:`Stability`) when
   still air with the held controls, has an eigenvalue with real part above
   :data:`GROWTH_RATE_FLOOR`; a central finite difference of the compiled right-hand side (the
   linearization of the simulated system itself, independent of
-  :func:`freewing.analysis.linearize`, which tests/test_stability.py compares it with). About
-  an equilibrium (a trim: every rate but those of position and heading below
-  :data:`EQUILIBRIUM_RATE`) every such eigenvalue counts. A run that starts off equilibrium
-  (the paper's injection into a reduced-g arc, a manoeuvre) has no stability of its own, and
+  :func:`freewing.analysis.linearize`, which tests/test_stability.py compares it with). On a
+  steady flight path (a trim, also with a control step applied: the translational
+  accelerations below :data:`STEADY_ACCELERATION`) every such eigenvalue counts. A run that
+  starts off it (the paper's injection into a reduced-g arc, where gravity decelerates the
+  aircraft at ~0.9 g0; a manoeuvre) has no stability of its own, and
   the frozen Jacobian's slow real roots are the arc's kinematics (speed and flight path
   changing under gravity), not a mode: there only growing oscillations faster than
   :data:`FROZEN_FREQUENCY` count (short-period and wing-mode band, where the arc changes
@@ -32,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.aero import N_DIAG
-from ..core.rhs import OUTPUTS
+from ..core.rhs import G0, OUTPUTS
 from . import loop
 from .events import REASONS
 
@@ -40,13 +41,12 @@ from .events import REASONS
 #: = 693 s, longer than any flight the toolkit flies, and within the finite difference's
 #: resolution of the neutral position, heading and integrator states.
 GROWTH_RATE_FLOOR = 1e-3
-#: An initial state is an equilibrium when every rate of the closed loop but those of x, y, z
-#: and psi is at most this (SI: m/s^2, rad/s^2, rad/s and the controller states' units per s).
-EQUILIBRIUM_RATE = 1e-3
-#: Off equilibrium, only growing oscillations above this frequency (rad/s) count.
+#: A start is on a steady flight path when |(du, dv, dw)/dt| in still air is at most this
+#: (m/s^2): 0.1 g0 (an elevator step of the paper gives 0.18 m/s^2, the injection into the
+#: zero-g arc 9.3 m/s^2).
+STEADY_ACCELERATION = 0.1 * G0
+#: Off a steady flight path, only growing oscillations above this frequency (rad/s) count.
 FROZEN_FREQUENCY = 1.0
-#: Indices of the augmented state whose rates may be nonzero at an equilibrium: x, y, z, psi.
-_DRIFT = (0, 1, 2, 5)
 #: End reasons that mean the state blew up.
 BLOW_UP = ("non-finite", "step-budget", "step-size")
 #: End reasons of the envelope: a divergence when the run was unstable at the start.
@@ -158,19 +158,18 @@ def still_air(cfg) -> tuple:
     return (*cfg[:2], np.zeros((0, 3)), *cfg[3:])
 
 
-def at_equilibrium(y0, cfg) -> bool:
-    """Whether y0 is an equilibrium of the closed loop ``cfg`` (:data:`EQUILIBRIUM_RATE`)."""
-    n = loop.live_states(cfg)
+def steady_start(y0, cfg) -> bool:
+    """Whether y0 starts the closed loop ``cfg`` on a steady flight path
+    (:data:`STEADY_ACCELERATION`)."""
     dy = np.empty(loop.N_AUG)
     code = loop.augmented_rhs(0.0, np.array(y0, dtype=np.float64), cfg, dy,
                               np.empty(loop.N_CTRL), np.zeros(N_DIAG), np.empty(len(OUTPUTS)))
-    rates = np.delete(dy[:n], _DRIFT)
-    return code == 0 and bool(np.all(np.abs(rates) <= EQUILIBRIUM_RATE))
+    return code == 0 and float(np.linalg.norm(dy[7:10])) <= STEADY_ACCELERATION
 
 
 def start_eigenvalues(y0, cfg) -> tuple[complex, ...]:
     """The unstable eigenvalues (:class:`Stability`) of the closed loop ``cfg`` at (0, y0) in
-    still air (off equilibrium only the oscillations above :data:`FROZEN_FREQUENCY`); () if
+    still air (off a steady path only the oscillations above :data:`FROZEN_FREQUENCY`); () if
     the Jacobian is not finite there (the run then ends at once with its own reason)."""
     calm = still_air(cfg)
     J = closed_loop_jacobian(y0, calm)
@@ -178,7 +177,7 @@ def start_eigenvalues(y0, cfg) -> tuple[complex, ...]:
         return ()
     lams = np.linalg.eigvals(J)
     grow = (lams.real > GROWTH_RATE_FLOOR) & (lams.imag >= 0.0)
-    if not at_equilibrium(y0, calm):
+    if not steady_start(y0, calm):
         grow &= lams.imag > FROZEN_FREQUENCY
     lams = lams[grow]
     return tuple(complex(v) for v in lams[np.argsort(-lams.real)])
