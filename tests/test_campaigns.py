@@ -273,7 +273,7 @@ def test_failed_run_is_recorded_with_its_seed(tmp_path):
 
 def test_cli_montecarlo_json_and_errors(tmp_path, capsys):
     out = tmp_path / "cli"
-    args = ["montecarlo", "partial-g", "--g", "0.5", "--runs", "2", "--seed", "9", "--control",
+    args = ["montecarlo", "partial-g", "--target", "0.5", "--runs", "2", "--seed", "9", "--control",
             "alpha+nz", "--compare-fixed", "--t-final", "2", "--dt", "0.005", "--serial",
             "--no-progress", "--out", str(out)]  # fmt: skip
     assert main([*args, "--json"]) == 0

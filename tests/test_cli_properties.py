@@ -103,7 +103,7 @@ def test_step(tmp_path, amplitude, t_final, hinge):
 @SETTINGS
 @given(g=numbers(0.0, 1.0), t_final=short())
 def test_simulate(tmp_path, g, t_final):
-    check(run("simulate", "partial-g", "--json", "--g", text(g), "--t-final", text(t_final)),
+    check(run("simulate", "partial-g", "--json", "--target", text(g), "--t-final", text(t_final)),
           json_out=True)  # fmt: skip
 
 

@@ -223,7 +223,7 @@ def test_cli_mission_json_and_bad_input(capsys, tmp_path):
                for f in ("mission.png", "mission-controls.png"))  # fmt: skip
     assert main(["mission", "--target", "2.5", "--no-figures"]) == 2
     assert "target_g = 2.5 g" in capsys.readouterr().err
-    assert main(["mission", "plan", "--speeds", "120", "--angles-deg", "20,60",
+    assert main(["mission", "plan", "--airspeed", "120", "--gamma-entry-deg", "20,60",
                  "--out", str(tmp_path), "--json"]) == 0  # fmt: skip
     plan = json.loads(capsys.readouterr().out)
     assert plan["best"]["gamma_entry_deg"] == 20.0

@@ -140,7 +140,7 @@ def test_figure(tmp_path, cases):
 
 
 def test_cli_json(capsys):
-    assert main(["simulate", "partial-g", "--g", "0.38", "--t-final", "8", "--json"]) == 0
+    assert main(["simulate", "partial-g", "--target", "0.38", "--t-final", "8", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     rows = doc["cases"]
     assert [r["case"] for r in rows] == ["none", "alpha", "alpha+nz"]
@@ -161,4 +161,4 @@ def test_cli_table_and_errors(tmp_path, capsys):
     assert main(["simulate", "zero-g", "--config", str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error:") and err.count("\n") == 1
-    assert main(["simulate", "zero-g", "--g", "0.5"]) == 2
+    assert main(["simulate", "zero-g", "--target", "0.5"]) == 2

@@ -245,8 +245,8 @@ BAD = [
     (["gust", "--seed", "-1"], "--seed"),  # failure 12: exit 1
     (["gust", "--seed", str(2**64)], "--seed"),
     (["gust", "--length-scale", "0"], "--length-scale"),
-    (["simulate", "partial-g", "--g", "1"], "--g"),  # failure 6: 0 s window
-    (["simulate", "partial-g", "--g", "nan"], "--g"),
+    (["simulate", "partial-g", "--target", "1"], "--target"),  # failure 6: 0 s window
+    (["simulate", "partial-g", "--target", "nan"], "--target"),
     (["simulate", "zero-g", "--t-final", "inf"], "--t-final"),
     (["psd", "--damping-factor", "0"], "--damping-factor"),  # failure 6: unstable PSDs
     (["variance", "--damping-factor", "-1"], "--damping-factor"),
@@ -259,7 +259,7 @@ BAD = [
     (["montecarlo", "zero-g", "--seed", str(2**64)], "--seed"),  # failure 11: OverflowError
     (["montecarlo", "zero-g", "--runs", "1000000000"], "--max-runs"),  # failure 9: MemoryError
     (["montecarlo", "zero-g", "--sigma", "nan"], "sigma"),
-    (["montecarlo", "partial-g", "--g", "1"], "--g"),
+    (["montecarlo", "partial-g", "--target", "1"], "--target"),
     (["sweep", "--param", "hinge.sweep_deg=1:2:1000000000"], "--max-points"),  # failure 9
     (["sweep", "--param", "hinge.sweep_deg=1:2:1000", "--param", "hinge.dihedral_deg=0:1:1000"],
      "--max-points"),

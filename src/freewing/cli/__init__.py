@@ -36,6 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     common.STRICT = "--strict" in args  # plausibility warnings become errors
     if common.STRICT:
         args.remove("--strict")
+    args = common.renamed_options(args)
     try:
         code = _run(args)
     except FreewingError as exc:
@@ -44,12 +45,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except (KeyboardInterrupt, typer.Abort):
+        common.stop_children()
         print("interrupted: nothing half-written was left behind", file=sys.stderr)
         return 130
     except typer.Exit as exc:
         return int(exc.exit_code)
     except Exception as exc:
         if _interrupted(exc):  # e.g. Ctrl-C while a library was importing
+            common.stop_children()
             print("interrupted: nothing half-written was left behind", file=sys.stderr)
             return 130
         if hasattr(exc, "show") and hasattr(exc, "exit_code"):  # usage errors (click's kind)
@@ -61,8 +64,27 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 1
     if code == 130:  # typer turns KeyboardInterrupt into exit code 130, silently
+        common.stop_children()
         print("interrupted: nothing half-written was left behind", file=sys.stderr)
     return int(code or 0)
+
+
+def run() -> None:
+    """The process entry point (``freewing``, ``python -m freewing``): exit with :func:`main`'s
+    code; after an interrupt at once, without the interpreter's teardown (seconds under load
+    with NumPy, Numba and matplotlib loaded), since nothing is left to write: its workers are
+    ended (:func:`freewing.cli.common.stop_children`) and every file is written atomically."""
+    import os
+
+    try:
+        code = main()
+    except SystemExit as exc:  # a command's own exit (reproduce's after an interrupt)
+        code = exc.code if isinstance(exc.code, int) else 1
+    if code == 130:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
 
 
 def _run(args: list[str]):

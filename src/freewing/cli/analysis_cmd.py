@@ -8,7 +8,6 @@ from pathlib import Path
 
 import typer
 
-from ..analysis.modes import ZERO_EIG
 from .app import app
 from .common import (
     CONFIG_OPTION,
@@ -75,6 +74,8 @@ def _complex(re: float, im: float) -> str:
 
 
 def _mode_json(m) -> dict:
+    from ..analysis.modes import ZERO_EIG
+
     d = m.as_dict()
     t = d.pop("time_to_half")
     return {**{k: d[k] for k in MODE_KEYS if k in d}, "label": m.label,
@@ -94,7 +95,7 @@ def modes(
 ) -> None:
     """Eigenmotions of the free wing and of the same aircraft with the wing locked (eigenvalue
     1/s, damping, natural frequency rad/s, period s, time to half or double amplitude s)."""
-    from ..analysis import free_and_fixed_modes
+    from ..analysis import ZERO_EIG, free_and_fixed_modes
     from ..analysis.lateral_modes import free_and_fixed_approximations
 
     result = free_and_fixed_modes(load_aircraft(config), airspeed=airspeed, altitude=altitude)

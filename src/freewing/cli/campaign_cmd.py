@@ -11,7 +11,17 @@ from ..errors import ConfigError
 from ..report.markup import NOISE_FLOOR
 from ..validation import MAX_RUNS
 from .app import app
-from .common import CONFIG_OPTION, console, load_aircraft, out_option, print_json, writable_folder
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    console,
+    load_aircraft,
+    out_option,
+    print_json,
+    target_option,
+    target_value,
+    writable_folder,
+)
 
 #: Columns of the text table: metric, format.
 _SHOWN = {"reduced-g": (("rms_deviation_late_g", "{:.4f}"), ("peak_deviation_late_g", "{:.4f}"),
@@ -51,7 +61,8 @@ def montecarlo(
                              "flies each (more runs later extend a campaign)."),
     seed: int = typer.Option(0, "--seed", help="Root seed S: run i gets its own seed from "
                              "numpy SeedSequence(S).spawn(N)[i]."),
-    g: float | None = typer.Option(None, "--g", help="g-level 0..1 of partial-g [g0]."),
+    g: str | None = target_option(None, "Target level of partial-g: 0..1 [g] or moon, mars "
+                                  "(formerly --g)."),
     config: Path | None = CONFIG_OPTION,
     out: Path | None = out_option(None, "Campaign folder (default ./montecarlo-SCENARIO); run "
                                   "again to continue it."),
@@ -96,7 +107,7 @@ def montecarlo(
                                         "rows stay in memory before a chunk is written [s]."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar with "
                                   "ETA on stderr."),
-    json_out: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    json_out: bool = JSON_OPTION,
 ) -> None:
     """Monte Carlo campaign: N turbulence realisations of a scenario, per control case (and
     locked wing), streamed to Parquet in --out; metric distributions with confidence
@@ -111,8 +122,7 @@ def montecarlo(
     check_workers(workers, "--workers")
     if t_final is not None:
         number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
-    if g is not None and scenario == "partial-g":
-        number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
+    g = target_value(g) if scenario == "partial-g" else g
     folder = writable_folder(out or Path(f"montecarlo-{scenario}"))
 
     cases = CASES if control == "all" else tuple(c.strip() for c in control.split(","))
@@ -134,9 +144,14 @@ def montecarlo(
         raise SystemExit(130)
     if json_out:
         print_json({"folder": str(folder), "computed": res.computed, "timing": res.timing,
-                    "figures": [str(p) for p in res.figures], **res.summary})
+                    **res.summary}, units=CAMPAIGN_UNITS, files=res.figures)  # fmt: skip
         return
     _print(spec, res)
+
+
+#: Units of ``montecarlo --json`` keys whose unit is not in the key.
+CAMPAIGN_UNITS = {"timing": "s", "sigma": "m/s", "length_scale": "m", "t_final": "s",
+                  "dt": "s", "gust_dt": "s", "transient": "s", "tolerance": "g", "g": "g"}
 
 
 #: Metric names in words for the table.

@@ -90,6 +90,56 @@ def out_option(default: Path | None, help: str):
     return typer.Option(default, "--out", help=f"{help} {OUT_RULE}", callback=writable_folder)
 
 
+#: Old option spellings -> the one name now used for the thing (issue 22, one vocabulary):
+#: accepted for one release with a deprecation warning (:func:`renamed_options`).
+RENAMED_OPTIONS = {"--g": "--target", "--sigmas": "--sigma", "--angles-deg": "--gamma-entry-deg",
+                   "--speeds": "--airspeed"}  # fmt: skip
+#: Old spellings of option values -> the current ones (same rule).
+RENAMED_VALUES = {"free+alpha+moment": "free+alpha+nz"}
+
+
+def renamed_options(args: list[str], warn=None) -> list[str]:
+    """``args`` with the old spellings of :data:`RENAMED_OPTIONS` and :data:`RENAMED_VALUES`
+    replaced (also ``--old=value``); one "warning:" line on stderr for each old spelling."""
+    warn = warn or (lambda m: typer.echo(f"warning: {m}", err=True))
+    out = []
+    for arg in args:
+        name, eq, val = arg.partition("=")
+        if name in RENAMED_OPTIONS:
+            warn(f"{name} is deprecated and will be removed in the next release: use "
+                 f"{RENAMED_OPTIONS[name]}")
+            arg = RENAMED_OPTIONS[name] + eq + val
+        elif arg in RENAMED_VALUES:
+            warn(f"{arg!r} is deprecated and will be removed in the next release: use "
+                 f"{RENAMED_VALUES[arg]!r}")
+            arg = RENAMED_VALUES[arg]
+        out.append(arg)
+    return out
+
+
+#: Help of every ``--target``.
+TARGET_HELP = ("Target level: a number [g] or zero-g, moon (0.165), mars (0.38); "
+               "formerly --g.")
+
+
+def target_option(default, help: str = TARGET_HELP):
+    """A ``--target`` option (the reduced-g level; :func:`target_value` reads it)."""
+    return typer.Option(default, "--target", help=help)
+
+
+def target_value(text: str | None, low: float = 0.0, high: float = 1.0) -> float | None:
+    """The g-level of a ``--target`` (a number or a name of
+    :data:`freewing.scenarios.mission.LEVELS`), checked within [low, high) g; None passes."""
+    if text is None:
+        return None
+    from ..scenarios.mission import target_level
+    from ..validation import number
+
+    g = target_level(text)
+    number("--target", g, low, high, high_open=True, unit="g0")
+    return g
+
+
 #: Set by ``freewing --strict``: plausibility warnings about the aircraft become errors.
 STRICT = False
 
@@ -185,3 +235,23 @@ def table(title: str | None = None, **kw):
     kw.setdefault("min_width", min(len(title or ""), 80))
     return Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False,
                  collapse_padding=True, **kw)
+
+
+def stop_children(grace: float = 1.0) -> None:
+    """End this process's worker processes (a process pool's, e.g. ``reproduce``'s second
+    process) after an interrupt: SIGTERM, then SIGKILL to any still alive after ``grace`` s.
+    Without it the interpreter's exit joins a pool's workers, i.e. waits for the stage in
+    flight to finish (17-25 s, issue 22). Their work is lost, never half-written: every file
+    is written atomically by the process that finishes it."""
+    import multiprocessing
+    import time
+
+    children = multiprocessing.active_children()
+    for child in children:
+        child.terminate()
+    end = time.monotonic() + grace
+    for child in children:
+        child.join(max(0.0, end - time.monotonic()))
+        if child.is_alive():
+            child.kill()
+            child.join(1.0)

@@ -11,7 +11,15 @@ import typer
 
 from ..validation import MAX_GRID_POINTS
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, load_aircraft, out_option, print_json, table
+from .common import (
+    CONFIG_OPTION,
+    JSON_OPTION,
+    json_folder,
+    load_aircraft,
+    out_option,
+    print_json,
+    table,
+)
 from .common import console as make_console
 
 
@@ -60,7 +68,13 @@ LATERAL_OPTION = typer.Option(
 )  # fmt: skip
 WEIGHT_OPTION = typer.Option(0.0, "--weight-nx",
                              help="Objective sigma_nz + W sigma_nx [g]; W [-].")
-OUT_OPTION = out_option(Path("."), "Folder for tables, figures and files.")
+OUT_OPTION = out_option(None, "Folder for tables, figures and files; default: the current "
+                        "folder, none with --json.")
+#: Units of the design studies' ``--json`` keys whose unit is not in the key.
+DESIGN_UNITS = {"objective": "g", "sigma_nz": "g", "sigma_nx": "g", "damping_margin": "-",
+                "lateral_margin": "-", "hinge_moment": "N m", "elevator": "rad",
+                "thrust": "N", "wing_deflection": "rad", "spiral_eigenvalue": "1/s",
+                "improvement_percent": "%", "points_per_second": "1/s"}  # fmt: skip
 PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
                                help="Progress bar with ETA on stderr.")
 
@@ -133,11 +147,15 @@ def sweep(
     study = _study(configuration, airspeed, altitude, alpha_deg, min_damping, lateral,
                    weight_nx)  # fmt: skip
     res = run(axes, base, study, sensitivity=sensitivity, progress=progress and not json_out)
-    files = res.write(out, [str(f) for f in table_format]) + res.figures(out)
+    folder = json_folder(out, json_out, Path("."))
+    files = ([] if folder is None else
+             res.write(folder, [str(f) for f in table_format]) + res.figures(folder))
     best = res.best()
     if json_out:
-        print_json({**res.summary(), "files": [str(f) for f in files],
-                    "no_feasible_point": None if best is not None else _why_none(res.table)})
+        print_json({**res.summary(),
+                    "no_feasible_point": None if best is not None else _why_none(res.table)},
+                   units={**{p.name: p.unit for p in res.parameters}, **DESIGN_UNITS},
+                   files=files)  # fmt: skip
         return
     console = make_console()
     t = table(f"Sweep: {len(res.table)} points, {int(res.table['feasible'].sum())} "
@@ -203,19 +221,21 @@ def optimize(
                    weight_nx)  # fmt: skip
     res = run(variables, base, study, method=str(method), maxiter=maxiter, seed=seed,
               popsize=popsize, progress=progress and not json_out)  # fmt: skip
-    files = res.write(out)
+    folder = json_folder(out, json_out, Path("."))
+    files = [] if folder is None else res.write(folder)
     report = {**res.report(), "files": [str(f) for f in files]}
     if verify and res.optimum is not None:
         report["nonlinear"] = verify_in_nonlinear(res.reference, res.optimum, study,
                                                   seeds=tuple(range(1, verify + 1)),
                                                   t_final=t_final).summary()  # fmt: skip
     if json_out:
-        print_json(report)
+        print_json(report, units={**{p.name: p.unit for p, _, _ in variables}, **DESIGN_UNITS})
     else:
         _print_report(report)
     if res.optimum is None:
+        where = "" if folder is None else f" (see {folder / 'history.csv'})"
         raise FreewingError(f"optimize: no feasible design among {len(res.history)} "
-                            f"evaluations (see {out / 'history.csv'})")  # fmt: skip
+                            f"evaluations{where}")  # fmt: skip
 
 
 def _print_report(report: dict) -> None:

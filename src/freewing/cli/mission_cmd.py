@@ -180,10 +180,11 @@ def plan_cmd(
     target: str = TARGET,
     control: str = typer.Option("alpha+nz", "--control", help="none, alpha, alpha+nz or "
                                 "fixed."),
-    speeds: str = typer.Option("80,90,100,110,120,130", "--speeds", help="Start airspeeds "
-                               "[m/s], comma-separated."),
-    angles_deg: str = typer.Option("30,40,45,50,60,70", "--angles-deg", help="Entry angles "
-                                   "[deg], comma-separated."),
+    speeds: str = typer.Option("80,90,100,110,120,130", "--airspeed", help="Start airspeeds "
+                               "[m/s], comma-separated (formerly --speeds)."),
+    angles_deg: str = typer.Option("30,40,45,50,60,70", "--gamma-entry-deg", help="Entry "
+                                   "flight-path angles [deg], comma-separated (formerly "
+                                   "--angles-deg)."),
     n_pull: float = N_PULL,
     altitude: float = ALTITUDE,
     floor: float | None = FLOOR,
@@ -206,7 +207,7 @@ def plan_cmd(
     folder = json_folder(out, json_out, Path("."))
     if folder is not None and not folder.is_dir():
         raise ConfigError(f"--out {folder}: folder does not exist")
-    result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
+    result = plan(base, _floats(speeds, "--airspeed"), _floats(angles_deg, "--gamma-entry-deg"))
     paths = []
     if folder is not None:
         frame = pd.DataFrame(result["rows"])
@@ -265,8 +266,8 @@ def weather_cmd(
     target: str = TARGET,
     runs: int = typer.Option(50, "--runs", help="Turbulence realisations per sigma and case "
                              "(more runs later extend a campaign)."),
-    sigmas: str = typer.Option("0.05,0.1,0.25,0.5,1,2,3", "--sigmas", help="Dryden u, v and "
-                               "w intensities [m/s], comma-separated."),
+    sigmas: str = typer.Option("0.05,0.1,0.25,0.5,1,2,3", "--sigma", help="Dryden u, v and "
+                               "w intensities [m/s], comma-separated (formerly --sigmas)."),
     cases: str = typer.Option("all", "--cases", help="all, or some of none, alpha, alpha+nz, "
                               "fixed (comma-separated)."),
     threshold_s: float = typer.Option(10.0, "--threshold-s", help="Time within the band a run "
@@ -306,7 +307,7 @@ def weather_cmd(
                           altitude=altitude, method="rk4", dt=WEATHER_DT,
                           max_time=WEATHER_MAX_TIME, level_time=0.5,
                           recovery_time=1.0)  # fmt: skip
-    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
+    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigma"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
                        tolerance=tolerance)  # fmt: skip
     res = run_weather(spec, out or Path("mission-weather"), engine=engine, workers=workers,

@@ -11,7 +11,7 @@ import typer
 
 from ..report.reproduce import DEFAULT_OUT, Listener
 from .app import app
-from .common import CONFIG_OPTION, console, load_aircraft, out_option, table
+from .common import CONFIG_OPTION, console, load_aircraft, out_option, stop_children, table
 
 
 @app.command()
@@ -42,7 +42,8 @@ def reproduce(
             summary = reproduce(config, out, fresh, listener)
     except KeyboardInterrupt:
         # typer turns KeyboardInterrupt into a return value that main() does not pass on;
-        # exit here with the conventional 128 + SIGINT
+        # exit here with the conventional 128 + SIGINT, the second process ended first
+        stop_children()
         print("interrupted: nothing half-written was left behind", file=sys.stderr)
         raise SystemExit(130) from None
     _print_summary(con, summary)

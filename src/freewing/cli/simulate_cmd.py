@@ -16,6 +16,8 @@ from .common import (
     print_json,
     stability_mark,
     table,
+    target_option,
+    target_value,
 )
 from .common import console as make_console
 
@@ -33,7 +35,8 @@ JSON_UNITS = {"g_level": "g", "rms_deviation_g": "g", "peak_deviation_g": "g",
 @app.command()
 def simulate(
     scenario: str = typer.Argument(..., help="zero-g or partial-g."),
-    g: float | None = typer.Option(None, "--g", help="g-level 0..1 (partial-g; default 0.38)."),
+    g: str | None = target_option(None, "Target level of partial-g: 0..1 [g] or moon (0.165), "
+                                  "mars (0.38); default 0.38 (formerly --g)."),
     config: Path | None = CONFIG_OPTION,
     t_final: float = typer.Option(30.0, "--t-final", help="Simulated time per case, s."),
     json_out: bool = JSON_OPTION,
@@ -57,8 +60,7 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
     from ..validation import MAX_T_FINAL, number
     from .common import load_aircraft
 
-    if g is not None:  # at 1 g there is no reduced-gravity window to measure
-        number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
+    g = target_value(g)  # at 1 g there is no reduced-gravity window to measure
     out = json_folder(out, json_out, Path("."))
     g_level = scenario_g(scenario, g)
     number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")

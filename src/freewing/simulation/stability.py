@@ -132,16 +132,16 @@ def describe_eigenvalues(lams, duration: float | None = None) -> str:
 
 
 def closed_loop_jacobian(y0, cfg, t: float = 0.0) -> np.ndarray:
-    """(n, n) Jacobian d(dy/dt)/dy of the closed loop at (t, y0) over the run's live augmented
-    states (:func:`freewing.simulation.loop.live_states`), by central differences with step
-    1e-6 max(1, |y_i|) (SI units)."""
-    n = loop.live_states(cfg)
-    dy, ctrl = np.empty(loop.N_AUG), np.empty(loop.N_CTRL)
+    """(n, n) Jacobian d(dy/dt)/dy of the closed loop at (t, y0) over the whole augmented state
+    (n = len(y0); the states of a loop that is off have zero rates, hence zero eigenvalues), by
+    central differences with step 1e-6 max(1, |y_i|) (SI units)."""
+    n = len(y0)
+    dy, ctrl = np.empty(n), np.empty(loop.N_CTRL)
     diag, out = np.zeros(N_DIAG), np.empty(len(OUTPUTS))
 
     def f(y):
         loop.augmented_rhs(t, y, cfg, dy, ctrl, diag, out)
-        return dy[:n].copy()
+        return dy.copy()
 
     J = np.empty((n, n))
     for i in range(n):
@@ -161,7 +161,7 @@ def still_air(cfg) -> tuple:
 def steady_start(y0, cfg) -> bool:
     """Whether y0 starts the closed loop ``cfg`` on a steady flight path
     (:data:`STEADY_ACCELERATION`)."""
-    dy = np.empty(loop.N_AUG)
+    dy = np.empty(len(y0))
     code = loop.augmented_rhs(0.0, np.array(y0, dtype=np.float64), cfg, dy,
                               np.empty(loop.N_CTRL), np.zeros(N_DIAG), np.empty(len(OUTPUTS)))
     return code == 0 and float(np.linalg.norm(dy[7:10])) <= STEADY_ACCELERATION
