@@ -19,7 +19,7 @@ import subprocess
 
 import pytest
 
-from freewing.report.markup import NOISE_FLOOR
+from freewing.rendering.markup import NOISE_FLOOR
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 

@@ -19,7 +19,11 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
+<<<<<<< HEAD
     stability_mark,
+=======
+    results_folder,
+>>>>>>> main
     table,
 )
 
@@ -104,7 +108,7 @@ def modes(
                if m.name in approx[kind]]  # fmt: skip
     written = []
     if out is not None:
-        from ..report.figures import modes_figure, save
+        from ..rendering.figures import modes_figure, save
 
         written = save(modes_figure(result), out / "modes", ("png", "svg"))
     unstable = {k: [m for m in v if m.eigenvalue_real > ZERO_EIG] for k, v in result.items()}
@@ -169,14 +173,18 @@ def step(
     t_final: float = typer.Option(30.0, "--t-final", help="Duration [s], > 0."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
     config: Path | None = CONFIG_OPTION,
+<<<<<<< HEAD
     out: Path | None = out_option(None, "Folder for the figure (PNG and SVG); default: the "
                                   "current folder, none with --json."),
+=======
+    out: Path = out_option(results_folder("step"), "Folder for the figure (PNG and SVG)."),
+>>>>>>> main
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);
     the table: how far the nonlinear response departs from the linear one."""
     from ..analysis import step_responses
-    from ..report.figures import save, step_figure
+    from ..rendering.figures import save, step_figure
     from ..validation import MAX_T_FINAL, number
 
     name = "hinge_moment" if input is StepInput.hinge_moment else "elevator"

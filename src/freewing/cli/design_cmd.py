@@ -14,10 +14,17 @@ from .app import app
 from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
+<<<<<<< HEAD
     json_folder,
     load_aircraft,
     out_option,
     print_json,
+=======
+    load_aircraft,
+    out_option,
+    print_json,
+    results_folder,
+>>>>>>> main
     table,
 )
 from .common import console as make_console
@@ -68,6 +75,7 @@ LATERAL_OPTION = typer.Option(
 )  # fmt: skip
 WEIGHT_OPTION = typer.Option(0.0, "--weight-nx",
                              help="Objective sigma_nz + W sigma_nx [g]; W [-].")
+<<<<<<< HEAD
 OUT_OPTION = out_option(None, "Folder for tables, figures and files; default: the current "
                         "folder, none with --json.")
 #: Units of the design studies' ``--json`` keys whose unit is not in the key.
@@ -75,6 +83,9 @@ DESIGN_UNITS = {"objective": "g", "sigma_nz": "g", "sigma_nx": "g", "damping_mar
                 "lateral_margin": "-", "hinge_moment": "N m", "elevator": "rad",
                 "thrust": "N", "wing_deflection": "rad", "spiral_eigenvalue": "1/s",
                 "improvement_percent": "%", "points_per_second": "1/s"}  # fmt: skip
+=======
+OUT_OPTION = out_option(results_folder("design"), "Folder for tables, figures and files.")
+>>>>>>> main
 PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
                                help="Progress bar with ETA on stderr.")
 

@@ -16,7 +16,11 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
+<<<<<<< HEAD
     stability_mark,
+=======
+    results_folder,
+>>>>>>> main
     table,
 )
 
@@ -55,17 +59,26 @@ PSD_UNITS = {"peak_psd_nz": "g^2 s/rad", "peak_frequency": "rad/s", "var_nz_psd"
 @app.command()
 def psd(
     config: Path | None = CONFIG_OPTION,
+<<<<<<< HEAD
     out: Path | None = out_option(None, "Folder for the figures (PNG and SVG); default: the "
                                   "current folder, none with --json."),
+=======
+    out: Path = out_option(results_folder("psd"), "Folder for the figures (PNG and SVG)."),
+>>>>>>> main
     damping_factor: float = DAMPING_OPTION,
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar on "
                                   "stderr."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
+<<<<<<< HEAD
     gust transfer functions [g/(m/s)], four configurations (paper Fig. 10); the table: each
     PSD's peak and its frequency, and the variances."""
     import numpy as np
+=======
+    gust transfer functions [g/(m/s)], four configurations (paper Fig. 10)."""
+    from ..rendering.figures import psd_figure, save, transfer_figure
+>>>>>>> main
 
     from ..analysis.spectra import CONFIGURATIONS, GUSTS
     from ..progress import progress_bar
@@ -144,9 +157,15 @@ def gust(
     t_final: float = typer.Option(60.0, "--t-final", help="Duration [s]."),
     sigma: float = typer.Option(1.0, "--sigma", help="Gust intensity sigma [m/s]."),
     length_scale: float = typer.Option(300.0, "--length-scale", help="Scale length L [m]."),
+<<<<<<< HEAD
     out: Path | None = out_option(None, "Folder for the figure (PNG, SVG) and the runs "
                                   "(Parquet, sampled at 50 Hz unless --full-rate); default: "
                                   "the current folder, none with --json."),
+=======
+    out: Path = out_option(results_folder("gust"), "Folder for the figure (PNG, SVG) and the "
+                           "runs (Parquet, "
+                           "sampled at 50 Hz unless --full-rate)."),
+>>>>>>> main
     full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
                                    "(800 Hz) in the Parquet files (about 16 times larger)."),
     json_out: bool = JSON_OPTION,

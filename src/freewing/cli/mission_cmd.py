@@ -9,17 +9,26 @@ from pathlib import Path
 import typer
 
 from ..errors import ConfigError
+from ..validation import MAX_RUNS
 from .app import app
 from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
     console,
+<<<<<<< HEAD
     flag_unstable,
     json_folder,
     load_aircraft,
     print_json,
     stability_mark,
     table,
+=======
+    load_aircraft,
+    out_option,
+    print_json,
+    results_folder,
+    writable_folder,
+>>>>>>> main
 )
 
 mission_app = typer.Typer(
@@ -88,8 +97,12 @@ def mission(
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
+<<<<<<< HEAD
     out: Path | None = typer.Option(None, "--out", help="Folder for the figures (PNG, SVG); "
                                     "default: the current folder, none with --json."),
+=======
+    out: Path = out_option(results_folder("mission"), "Folder for the PNG figures."),
+>>>>>>> main
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
     json_out: bool = JSON_OPTION,
 ) -> None:
@@ -189,9 +202,13 @@ def plan_cmd(
     altitude: float = ALTITUDE,
     floor: float | None = FLOOR,
     jerk: float = JERK,
+<<<<<<< HEAD
     out: Path | None = typer.Option(None, "--out", help="Folder for plan.csv and the figure "
                                     "plan.png, plan.svg; default: the current folder, none "
                                     "with --json."),
+=======
+    out: Path = out_option(results_folder("plan"), "Folder for plan.png and plan.csv."),
+>>>>>>> main
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
@@ -204,6 +221,7 @@ def plan_cmd(
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
                  floor=floor, jerk=jerk)
+<<<<<<< HEAD
     folder = json_folder(out, json_out, Path("."))
     if folder is not None and not folder.is_dir():
         raise ConfigError(f"--out {folder}: folder does not exist")
@@ -214,6 +232,12 @@ def plan_cmd(
         paths = [atomic_write(folder / "plan.csv", lambda p: frame.to_csv(p, index=False)),
                  plot_plan(result, folder / "plan.png")]
         paths.append(paths[-1].with_suffix(".svg"))
+=======
+    result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
+    frame = pd.DataFrame(result["rows"])
+    csv = atomic_write(out / "plan.csv", lambda p: frame.to_csv(p, index=False))
+    png = plot_plan(result, out / "plan.png")
+>>>>>>> main
     if json_out:
         print_json(result, units=PLAN_UNITS, files=paths)
         return
@@ -279,8 +303,8 @@ def weather_cmd(
     gamma_entry_deg: float = GAMMA,
     airspeed: float = AIRSPEED,
     altitude: float = ALTITUDE,
-    out: Path | None = typer.Option(None, "--out", help="Campaign folder (default "
-                                    "./mission-weather); run again to continue it."),
+    out: Path | None = out_option(None, "Campaign folder (default ./mission-weather); run "
+                                  "again to continue it."),
     serial: bool = typer.Option(False, "--serial", help="Everything in this process."),
     processes: bool = typer.Option(False, "--processes", help="Local process pool (no Dask)."),
     scheduler: str | None = typer.Option(None, "--scheduler", help="Existing Dask scheduler, "
@@ -288,18 +312,20 @@ def weather_cmd(
     workers: int | None = typer.Option(None, "--workers", help="Worker processes (default: the "
                                        "available cores)."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+    max_runs: int = typer.Option(MAX_RUNS, "--max-runs", help="Size limit of --runs (raise it "
+                                 "for a larger campaign); checked before anything is written."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Weather availability: P(>= T s within the band) against sigma for the free wing in its
     three control cases and the fixed-wing twin, with 95 % intervals, and the largest sigma at
     which it stays >= 0.95."""
-    from ..campaigns.weather import WeatherSpec, run_weather
-    from ..scenarios.mission import MissionSpec
+    from ..campaigns.weather import WeatherSpec, campaign_mission, run_weather
 
     if sum((serial, processes, scheduler is not None)) > 1:
         raise ConfigError("choose one of --serial, --processes, --scheduler")
     engine = ("serial" if serial else "processes" if processes
               else "dask" if scheduler is not None else "auto")  # fmt: skip
+<<<<<<< HEAD
     from ..campaigns.weather import WEATHER_DT, WEATHER_MAX_TIME
 
     mission = MissionSpec(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
@@ -308,9 +334,16 @@ def weather_cmd(
                           max_time=WEATHER_MAX_TIME, level_time=0.5,
                           recovery_time=1.0)  # fmt: skip
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigma"), runs=runs,
+=======
+    mission = campaign_mission(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
+                               gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
+                               altitude=altitude)  # fmt: skip
+    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
+>>>>>>> main
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
                        tolerance=tolerance)  # fmt: skip
-    res = run_weather(spec, out or Path("mission-weather"), engine=engine, workers=workers,
+    res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,
+                      workers=workers, max_runs=max_runs,
                       scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
     if json_out:
         print_json({"folder": str(res.folder), "complete": res.complete,
