@@ -8,7 +8,7 @@ The workflow, one call each (``import freewing as fw``)::
     lin = fw.linearize(model, tr)         # linearize: a python-control StateSpace about trim
     fw.modes(lin)                         # modes: eigenmotions, named (fw.Mode)
     fw.step_response(model, tr)           # steps: nonlinear and linear (paper Figs. 4, 5)
-    fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, compiled DOPRI5 (fw.SimulationResult)
+    fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, DOPRI5 (fw.SimulationResult)
     fw.run_scenario("zero-g")             # scenarios: the paper's reduced-g trajectories
     fw.fly_mission(fw.MissionSpec())      # mission: a whole parabola from level flight and back
     fw.gust_encounter()                   # gusts: one fw.Dryden turbulence field, three aircraft

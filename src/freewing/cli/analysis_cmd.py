@@ -19,11 +19,8 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
-<<<<<<< HEAD
-    stability_mark,
-=======
     results_folder,
->>>>>>> main
+    stability_mark,
     table,
 )
 
@@ -144,8 +141,9 @@ def modes(
                       "–" if m.period is None else f"{m.period:.4g}", _halve_or_double(m))
         con.print(t)
     con.print(f"P: period; T½: time to half amplitude; ×2: an unstable mode's (a divergence "
-              f"or '(unstable)') time to double; –: not oscillatory (P) or neutral (T½). Not shown: modes with |λ| < "
-              f"{ZERO_EIG:g} 1/s (neutral: {', '.join(neutral) or 'none'}).")  # fmt: skip
+              f"or '(unstable)') time to double; –: not oscillatory (P) or neutral (T½). Not "
+              f"shown: modes with |λ| < {ZERO_EIG:g} 1/s (neutral: "
+              f"{', '.join(neutral) or 'none'}).")  # fmt: skip
     t = table("lateral modes beside their textbook approximations")
     for col in ("wing", "mode", "model λ [1/s]", "textbook λ [1/s]"):
         t.add_column(col, justify="left" if col in ("wing", "mode") else "right")
@@ -173,12 +171,8 @@ def step(
     t_final: float = typer.Option(30.0, "--t-final", help="Duration [s], > 0."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
     config: Path | None = CONFIG_OPTION,
-<<<<<<< HEAD
-    out: Path | None = out_option(None, "Folder for the figure (PNG and SVG); default: the "
-                                  "current folder, none with --json."),
-=======
-    out: Path = out_option(results_folder("step"), "Folder for the figure (PNG and SVG)."),
->>>>>>> main
+    out: Path | None = out_option(None, "Folder for the figure (PNG and SVG); default: "
+                                  "./freewing-step, none with --json."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);
@@ -199,7 +193,7 @@ def step(
                           altitude=altitude)  # fmt: skip
     a = next(iter(resp.values())).amplitude
     unit = "rad" if name == "elevator" else "N m"
-    folder = json_folder(out, json_out, Path("."))
+    folder = json_folder(out, json_out, results_folder("step"))
     paths = [] if folder is None else save(
         step_figure(resp, f"{name.replace('_', ' ')} step {a:+g} {unit}"),
         folder / f"step_{name}", ("png", "svg"))  # fmt: skip

@@ -14,17 +14,11 @@ from .app import app
 from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
-<<<<<<< HEAD
     json_folder,
     load_aircraft,
     out_option,
     print_json,
-=======
-    load_aircraft,
-    out_option,
-    print_json,
     results_folder,
->>>>>>> main
     table,
 )
 from .common import console as make_console
@@ -75,17 +69,13 @@ LATERAL_OPTION = typer.Option(
 )  # fmt: skip
 WEIGHT_OPTION = typer.Option(0.0, "--weight-nx",
                              help="Objective sigma_nz + W sigma_nx [g]; W [-].")
-<<<<<<< HEAD
-OUT_OPTION = out_option(None, "Folder for tables, figures and files; default: the current "
-                        "folder, none with --json.")
+OUT_OPTION = out_option(None, "Folder for tables, figures and files; default: "
+                        "./freewing-design, none with --json.")
 #: Units of the design studies' ``--json`` keys whose unit is not in the key.
 DESIGN_UNITS = {"objective": "g", "sigma_nz": "g", "sigma_nx": "g", "damping_margin": "-",
                 "lateral_margin": "-", "hinge_moment": "N m", "elevator": "rad",
                 "thrust": "N", "wing_deflection": "rad", "spiral_eigenvalue": "1/s",
                 "improvement_percent": "%", "points_per_second": "1/s"}  # fmt: skip
-=======
-OUT_OPTION = out_option(results_folder("design"), "Folder for tables, figures and files.")
->>>>>>> main
 PROGRESS_OPTION = typer.Option(True, "--progress/--no-progress",
                                help="Progress bar with ETA on stderr.")
 
@@ -158,7 +148,7 @@ def sweep(
     study = _study(configuration, airspeed, altitude, alpha_deg, min_damping, lateral,
                    weight_nx)  # fmt: skip
     res = run(axes, base, study, sensitivity=sensitivity, progress=progress and not json_out)
-    folder = json_folder(out, json_out, Path("."))
+    folder = json_folder(out, json_out, results_folder("design"))
     files = ([] if folder is None else
              res.write(folder, [str(f) for f in table_format]) + res.figures(folder))
     best = res.best()
@@ -232,7 +222,7 @@ def optimize(
                    weight_nx)  # fmt: skip
     res = run(variables, base, study, method=str(method), maxiter=maxiter, seed=seed,
               popsize=popsize, progress=progress and not json_out)  # fmt: skip
-    folder = json_folder(out, json_out, Path("."))
+    folder = json_folder(out, json_out, results_folder("design"))
     files = [] if folder is None else res.write(folder)
     report = {**res.report(), "files": [str(f) for f in files]}
     if verify and res.optimum is not None:

@@ -16,11 +16,8 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
-<<<<<<< HEAD
-    stability_mark,
-=======
     results_folder,
->>>>>>> main
+    stability_mark,
     table,
 )
 
@@ -59,31 +56,22 @@ PSD_UNITS = {"peak_psd_nz": "g^2 s/rad", "peak_frequency": "rad/s", "var_nz_psd"
 @app.command()
 def psd(
     config: Path | None = CONFIG_OPTION,
-<<<<<<< HEAD
     out: Path | None = out_option(None, "Folder for the figures (PNG and SVG); default: the "
-                                  "current folder, none with --json."),
-=======
-    out: Path = out_option(results_folder("psd"), "Folder for the figures (PNG and SVG)."),
->>>>>>> main
+                                  "./freewing-psd, none with --json."),
     damping_factor: float = DAMPING_OPTION,
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar on "
                                   "stderr."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """PSDs of n_x, n_z [g^2 s/rad] for u and w Dryden gusts (L 300 m, sigma 1 m/s) and the
-<<<<<<< HEAD
     gust transfer functions [g/(m/s)], four configurations (paper Fig. 10); the table: each
     PSD's peak and its frequency, and the variances."""
     import numpy as np
-=======
-    gust transfer functions [g/(m/s)], four configurations (paper Fig. 10)."""
-    from ..rendering.figures import psd_figure, save, transfer_figure
->>>>>>> main
 
     from ..analysis.spectra import CONFIGURATIONS, GUSTS
     from ..progress import progress_bar
 
-    folder = json_folder(out, json_out, Path("."))
+    folder = json_folder(out, json_out, results_folder("psd"))
     omega = np.logspace(-3.0, 2.5, 2000)  # rad/s, the figure's grid
     paths, rows = [], []
     with progress_bar("psd", 3 if folder is not None else 2, progress) as advance:
@@ -157,15 +145,9 @@ def gust(
     t_final: float = typer.Option(60.0, "--t-final", help="Duration [s]."),
     sigma: float = typer.Option(1.0, "--sigma", help="Gust intensity sigma [m/s]."),
     length_scale: float = typer.Option(300.0, "--length-scale", help="Scale length L [m]."),
-<<<<<<< HEAD
     out: Path | None = out_option(None, "Folder for the figure (PNG, SVG) and the runs "
                                   "(Parquet, sampled at 50 Hz unless --full-rate); default: "
-                                  "the current folder, none with --json."),
-=======
-    out: Path = out_option(results_folder("gust"), "Folder for the figure (PNG, SVG) and the "
-                           "runs (Parquet, "
-                           "sampled at 50 Hz unless --full-rate)."),
->>>>>>> main
+                                  "./freewing-gust, none with --json."),
     full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
                                    "(800 Hz) in the Parquet files (about 16 times larger)."),
     json_out: bool = JSON_OPTION,
@@ -184,7 +166,7 @@ def gust(
 
     runs = gust_encounter(load_aircraft(config), t_final=t_final, seed=seed, sigma=sigma,
                           length_scale=length_scale)  # fmt: skip
-    folder = json_folder(out, json_out, Path("."))
+    folder = json_folder(out, json_out, results_folder("gust"))
     paths = [] if folder is None else plot_gust_encounter(runs, folder / f"gust_seed{seed}")
     for case, r in runs.items():
         if folder is not None:
@@ -203,9 +185,11 @@ def gust(
     for case, r in runs.items():
         m = r.metrics
         mark = stability_mark(r)
-        t.add_row(case + (f" ({mark})" if mark else ""), *(f"{m[k]:.4g}" for k in ("std_n_z_g", "std_n_x_g", "std_alpha_rad",
-                                                  "std_alpha_wing_rad", "std_elevator_rad")),
-                  r.end_reason)  # fmt: skip
+        held = "alpha" not in case  # no elevator loop: the elevator is held, σ δe = 0 exactly
+        t.add_row(case + (f" ({mark})" if mark else ""),
+                  *(f"{m[k]:.4g}" for k in ("std_n_z_g", "std_n_x_g", "std_alpha_rad",
+                                            "std_alpha_wing_rad")),
+                  "0 (held)" if held else f"{m['std_elevator_rad']:.4g}", r.end_reason)
     c = console()
     c.print(t)
     for p in paths:

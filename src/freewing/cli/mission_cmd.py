@@ -15,20 +15,15 @@ from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
     console,
-<<<<<<< HEAD
     flag_unstable,
     json_folder,
-    load_aircraft,
-    print_json,
-    stability_mark,
-    table,
-=======
     load_aircraft,
     out_option,
     print_json,
     results_folder,
+    stability_mark,
+    table,
     writable_folder,
->>>>>>> main
 )
 
 mission_app = typer.Typer(
@@ -97,12 +92,8 @@ def mission(
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the turbulence realisation."),
-<<<<<<< HEAD
     out: Path | None = typer.Option(None, "--out", help="Folder for the figures (PNG, SVG); "
-                                    "default: the current folder, none with --json."),
-=======
-    out: Path = out_option(results_folder("mission"), "Folder for the PNG figures."),
->>>>>>> main
+                                    "default: ./freewing-mission, none with --json."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
     json_out: bool = JSON_OPTION,
 ) -> None:
@@ -121,7 +112,7 @@ def mission(
     if twin and control != "fixed":
         others["fixed wing"] = fly(spec.replace(control="fixed"))
     paths = []
-    folder = json_folder(out, json_out, Path(".")) if figures else None
+    folder = json_folder(out, json_out, results_folder("mission")) if figures else None
     if folder is not None:
         if not folder.is_dir():
             raise ConfigError(f"--out {folder}: folder does not exist")
@@ -202,13 +193,9 @@ def plan_cmd(
     altitude: float = ALTITUDE,
     floor: float | None = FLOOR,
     jerk: float = JERK,
-<<<<<<< HEAD
     out: Path | None = typer.Option(None, "--out", help="Folder for plan.csv and the figure "
-                                    "plan.png, plan.svg; default: the current folder, none "
+                                    "plan.png, plan.svg; default: ./freewing-plan, none "
                                     "with --json."),
-=======
-    out: Path = out_option(results_folder("plan"), "Folder for plan.png and plan.csv."),
->>>>>>> main
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
@@ -221,8 +208,7 @@ def plan_cmd(
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
                  floor=floor, jerk=jerk)
-<<<<<<< HEAD
-    folder = json_folder(out, json_out, Path("."))
+    folder = json_folder(out, json_out, results_folder("plan"))
     if folder is not None and not folder.is_dir():
         raise ConfigError(f"--out {folder}: folder does not exist")
     result = plan(base, _floats(speeds, "--airspeed"), _floats(angles_deg, "--gamma-entry-deg"))
@@ -232,12 +218,6 @@ def plan_cmd(
         paths = [atomic_write(folder / "plan.csv", lambda p: frame.to_csv(p, index=False)),
                  plot_plan(result, folder / "plan.png")]
         paths.append(paths[-1].with_suffix(".svg"))
-=======
-    result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
-    frame = pd.DataFrame(result["rows"])
-    csv = atomic_write(out / "plan.csv", lambda p: frame.to_csv(p, index=False))
-    png = plot_plan(result, out / "plan.png")
->>>>>>> main
     if json_out:
         print_json(result, units=PLAN_UNITS, files=paths)
         return
@@ -325,21 +305,10 @@ def weather_cmd(
         raise ConfigError("choose one of --serial, --processes, --scheduler")
     engine = ("serial" if serial else "processes" if processes
               else "dask" if scheduler is not None else "auto")  # fmt: skip
-<<<<<<< HEAD
-    from ..campaigns.weather import WEATHER_DT, WEATHER_MAX_TIME
-
-    mission = MissionSpec(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
-                          gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
-                          altitude=altitude, method="rk4", dt=WEATHER_DT,
-                          max_time=WEATHER_MAX_TIME, level_time=0.5,
-                          recovery_time=1.0)  # fmt: skip
-    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigma"), runs=runs,
-=======
     mission = campaign_mission(aircraft=load_aircraft(config), target_g=target, n_pull=n_pull,
                                gamma_entry_deg=gamma_entry_deg, airspeed=airspeed,
                                altitude=altitude)  # fmt: skip
-    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
->>>>>>> main
+    spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigma"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
                        tolerance=tolerance)  # fmt: skip
     res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,

@@ -7,7 +7,6 @@ from pathlib import Path
 import typer
 
 from .app import app
-<<<<<<< HEAD
 from .common import (
     CONFIG_OPTION,
     JSON_OPTION,
@@ -15,14 +14,12 @@ from .common import (
     json_folder,
     out_option,
     print_json,
+    results_folder,
     stability_mark,
     table,
     target_option,
     target_value,
 )
-=======
-from .common import CONFIG_OPTION, out_option, results_folder, table, writable_folder
->>>>>>> main
 from .common import console as make_console
 
 #: Keys of each object printed by ``--json`` (units in the names; m_s: m/s).
@@ -64,15 +61,8 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
     from ..validation import MAX_T_FINAL, number
     from .common import load_aircraft
 
-<<<<<<< HEAD
     g = target_value(g)  # at 1 g there is no reduced-gravity window to measure
-    out = json_folder(out, json_out, Path("."))
-=======
-    if g is not None:  # at 1 g there is no reduced-gravity window to measure
-        number("--g", g, 0.0, 1.0, high_open=True, unit="g0")
-    if out is None and not json_out:
-        out = writable_folder(results_folder("simulate"))
->>>>>>> main
+    out = json_folder(out, json_out, results_folder("simulate"))
     g_level = scenario_g(scenario, g)
     number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
     aircraft = load_aircraft(config) if config is not None else None
