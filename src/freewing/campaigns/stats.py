@@ -64,6 +64,13 @@ def proportion_interval(k: int, n: int, level: float = 0.95) -> dict:
     return {"k": int(k), "n": int(n), "fraction": k / n, "ci": [lo, hi]}
 
 
+def runs_for_lower_bound(p: float, level: float = 0.95) -> int:
+    """Fewest runs n whose Clopper-Pearson ``level`` interval (:func:`proportion_interval`) can
+    have its lower bound at or above ``p`` (0 < p < 1): all n delivered, lower bound
+    ((1 - level) / 2)^(1/n) >= p, i.e. n >= ln((1 - level) / 2) / ln p (72 for p = 0.95)."""
+    return math.ceil(math.log((1.0 - level) / 2.0) / math.log(p) - 1e-12)
+
+
 def paired_difference(a, b, level: float = 0.95) -> dict:
     """:func:`mean_interval` of a - b over the pairs where both are finite."""
     a, b = np.asarray(a, float), np.asarray(b, float)

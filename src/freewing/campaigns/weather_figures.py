@@ -31,7 +31,23 @@ def plot_availability(summary: dict, path) -> Path:
     fig.suptitle(f"Weather availability, target {summary['target_g']:g} g, "
                  f"{summary['runs']} runs per point (95 % Clopper-Pearson intervals)",
                  fontsize=10)  # fmt: skip
-    return atomic_write(path, lambda p: fig.savefig(p, format="png", dpi=110))
+    return atomic_write(path, lambda p: fig.savefig(p, format="png", dpi=130))
+
+
+def headline(summary: dict, case: dict) -> str:
+    """What a case's availability shows, on the 95 % lower bound: "P ≥ 0.95 (95 % lower bound)
+    up to 0.25 m/s", or that its runs per point cannot show it and how many could
+    (:func:`freewing.campaigns.stats.runs_for_lower_bound`)."""
+    from .stats import runs_for_lower_bound
+
+    level, bound = summary["level"], case["sigma_available_lower_bound"]
+    if bound is not None:
+        return f"P ≥ {level:g} (95 % lower bound) up to {bound:g} m/s"
+    need = runs_for_lower_bound(level)
+    if summary["runs"] < need:
+        return (f"P ≥ {level:g} not shown: {summary['runs']} runs per point, the bound needs "
+                f"≥ {need}")
+    return f"P ≥ {level:g} (95 % lower bound) at none of the grid"
 
 
 def _panel(ax, summary, band, cases):
@@ -45,15 +61,13 @@ def _panel(ax, summary, band, cases):
               for p in c["by_sigma"]]  # fmt: skip
         hi = [max(p["delivered"]["ci"][1] - p["delivered"]["fraction"], 0.0)
               for p in c["by_sigma"]]  # fmt: skip
-        avail = c["sigma_available"]
-        label = f"{LABEL.get(case, case)} (P >= {summary['level']:g} up to " + (
-            f"{avail:g} m/s)" if avail is not None else "none of the grid)")
+        label = f"{LABEL.get(case, case)} ({headline(summary, c)})"
         ax.errorbar(s, f, yerr=[lo, hi], color=colour, marker=marker, ms=5, capsize=3, lw=1.0,
                     label=label)  # fmt: skip
     ax.axhline(summary["level"], color="tab:green", ls="--", lw=0.8)
     ax.set_ylim(-0.03, 1.03)
     if log:
         ax.set_xscale("log")
-    ax.set_ylabel(f"P(>= {summary['threshold_s']:g} s within +-{band:g} g)")
+    ax.set_ylabel(f"P(≥ {summary['threshold_s']:g} s within ±{band:g} g)")
     ax.grid(True, lw=0.3, which="both")
     ax.legend(fontsize=8, loc="lower left")

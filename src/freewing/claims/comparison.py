@@ -5,7 +5,7 @@ criterion (:mod:`freewing.claims.registry`), all read from the results tree."""
 from __future__ import annotations
 
 from .paper import CONDITIONS, TRIM, TRIM_TOLERANCE
-from .registry import CRITERIA, mode_of
+from .registry import CRITERIA, mode_of, reason
 from .registry import value as _v
 
 
@@ -24,19 +24,22 @@ def trim_rows(results: dict) -> list[dict]:
                      "paper": {"value": p.value, "unit": p.unit},
                      "relative_difference": {"value": rel, "unit": "-"},
                      "criterion": f"|relative difference| ≤ {TRIM_TOLERANCE:g}",
-                     "verdict": _verdict(abs(rel) <= TRIM_TOLERANCE)})  # fmt: skip
+                     "verdict": _verdict(abs(rel) <= TRIM_TOLERANCE),
+                     "reason": None if abs(rel) <= TRIM_TOLERANCE else
+                     f"relative difference {rel:+.2g} beyond ±{TRIM_TOLERANCE:g}"})  # fmt: skip
     return rows
 
 
 def claim_rows(results: dict) -> list[dict]:
-    """One row per claim: text, reference, criterion, measured numbers, verdict."""
+    """One row per claim: text, reference, criterion, measured numbers, verdict and, beside a
+    "disagrees", the one-line reason (:func:`freewing.claims.registry.reason`)."""
     from . import paper  # read at call time: the registry may grow after import
 
     rows = []
     for c in paper.CLAIMS:
         j = CRITERIA[c.key].judge(results)
         rows.append({"key": c.key, "claim": c.text, "ref": c.ref, "criterion": j.criterion,
-                     "measured": j.measured, "verdict": _verdict(j.ok),
+                     "measured": j.measured, "verdict": _verdict(j.ok), "reason": reason(j),
                      "number": {"value": j.number, "unit": j.unit}, "number_label": j.label})
     return rows
 
@@ -53,7 +56,7 @@ def mode_rows(results: dict, claims: list[dict]) -> list[dict]:
     rows = []
     for name, key in MODE_CLAIMS.items():
         row = {"mode": name, "paper": by_key[key]["claim"], "ref": by_key[key]["ref"],
-               "verdict": by_key[key]["verdict"]}  # fmt: skip
+               "verdict": by_key[key]["verdict"], "reason": by_key[key].get("reason")}
         for kind in ("free", "fixed"):
             m = mode_of(results, kind, name)
             row[kind] = None if m is None else {k: m[k] for k in ("damping", "natural_frequency",

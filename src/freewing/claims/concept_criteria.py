@@ -64,12 +64,23 @@ def settling(r):
             f"{_fmt(_v(f['rms_deviation_late_g']), 'g')}; fixed wing (elevator preset) settles "
             f"{_fmt(_v(x['settling_time_s']), 's')}, to "
             f"{_fmt(_v(x['residual_late_g']), 'g', sign=True)}")
+    def left(a):  # what keeps one arc from settling
+        f = a["cases"]["free"]
+        res, rms = _v(f["residual_late_g"]), _v(f["rms_deviation_late_g"])
+        if res is not None and abs(res) > tol:
+            return (f"{_v(a['g_level']):g} g: a steady offset of "
+                    f"{_fmt(res, 'g', sign=True)} (the hinge balance predicts it)")
+        return f"{_v(a['g_level']):g} g: still moving, RMS {_fmt(rms, 'g')} about the set-point"
+
+    why = (f"never within ±{tol:g} g for good from the late start on; "
+           + "; ".join(left(a) for a in s.values() if _v(a["cases"]["free"]["settling_time_s"])
+                       is None))
     return Judgement(ok, f"uncontrolled free wing: n_z within ±{tol:g} g of the set-point from "
                          "then on (settling time), both arcs; never = disagrees" +
                          _damping_words(next(iter(s.values())), r), "; ".join(parts),
                      max(times) if ok else None,
                      "settling time of the uncontrolled free wing (slower arc)",
-                     "s")  # fmt: skip
+                     "s", why=why)  # fmt: skip
 
 
 @criterion("torque_lift", ("torque-lift", "settling"))
@@ -107,6 +118,12 @@ def torque_lift(r):
                      threshold=tol)  # fmt: skip
 
 
+#: The payload criterion's own uncertainty: the paper's "x20" hinge damping, read as 20 or 21
+#: times the aerodynamic damping (:func:`freewing.control.with_wing_damping`), is 5 % in the
+#: damping that sets the wing-band variance.
+PAYLOAD_UNCERTAINTY = (0.05, "the ×20 hinge damping read as 20 or 21 times: 5 %")
+
+
 @criterion("payload_interaction", ("payload", "zero-g", "partial-g"))
 def payload(r):
     """With the added hinge damping the free wing's wing-band n_z variance at the cg <= the
@@ -136,4 +153,4 @@ def payload(r):
                          "the wing-mode band, free wing ≤ locked-wing twin, every arc" +
                          _damping_words(r["payload"], r), measured, max(ratios),
                      "σ²_nz wing band, free / locked wing (larger arc)",
-                     threshold=1.0)  # fmt: skip
+                     threshold=1.0, uncertainty=PAYLOAD_UNCERTAINTY)  # fmt: skip

@@ -179,11 +179,16 @@ def _nz_quality(r):
     ok = all(c["alpha+nz"] < c["alpha"] for c in late.values())
     measured = "; ".join(f"{s}: {c['alpha+nz']:.4f} vs {c['alpha']:.4f} g"
                          for s, c in late.items())  # fmt: skip
+    tol = k["tol"]
+    why = ("alpha control alone leaves nothing for the n_z loop to remove: its RMS n_z error "
+           "from " f"{k['late']:g} s is " + ", ".join(f"{c['alpha']:.4f} g ({s})"
+                                                       for s, c in late.items()) +
+           f", a fraction of the ±{tol:g} g band; the n_z loop adds its own transient")
     return Judgement(ok, f"RMS n_z error from {k['late']:g} s: alpha + n_z control < alpha "
                          "control, both trajectories" + model_words(r), measured,
                      _worst_ratio(late, "alpha+nz", "alpha"),
                      "RMS n_z error alpha + n_z / alpha (worse trajectory)",
-                     threshold=1.0)  # fmt: skip
+                     threshold=1.0, why=why)  # fmt: skip
 
 
 def _encounter(r, key):
@@ -272,10 +277,16 @@ def _gust_moment(r):
     for row in r["gust"]["variances"]:
         var.setdefault(row["configuration"], {})[row["gust"]] = _v(row["var_nz_psd"])
     ok, text, ratios = _pair(var, "free+alpha+moment", "free+alpha", lambda a, b: a < b)
-    return Judgement(ok, "total σ²_nz: free + alpha + moment control < free + alpha, u and w "
+    peak = r["gust"].get("closed_loop_peak")
+    why = None
+    if peak is not None:
+        why = (f"the n_z loop raises the closed loop's n_z peak near {_v(peak['frequency']):.3g} "
+               f"rad/s (w gust: {_v(peak['ratio']):.2g} × that of alpha control alone), and "
+               "that peak carries more variance than the loop removes below 1 rad/s")
+    return Judgement(ok, "total σ²_nz: free + alpha + n_z control < free + alpha, u and w "
                          "gust" + model_words(r), text, max(ratios.values()),
-                     "σ²_nz free+alpha+moment / free+alpha (larger of u, w)",
-                     threshold=1.0)  # fmt: skip
+                     "σ²_nz free+alpha+nz / free+alpha (larger of u, w)",
+                     threshold=1.0, why=why)  # fmt: skip
 
 
 @criterion("gust_high", ("spectra",))

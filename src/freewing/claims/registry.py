@@ -21,7 +21,10 @@ class Judgement:
     """The outcome of a criterion: ``ok`` (the claim agrees), ``criterion`` and ``measured`` in
     words, and the headline ``number`` (None: not defined, e.g. never settled) with its ``unit``
     and ``label``; ``threshold``: the value of ``number`` where the verdict changes, if one
-    number decides it."""
+    number decides it; ``why``: one line saying why the claim disagrees, computed from the
+    numbers (None: :func:`reason` says it from number and threshold); ``uncertainty``: the
+    criterion's own uncertainty on ``number`` (relative) with its basis in words, where one is
+    known: a number within it of the threshold is a near tie."""
 
     ok: bool
     criterion: str
@@ -30,6 +33,30 @@ class Judgement:
     label: str
     unit: str = "-"
     threshold: float | None = None
+    why: str | None = None
+    uncertainty: tuple[float, str] | None = None
+
+
+def reason(j: Judgement) -> str | None:
+    """The one line beside a "disagrees" (None for "agrees"): the criterion's own ``why``, else
+    its headline number against the threshold; "a near tie" when the number lies within the
+    criterion's ``uncertainty`` of the threshold, with that uncertainty and its basis."""
+    if j.ok:
+        return None
+    if j.why is not None:
+        text = j.why
+    elif j.number is None:
+        text = f"{j.label}: not reached"
+    elif j.threshold is not None:
+        side = "above" if j.number > j.threshold else "below"
+        text = f"{j.label} {j.number:.3g} is {side} {j.threshold:g}"
+    else:
+        text = f"{j.label} {j.number:.3g}"
+    if (j.uncertainty is not None and j.number is not None and j.threshold
+            and abs(j.number / j.threshold - 1.0) <= j.uncertainty[0]):
+        text = (f"a near tie: {text}, within the criterion's own uncertainty of "
+                f"±{j.uncertainty[0]:.0%} ({j.uncertainty[1]})")
+    return text
 
 
 @dataclass(frozen=True)
@@ -76,5 +103,5 @@ def judge_all(tree: dict) -> dict:
         j = CRITERIA[c.key].judge(tree)
         out[c.key] = {"verdict": "agrees" if j.ok else "disagrees", "number": j.number,
                       "unit": j.unit, "label": j.label, "threshold": j.threshold,
-                      "measured": j.measured}  # fmt: skip
+                      "measured": j.measured, "reason": reason(j)}  # fmt: skip
     return out

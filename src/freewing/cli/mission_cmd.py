@@ -316,16 +316,17 @@ def weather_cmd(
                       scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
     if json_out:
         print_json({"folder": str(res.folder), "complete": res.complete,
-                    "computed": res.computed, "timing": res.timing, "summary": res.summary,
-                    "figures": [str(p) for p in res.figures]})  # fmt: skip
+                    "computed": res.computed, "timing": res.timing, "summary": res.summary},
+                   units={"timing": "s", "sigmas": "m/s", "sigma": "m/s", "threshold_s": "s",
+                          "sigma_available": "m/s", "sigma_available_lower_bound": "m/s",
+                          "target_g": "g", "fraction": "-", "ci": "-"},
+                   files=res.figures)  # fmt: skip
         return
-    from rich.table import Table
-
     con = console()
     s = res.summary
-    t = Table(title=f"P(>= {threshold_s:g} s within +-{tolerance:g} g), {runs} runs per point "
-                    "[95 % interval]")  # fmt: skip
-    t.add_column("sigma [m/s]")
+    t = table(f"P(≥ {threshold_s:g} s within ±{tolerance:g} g), {runs} runs per point "
+              "[95 % interval]")  # fmt: skip
+    t.add_column("σ [m/s]")
     for case in spec.cases:
         t.add_column(case, justify="right")
     for j, sig in enumerate(spec.sigmas):
@@ -335,11 +336,11 @@ def weather_cmd(
             cells.append(f"{d['fraction']:.2f} [{d['ci'][0]:.2f}, {d['ci'][1]:.2f}]")
         t.add_row(f"{sig:g}", *cells)
     con.print(t)
-    def sig(v):
-        return "none of the grid" if v is None else f"sigma = {v:g} m/s"
+    from ..campaigns.weather_figures import headline
 
     for case in spec.cases:
         c = s["cases"][case]
-        con.print(f"{case}: P >= {spec.level:g} up to {sig(c['sigma_available'])} (95 % "
-                  f"lower bound: up to {sig(c['sigma_available_lower_bound'])})")
+        est = c["sigma_available"]
+        con.print(f"{case}: {headline(s, c)} (estimate: up to "
+                  f"{'none of the grid' if est is None else f'{est:g} m/s'})")
     con.print(f"folder {res.folder}; figure {', '.join(str(p) for p in res.figures)}")

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from html import escape
 
-from .markup import num, table
+from .markup import num, table, words
 
 _SETTLING = ("settling_time_s", "residual_late_g", "predicted_residual_late_g",
              "rms_n_z_minus_predicted_late_g", "rms_deviation_late_g", "peak_deviation_late_g",
@@ -17,8 +17,8 @@ _PAYLOAD = ("var_all", "var_wing", "best_in_fuselage_all", "var_all_at_best",
 
 def _settling(r: dict, fig) -> str:
     s = r["settling"]
-    rows = [[escape(f"{name}, {c}"), *(num(m.get(k)) for k in _SETTLING)]
-            for name, a in s.items() for c, m in a["cases"].items()]  # fmt: skip
+    runs = [(f"{name}, {c}", m) for name, a in s.items() for c, m in a["cases"].items()]
+    rows = [[escape(words(k)), *(num(m.get(k)) for _, m in runs)] for k in _SETTLING]
     first = next(iter(s.values()))
     tol = num(first["cases"]["free"]["tolerance_g"])
     presets = ", ".join(num(a["preset_elevator"]) for a in s.values())
@@ -31,7 +31,8 @@ def _settling(r: dict, fig) -> str:
                             "predicts from the free wing's own airspeed, α and q.")
             + table(f"Settling without controllers (residual: mean n_z − set-point from "
                     f"{num(first['cases']['free']['late_start_s'])} to the end of the usable "
-                    "window).", ["run", *_SETTLING], rows, set(range(1, len(_SETTLING)))))
+                    "window).", ["quantity", *(name for name, _ in runs)], rows,
+                    set(range(1, len(runs) + 1))))
 
 
 def _torque(r: dict, fig) -> str:
@@ -56,8 +57,9 @@ def _torque(r: dict, fig) -> str:
 
 def _payload(r: dict, fig) -> str:
     p = r["payload"]
-    rows = [[escape(f"{name}, {c}"), *(num(v[k]) for k in _PAYLOAD)]
-            for name, a in p["arcs"].items() for c, v in a["configurations"].items()]
+    cols = [(f"{name}, {c}", v) for name, a in p["arcs"].items()
+            for c, v in a["configurations"].items()]  # fmt: skip
+    rows = [[escape(words(k)), *(num(v[k]) for _, v in cols)] for k in _PAYLOAD]
     a0 = next(iter(p["arcs"].values()))
     return (fig("payload", f"n_z of the payload in Dryden u + w gusts, linearized at each arc's "
                            f"entry, uncontrolled: locked wing, free wing with "
@@ -68,7 +70,8 @@ def _payload(r: dict, fig) -> str:
                            f"{num(a0['wing_band']['from'], 3)}–{num(a0['wing_band']['to'], 3)}.")
             + table("Payload n_z variance at the fuselage cg (1–1000 rad/s and the wing-mode "
                     "band) and the positions along the fuselage where it is least.",
-                    ["arc, configuration", *_PAYLOAD], rows, set(range(1, len(_PAYLOAD) + 1))))
+                    ["quantity", *(name for name, _ in cols)], rows,
+                    set(range(1, len(cols) + 1))))
 
 
 def section(r: dict, fig) -> str:

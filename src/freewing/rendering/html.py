@@ -14,7 +14,7 @@ from ..claims.paper import SOURCE
 from ..simulation.result import KEPT_RATE
 from ..simulation.simulate import DEFAULT_DT
 from . import concept_sections, sections
-from .markup import NOISE_FLOOR, Figures, num, table, verdict
+from .markup import NOISE_FLOOR, Figures, num, table, verdict, words
 
 _CSS = """
 body{font:15px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;margin:0 auto;max-width:1100px;
@@ -28,6 +28,7 @@ th{background:#f3f3f6;text-align:left}td.num{text-align:right;font-variant-numer
 white-space:nowrap}
 .agrees{background:#e3f6e5;color:#11602a;font-weight:600}
 .disagrees{background:#fde6e4;color:#9b1c12;font-weight:600}
+.why{color:#6b1a12;font-size:.92em}.unstable{color:#9b1c12}
 figure{margin:1.2em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
 figcaption{font-size:.9em;color:#444}p.meta,p.note{color:#555;font-size:.9em}
 nav a{margin-right:1em}code{font-size:.9em}
@@ -42,13 +43,15 @@ def _against(r: dict) -> str:
     c = r["comparison"]
     cond = table("The conditions of this run beside the paper's.",
                  ["quantity", "ours", "paper", "where"],
-                 [[escape(f"{x['quantity']} ({x['symbol']})"), num(x["ours"]), num(x["paper"]),
+                 [[escape(f"{words(x['quantity'])} ({x['symbol']})"), num(x["ours"]),
+                   num(x["paper"]),
                    escape(x["ref"])] for x in c["conditions"]], {1, 2})  # fmt: skip
     trim = table("Our free-wing trim beside the paper's.",
                  ["quantity", "ours", "paper", "relative difference", "criterion", "verdict"],
-                 [[escape(f"{x['symbol']} ({x['quantity']})"), num(x["ours"], 6),
+                 [[escape(f"{x['symbol']} ({words(x['quantity'])})"), num(x["ours"], 6),
                    num(x["paper"], 6), _relative(x["relative_difference"]["value"]),
-                   escape(x["criterion"]), verdict(x["verdict"])] for x in c["trim"]],
+                   escape(x["criterion"]), verdict(x["verdict"], x.get("reason"))]
+                  for x in c["trim"]],
                  {1, 2, 3})  # fmt: skip
 
     def mode(m, key):
@@ -61,12 +64,13 @@ def _against(r: dict) -> str:
                   [[escape(x["mode"]), mode(x["free"], "damping"),
                     mode(x["free"], "natural_frequency"), mode(x["fixed"], "damping"),
                     mode(x["fixed"], "natural_frequency"), escape(f"{x['paper']} ({x['ref']})"),
-                    verdict(x["verdict"])] for x in c["modes"]], {1, 2, 3, 4})  # fmt: skip
+                    verdict(x["verdict"], x.get("reason"))] for x in c["modes"]],
+                  {1, 2, 3, 4})  # fmt: skip
     claims = table("Each qualitative claim of the paper, the criterion that tests it and the "
                    "numbers it was decided on.",
                    ["#", "the paper says", "where", "criterion", "measured", "verdict"],
                    [[str(i), escape(x["claim"]), escape(x["ref"]), escape(x["criterion"]),
-                     escape(x["measured"]), verdict(x["verdict"])]
+                     escape(x["measured"]), verdict(x["verdict"], x.get("reason"))]
                     for i, x in enumerate(c["claims"], 1)])  # fmt: skip
     n_ok = sum(x["verdict"] == "agrees" for x in c["claims"])
     return (f'<h2 id="paper">Against the paper</h2><p>{n_ok} of {len(c["claims"])} '

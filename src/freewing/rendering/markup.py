@@ -31,12 +31,51 @@ WORDS = {
     "gamma": "flight-path angle γ", "load_factor": "load factor n",
     "hinge_moment": "hinge moment M0", "elevator": "elevator δe0", "thrust": "thrust T0",
     "wing_deflection": "wing deflection δw0",
+    # settling without controllers (freewing.study.concept_stages)
+    "residual_late_g": "mean n_z − set-point, late",
+    "predicted_residual_late_g": "the same, predicted by the hinge balance",
+    "rms_n_z_minus_predicted_late_g": "RMS of n_z − the prediction, late",
+    # payload spectrum
+    "var_all": "σ² n_z at the cg, 1–1000 rad/s", "var_wing": "σ² n_z at the cg, wing-mode band",
+    "best_in_fuselage_all": "quietest point x on the fuselage, 1–1000 rad/s",
+    "var_all_at_best": "σ² n_z there, 1–1000 rad/s",
+    "best_in_fuselage_wing": "quietest point x on the fuselage, wing-mode band",
+    "var_wing_at_best": "σ² n_z there, wing-mode band",
+    # the mission (freewing.scenarios.mission_metrics)
+    "duration_nz_10mg_s": "time within ±0.01 g of n_t", "duration_nz_50mg_s":
+    "time within ±0.05 g of n_t", "duration_vec_10mg_s": "time |n − n_t| ≤ 0.01 g, three axes",
+    "duration_vec_50mg_s": "time |n − n_t| ≤ 0.05 g, three axes",
+    "arc_rms_nz_g": "arc RMS n_z − n_t", "arc_peak_nz_g": "arc peak |n_z − n_t|",
+    "entry_transient_s": "entry transient", "entry_peak_deviation_g":
+    "peak |n_z − n_t| in the arc's first 2 s", "arc_duration_s": "arc duration",
+    "arc_bound_s": "point-mass bound of the arc", "peak_load_g": "peak load factor",
+    "pull_excess_g": "largest n_z above n_pull", "peak_airspeed": "peak airspeed",
+    "peak_dynamic_pressure": "peak dynamic pressure", "peak_mach": "peak Mach number",
+    # three-axis quality (freewing.scenarios.three_axis)
+    "std_n_y_g": "σ n_y", "std_p_rad_s": "σ roll rate p", "std_r_rad_s": "σ yaw rate r",
+    "std_phi_rad": "σ bank angle φ", "rms_error_g": "RMS |n − n_trim|",
+    "max_error_g": "peak |n − n_trim|",
 }  # fmt: skip
+#: Unit endings of results keys (the cells carry the units), longest first.
+_UNIT_ENDINGS = ("_rad_s", "_m_s", "_g2", "_rad", "_deg", "_g", "_s", "_m")
+#: Parts of results keys in words.
+_PARTS = {"std": "σ", "var": "σ²", "rms": "RMS", "nz": "n_z", "nx": "n_x", "ny": "n_y"}
 
 
 def words(key: str) -> str:
-    """The name of a results key in words (:data:`WORDS`; else its underscores as spaces)."""
-    return WORDS.get(key, key.replace("_", " "))
+    """The name of a results key in words (:data:`WORDS`; else without its unit ending, "std"
+    as σ, "var" as σ², and a one-letter part joined to the next as a symbol, "n_y")."""
+    if key in WORDS:
+        return WORDS[key]
+    k = next((key[: -len(e)] for e in _UNIT_ENDINGS if key.endswith(e) and key != e), key)
+    parts, out = k.split("_"), []
+    while parts:
+        a = parts.pop(0)
+        if len(a) == 1 and parts and len(parts[0]) <= 2:
+            out.append(f"{a}_{parts.pop(0)}")
+        else:
+            out.append(_PARTS.get(a, a))
+    return " ".join(out)
 
 
 def value(v: float, digits: int = 4) -> str:
@@ -81,9 +120,11 @@ def table(caption: str, head: list[str], rows: list[list[str]],
             f"</tr></thead><tbody>{body}</tbody></table></div>")
 
 
-def verdict(v: str) -> str:
-    """An "agrees" / "disagrees" badge."""
-    return f'<span class="{v}">{v}</span>'
+def verdict(v: str, why: str | None = None) -> str:
+    """An "agrees" / "disagrees" badge; beside a "disagrees" its one-line reason ``why``
+    (:func:`freewing.claims.registry.reason`)."""
+    badge = f'<span class="{v}">{v}</span>'
+    return badge if not why else f'{badge}<span class="why">: {escape(why)}</span>'
 
 
 class Figures:

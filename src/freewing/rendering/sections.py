@@ -65,12 +65,21 @@ def modes(r: dict, fig) -> str:
             + (f"; not shown: {neutral} (|λ| < {ZERO_EIG:g} 1/s)." if neutral else "."),
             ["mode", "eigenvalue [1/s]", *map(words, _MODE_KEYS), "dominant motion",
              "textbook approximation [1/s]"],
-            [[escape(MODE_LABELS.get(m["name"], m["name"])), _eigenvalue(m),
+            [[_mode_label(m), _eigenvalue(m),
               *(halving(m[k]) if k == "time_to_half" else num(m[k]) for k in _MODE_KEYS),
               escape(", ".join(m["dominant"])), _approximation(m)] for m in shown],
             {1, 2, 3, 4, 5, 7})  # fmt: skip
     return out + fig("modes", f"Eigenvalues of the free and the fixed wing linearized at {V}; "
                               "b) zooms on the slow modes.")  # fmt: skip
+
+
+def _mode_label(m: dict) -> str:
+    """The mode's name in words; a growing one (Re λ > 0: a divergence or a growing
+    oscillation) flagged "unstable" (its time to double is in the table's last column)."""
+    label = escape(MODE_LABELS.get(m["name"], m["name"]))
+    re_ = m["eigenvalue_real"]["value"]
+    growing = re_ is not None and re_ > ZERO_EIG
+    return f'{label} <strong class="unstable">unstable</strong>' if growing else label
 
 
 def _eigenvalue(m: dict) -> str:
@@ -181,7 +190,10 @@ def _cell(j: dict, changed: bool = False) -> str:
     n = j["number"]
     text = "never" if n is None else f"{n:.3g}" + ("" if j["unit"] == "-" else f" {j['unit']}")
     badge = verdict(j["verdict"])
-    return f"<b>{badge}</b> {escape(text)}" if changed else f"{badge} {escape(text)}"
+    why = j.get("reason")
+    tail = f'<span class="why">: {escape(why)}</span>' if why else ""
+    return (f"<b>{badge}</b> {escape(text)}{tail}" if changed
+            else f"{badge} {escape(text)}{tail}")
 
 
 def robustness(r: dict, fig) -> str:
@@ -191,16 +203,17 @@ def robustness(r: dict, fig) -> str:
     readings, base = rb["readings"], rb["baseline"]["claims"]
     claims = r["comparison"]["claims"]
     head = ["#", "claim", "headline number", "baseline",
-            *(f"{x['key']}: {x['alternative']}" for x in readings)]
-    rows = [[str(i), escape(c["key"]), escape(c["number_label"]), _cell(base[c["key"]]),
+            *(f"{words(x['key'])}: {x['alternative']}" for x in readings)]
+    rows = [[str(i), escape(words(c["key"])), escape(c["number_label"]), _cell(base[c["key"]]),
              *(_cell(x["claims"][c["key"]], c["key"] in x["changed"]) for x in readings)]
             for i, c in enumerate(claims, 1)]  # fmt: skip
     listing = "".join(
-        f"<li><b>{escape(x['key'])}</b>, {escape(x['question'])} ({escape(x['where'])}): "
+        f"<li><b>{escape(words(x['key']))}</b>, {escape(x['question'])} ({escape(x['where'])}): "
         f"baseline {escape(x['baseline'])}; changed to {escape(x['alternative'])}.</li>"
         for x in readings)  # fmt: skip
     figs = "".join(
-        fig(f"reading_{x['key']}", f"Reading '{x['key']}' ({x['alternative']}): the headline "
+        fig(f"reading_{x['key']}", f"Reading '{words(x['key'])}' ({x['alternative']}): the "
+            "headline "
             "number of each claim whose verdict it changes, baseline and reading; dashed: "
             "where the verdict turns.") for x in readings if x["changed"])  # fmt: skip
     return ('<h3 id="robustness">Robustness: every claim under every reading</h3>'
@@ -237,7 +250,7 @@ def mission(r: dict, fig) -> str:
     keys = [k for k in next(iter(cases.values())) if k not in ("end_reason", "arc_ended_by")]
     out += table("Payload metrics of the zero-g mission per control case (calm air).",
                  ["metric", *cases],
-                 [[k, *(num(cases[c][k]) for c in cases)] for k in keys]
+                 [[escape(words(k)), *(num(cases[c][k]) for c in cases)] for k in keys]
                  + [["arc ended by", *(escape(str(cases[c]["arc_ended_by"])) for c in cases)],
                     ["mission", *(escape(cases[c]["end_reason"]) for c in cases)]],
                  set(range(1, len(cases) + 1)))  # fmt: skip
@@ -252,7 +265,16 @@ def mission(r: dict, fig) -> str:
     b = m["plan"]["best"]
     out += fig("mission_plan", "Planning: time within ±0.01 g against the start airspeed for "
                                "each entry angle, whole missions; dotted the bound of the arc.")
-    out += ("<p>Best plan of the grid within the limits: " + (
+    from ..scenarios.mission_plan import DEFAULT_ANGLES_DEG, DEFAULT_SPEEDS
+
+    pl = m["plan"]
+    grid = ("" if "speeds" not in pl else
+            f" ({len(pl['speeds'])} × {len(pl['angles'])}: V = "
+            f"{', '.join(num(v) for v in pl['speeds'])}; γ_entry = "
+            f"{', '.join(num(v) for v in pl['angles'])}; not the "
+            f"{len(DEFAULT_SPEEDS)} × {len(DEFAULT_ANGLES_DEG)} grid of "
+            "<code>freewing mission plan</code>, whose best plan can differ)")
+    out += (f"<p>Best plan of this report's grid{grid} within the limits: " + (
         "none completes." if b is None else
         f"{num(b['airspeed'])}, γ_entry {num(b['gamma_entry_deg'])}: "
         f"{num(b['duration_nz_10mg_s'])} within ±0.01 g (bound {num(b['bound_s'])}).") + "</p>")

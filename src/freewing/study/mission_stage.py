@@ -120,6 +120,8 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
             "duration_nz_10mg_s": _leaf(best["duration_nz_10mg_s"], "s"),
             "bound_s": _leaf(best["bound_s"], "s")},
             "grid": _leaf(len(p["rows"]), "-"),
+            "speeds": [_leaf(v, "m/s") for v in plan_speeds],
+            "angles": [_leaf(v, "deg") for v in plan_angles_deg],
             "completed": _leaf(sum(bool(r["completed"]) for r in p["rows"]), "-")},
         "weather": {"runs": _leaf(ws["runs"], "-"), "threshold": _leaf(ws["threshold_s"], "s"),
                     "level": _leaf(ws["level"], "-"),

@@ -221,8 +221,10 @@ def headline(rows: list[dict], readings: list[dict]) -> dict:
             depend.setdefault(k, []).append(r["key"])
     agree = [row["key"] for row in rows if row["verdict"] == "agrees" and row["key"] not in depend]
     if depend:
+        number = {row["key"]: i for i, row in enumerate(rows, 1)}
         tail = "; these depend on the readings: " + "; ".join(
-            f"{k} ({', '.join(v)})" for k, v in depend.items())
+            f"claim {number[k]}, {k.replace('_', ' ')} "
+            f"({', '.join(x.replace('_', ' ') for x in v)})" for k, v in depend.items())
     else:
         tail = "; no verdict depends on a reading"
     text = (f"{len(agree)} of {len(rows)} claims agree under every reading" + tail + ".")

@@ -42,6 +42,8 @@ def _gust(d: dict) -> dict:
         "band_variance_nz": {b: {c: {g: q(v, "g^2") for g, v in by_g.items()}
                                  for c, by_g in by_c.items()}
                              for b, by_c in d["band_variance_nz"].items()},
+        "closed_loop_peak": {"frequency": q(d["closed_loop_peak"]["frequency"], "rad/s"),
+                             "ratio": q(d["closed_loop_peak"]["ratio"], "-")},
     }  # fmt: skip
 
 

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis.modes import PHUGOID_MODES
 from ..claims.paper import CONDITIONS
 from ..simulation.result import KEPT_RATE
 from .stage import TRAJECTORY_DURATION, Stage, StageResult, rendered, resolve_options
@@ -39,10 +40,6 @@ METRICS = ("scenario", "case", "theta0", "hinge_damping", "g_level", "tolerance_
            "wing_interaction_rms_late_g")  # fmt: skip
 #: Points of the step responses' time grid (that of :func:`freewing.analysis.step.step_response`).
 STEP_POINTS = 1501
-#: Modes that make up the phugoid in the step figures' modal decomposition: the oscillatory
-#: phugoid, or its two real roots ("speed_subsidence") when it splits, as for the free wing of
-#: the reference aircraft, whose lift is held by the hinge balance rather than by the speed.
-PHUGOID_MODES = ("phugoid", "speed_subsidence")
 #: Frequency grid of the PSD figure and CSV (rad/s).
 PSD_GRID = (-3.0, 2.5, 2000)
 #: The gust frequency bands (rad/s) of the claims of sec. IV.C, as multiples of a mode's natural
@@ -198,6 +195,17 @@ def _band(models, conf, gust, lo, hi) -> float:
     return float(np.trapezoid(models.psd(conf, gust, "n_z", w), w))
 
 
+def _closed_loop_peak(models, lo: float = 1.0, hi: float = 100.0) -> dict:
+    """Where the n_z loop raises the closed loop's n_z PSD most for a w gust: the frequency
+    (rad/s, on a log grid over lo..hi) of the largest ratio S_nz(free+alpha+moment) /
+    S_nz(free+alpha), and that ratio."""
+    w = np.logspace(np.log10(lo), np.log10(hi), 2000)
+    ratio = models.psd("free+alpha+moment", "w", "n_z", w) / models.psd("free+alpha", "w",
+                                                                        "n_z", w)
+    k = int(np.argmax(ratio))
+    return {"frequency": float(w[k]), "ratio": float(ratio[k])}
+
+
 def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, length, sigma,
              figures=True) -> StageResult:
     from ..analysis import spectra
@@ -224,7 +232,8 @@ def _spectra(aircraft, airspeed, altitude, damping_factor, alpha_measurement, le
                     for conf in spectra.CONFIGURATIONS} for b, edges in bands.items()}  # fmt: skip
     data = {"short_period": sp, "wing_mode_frequency": w_wing, "bands": bands,
             "band_variance_nz": band_var, "delay": models.delay,
-            "damping_factor": damping_factor, "length": length, "sigma": sigma}
+            "damping_factor": damping_factor, "length": length, "sigma": sigma,
+            "closed_loop_peak": _closed_loop_peak(models)}
     if not figures:
         data["variances"] = [{"configuration": c, "gust": g,
                               "var_nx_psd": models.variance_psd(c, g, "n_x"),
