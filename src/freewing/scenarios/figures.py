@@ -1,6 +1,6 @@
 """The figure of the reduced-gravity scenarios in the layout of the paper's Figs. 7a-f and
 8a-f: (a) n_z uncontrolled vs alpha control, (b) n_z alpha vs alpha + n_z control, (c)
-elevator, (d) hinge moment, (e) fuselage angle of attack, (f) wing attitude theta_w. The n_z
+elevator, (d) hinge moment, (e) fuselage angle of attack, (f) wing deflection theta_w. The n_z
 axes are clipped to the set-point +- :data:`NZ_RANGE` g, with an inset of the whole range over
 the first seconds (the runs start in 1 g flight); dotted black: the set-point; dotted in each
 case's colour: the end of its usable window (if before the run's end, see
@@ -31,7 +31,7 @@ _PANELS = (
     ("elevator deflection", "δe [deg]", None, "elevator", 180 / math.pi),
     ("hinge moment (actuator)", "M [N m]", None, "hinge_moment", 1.0),
     ("fuselage angle of attack", "α [deg]", None, "alpha", 180 / math.pi),
-    ("wing attitude", "θ_w [deg]", None, "theta_w", 180 / math.pi),
+    ("wing deflection", "θ_w [deg]", None, "theta_w", 180 / math.pi),
 )  # fmt: skip
 
 
@@ -59,7 +59,11 @@ def reduced_g_figure(results: dict, g_level: float | None = None, title: str | N
         panel_title(ax, letter, name)
         ax.set_ylabel(ylabel)
         ax.grid(True, lw=0.3)
-        ax.legend(fontsize=7, loc="lower left" if key == "n_z" else "best")
+        if key == "n_z":  # above the curves, clear of the inset (upper right)
+            ax.legend(fontsize=6.5, loc="upper left", bbox_to_anchor=(0.07, 1.0),
+                      framealpha=0.9)
+        else:
+            ax.legend(fontsize=7, loc="best")
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     note = (f"n_z axes: set-point ± {NZ_RANGE:g} g; insets: the first {INSET_SECONDS:g} s, "
@@ -86,8 +90,9 @@ def _window_ends(ax, results: dict) -> None:
 
 
 def _inset(ax, results: dict, g_level: float) -> None:
-    """The whole n_z range over the first :data:`INSET_SECONDS` s, lower right."""
-    inset = ax.inset_axes([0.66, 0.05, 0.32, 0.34])
+    """The whole n_z range over the first :data:`INSET_SECONDS` s, upper right (above the
+    set-point, where no case is after its entry)."""
+    inset = ax.inset_axes([0.71, 0.58, 0.27, 0.30])
     for case, res in results.items():
         k = res.time <= INSET_SECONDS
         inset.plot(res.time[k], res["n_z"][k], color=COLOURS.get(case), lw=0.9,

@@ -45,9 +45,12 @@ def _leaf(value, unit: str) -> dict:
     return {"value": value, "unit": unit}
 
 
-def _png(write) -> bytes:
+def _png_svg(write) -> dict:
+    """{"png", "svg"} bytes of a figure that ``write(path)`` saves as path.png and path.svg
+    (:mod:`freewing.scenarios.mission_figures`)."""
     with tempfile.TemporaryDirectory() as tmp:
-        return write(Path(tmp) / "f.png").read_bytes()
+        png = write(Path(tmp) / "f.png")
+        return {"png": png.read_bytes(), "svg": png.with_suffix(".svg").read_bytes()}
 
 
 def _bands(bands: dict) -> dict:
@@ -129,9 +132,9 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
         "anchors": [list(a) for a in ANCHORS],
     }  # fmt: skip
     figures = {
-        "mission": {"png": _png(lambda f: plot_mission(runs["alpha+nz"], f,
-                                                       {"fixed wing": runs["fixed"]}))},
-        "mission_plan": {"png": _png(lambda f: plot_plan(p, f))},
+        "mission": _png_svg(lambda f: plot_mission(runs["alpha+nz"], f,
+                                                   {"fixed wing": runs["fixed"]})),
+        "mission_plan": _png_svg(lambda f: plot_plan(p, f)),
         "mission_weather": {"png": weather_png},
     }
     return data, figures, {}
