@@ -42,6 +42,10 @@ window.addEventListener("load", function () {
       return {width: i.naturalWidth, height: i.naturalHeight}; }),
     cells: Array.prototype.map.call(document.querySelectorAll("td, th"), function (c) {
       return c.textContent; }),
+    text: document.body.innerText,
+    disagrees: Array.prototype.map.call(document.querySelectorAll("span.disagrees"),
+      function (d) { var w = d.nextElementSibling;
+        return w && w.classList.contains("why") ? w.textContent : ""; }),
     figures: Array.prototype.map.call(document.querySelectorAll("figure"), function (f) {
       var c = f.querySelector("figcaption");
       return {images: f.querySelectorAll("img").length, caption: c ? c.textContent : ""}; }),
@@ -88,6 +92,28 @@ def test_report_renders_every_image_without_errors(report, tmp_path):
     assert probe["figures"] and all(f["images"] == 1 and len(f["caption"].split()) >= 5
                                     for f in probe["figures"]), probe["figures"]
     assert sum(f["images"] for f in probe["figures"]) == n_images
+    # issue 22: no raw results key in the visible text, and a reason beside every "disagrees"
+    assert raw_keys(probe["text"]) == []
+    assert probe["disagrees"] and all(len(w.split()) >= 4 for w in probe["disagrees"]), \
+        [w for w in probe["disagrees"] if len(w.split()) < 4]
+
+
+#: A token with an underscore: a results key (residual_late_g) or a symbol (n_z).
+SNAKE = re.compile(r"(?<![/\w.-])[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)+(?![\w/-]|\.\w)")
+#: Symbols written with an underscore: one or two letters, then a short subscript (n_z, C_m0,
+#: dn_z, n_trim, L_gust), or these.
+SYMBOL = re.compile(r"[A-Za-zθαγδ]{1,2}_[A-Za-z0-9]{1,5}")
+
+
+def raw_keys(text: str) -> list[str]:
+    """The underscore tokens of ``text`` that are not symbols, not in a file path, not code."""
+    return sorted({t for t in SNAKE.findall(text) if not SYMBOL.fullmatch(t)})
+
+
+def test_raw_keys_are_found_and_symbols_are_not():
+    text = ("std n y g σ n_y residual_late_g C_m0 dn_z figures/step_elevator.png "
+            "data/payload_psd.csv var_all hinge_damping n_trim")
+    assert raw_keys(text) == ["hinge_damping", "residual_late_g", "var_all"]
 
 
 #: A decimal number, possibly with an exponent ("4.1e-18", "-0.5", "3").

@@ -56,11 +56,13 @@ def trim(
               f"γ = {gamma_deg:g}°, n = {load_factor:g}")  # fmt: skip
     t.add_column("quantity")
     t.add_column("value", justify="right")
-    for label, value in (("hinge moment M0 [N m]", r.hinge_moment),
-                         ("elevator δe0 [rad]", r.elevator), ("thrust T0 [N]", r.thrust),
-                         ("wing deflection δw0 [rad]", r.wing_deflection),
-                         ("residual max|dω/dt| [m/s², rad/s²]", r.residual)):  # fmt: skip
-        t.add_row(label, f"{value:.6g}")
+    for label, value, fmt in (("hinge moment M0 [N m]", r.hinge_moment, "{:.3f}"),
+                              ("elevator δe0 [rad]", r.elevator, "{:.6f}"),
+                              ("thrust T0 [N]", r.thrust, "{:.2f}"),
+                              ("wing deflection δw0 [rad]", r.wing_deflection, "{:.6f}"),
+                              ("residual max|dω/dt| [m/s², rad/s²]", r.residual,
+                               "{:.1e}")):  # fmt: skip
+        t.add_row(label, fmt.format(value))
     console().print(t)
 
 

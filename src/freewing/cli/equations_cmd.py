@@ -12,6 +12,14 @@ from ..io import atomic_write_text
 from .app import app
 from .common import writable_file
 
+#: The equations' form, printed by every run (docs/equations.md; Lagrange's equations in
+#: quasi-coordinates, paper Eqs. 15, 16); ``--latex`` writes every term.
+EQUATIONS = """\
+  kinematics  q̇ = Bᵀ(q) ω          q = (x, y, z, φ, θ, ψ, θ_w), ω = (u, v, w, p, q, r, s)
+  dynamics    M(q) ω̇ = F(q, ω, u) − c(q, ω)   (mass matrix M, Coriolis and centripetal c,
+              gravity, thrust, hinge moment, damping and aerodynamics in F)
+  --latex FILE writes every term of M, c and F as LaTeX."""
+
 
 @app.command()
 def equations(
@@ -51,6 +59,7 @@ def run(latex: Path | None, regenerate: bool) -> None:
         f"7 degrees of freedom, 14 first-order equations; derivation + generation "
         f"{t_derive:.2f} s"
     )
+    console.print(EQUATIONS, markup=False)
     if latex is not None:
         from ..equations.latex import latex_document
 

@@ -88,7 +88,7 @@ def psd(
                              "unstable": conf in unstable})  # fmt: skip
         advance(note="spectra")
         if folder is not None:
-            from ..report.figures import psd_figure, save, transfer_figure
+            from ..rendering.figures import psd_figure, save, transfer_figure
 
             formats = ("png", "svg")
             paths = save(psd_figure(models), folder / "psd", formats) + save(
