@@ -26,7 +26,8 @@ def markdown(results: dict) -> str:
     lines += ["", "| the paper says | where | criterion | measured | verdict |",
               "|---|---|---|---|---|"]  # fmt: skip
     lines += [f"| {r['claim']} | {r['ref']} | {r['criterion']} | {r['measured']} | "
-              f"**{r['verdict']}** |" for r in comp["claims"]]  # fmt: skip
+              f"**{r['verdict']}**" + (f": {r['reason']}" if r.get("reason") else "") + " |"
+              for r in comp["claims"]]  # fmt: skip
     robustness = results.get("robustness")
     if robustness:  # the readings the paper leaves open (freewing.study.readings)
         lines += ["", "Under the readings the paper leaves open (docs/against-the-paper.md): "

@@ -115,7 +115,7 @@ def test_variance_json_has_exact_keys(capsys):
             "var_nz_lyapunov"}  # fmt: skip
     assert [set(r) for r in rows] == [keys] * 8
     assert {r["configuration"] for r in rows} == {"fixed", "free", "free+alpha",
-                                                  "free+alpha+moment"}  # fmt: skip
+                                                  "free+alpha+nz"}  # fmt: skip
     assert {r["gust"] for r in rows} == {"u", "w"}
 
 

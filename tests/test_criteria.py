@@ -25,7 +25,7 @@ def mode(name, damping, frequency):
 
 
 GUSTS = ("u", "w")
-CONFS = ("free", "fixed", "free+alpha", "free+alpha+moment")
+CONFS = ("free", "fixed", "free+alpha", "free+alpha+nz")
 
 
 def base_tree() -> dict:
@@ -65,7 +65,7 @@ def base_tree() -> dict:
                              "fixed": {"natural_frequency": leaf(4.0)}},
             "wing_mode_frequency": leaf(30.0),
             "variances": [{"configuration": c, "gust": g, "var_nz_psd": leaf(v)}
-                          for c, v in (("free+alpha", 2.0), ("free+alpha+moment", 1.0))
+                          for c, v in (("free+alpha", 2.0), ("free+alpha+nz", 1.0))
                           for g in GUSTS]},
     }
 
@@ -318,7 +318,7 @@ def test_gust_alpha_lowers_the_short_period_band_for_both_gusts(u, w, ok, number
 def test_gust_moment_lowers_the_total_variance_for_both_gusts(u, w, ok, number):
     tree = base_tree()
     for row in tree["gust"]["variances"]:
-        if row["configuration"] == "free+alpha+moment":
+        if row["configuration"] == "free+alpha+nz":
             row["var_nz_psd"] = leaf(u if row["gust"] == "u" else w)
     j = judge("gust_moment", tree)
     assert j.ok is ok and j.number == pytest.approx(number)

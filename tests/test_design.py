@@ -131,7 +131,7 @@ def test_one_dimensional_sweep_equals_a_direct_spectra_computation(base):
     integral (achieved 1.0e-4 relative, the quadrature's accuracy), and against spectra's
     Lyapunov route, which is the same computation as the sweep's, at round-off (achieved 0)."""
     ac = base.aircraft
-    for conf in ("free", "free+alpha", "free+alpha+moment"):
+    for conf in ("free", "free+alpha", "free+alpha+nz"):
         res = sweep([parse_grid("sweep=5,15", ac)], base, Study(conf), sensitivity=False)
         row = res.table.iloc[1]
         gm = gust_models(ac.replace(**{"hinge.sweep_deg": 15.0}))

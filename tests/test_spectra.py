@@ -39,7 +39,7 @@ def test_psd_and_lyapunov_variances_agree(table, models):
     assert [r["configuration"] for r in table if np.isnan(r["var_nz_lyapunov"])] == ["free"] * 2
 
 
-@pytest.mark.parametrize("conf", ["fixed", "free+alpha+moment"])
+@pytest.mark.parametrize("conf", ["fixed", "free+alpha+nz"])
 def test_transfer_function_matches_python_control(models, conf):
     """The eigen-decomposition frequency response equals python-control's evaluation of
     C (sI - A)^-1 B + D, with the tail channel delayed."""
@@ -73,7 +73,7 @@ def test_free_wing_less_sensitive_at_low_frequency(models):
 def test_moment_control_removes_low_frequency_nz(models):
     w = np.logspace(-3, 0, 200)
     for gust in ("u", "w"):
-        with_moment = models.psd("free+alpha+moment", gust, "n_z", w)
+        with_moment = models.psd("free+alpha+nz", gust, "n_z", w)
         alpha_only = models.psd("free+alpha", gust, "n_z", w)
         assert np.trapezoid(with_moment, w) < 0.1 * np.trapezoid(alpha_only, w)
 
@@ -90,7 +90,7 @@ def test_controllers_and_the_w_gust_nz_variance(table):
     var = {r["configuration"]: r["var_nz_psd"] for r in table if r["gust"] == "w"}
     assert var["free"] < var["fixed"]
     assert var["free+alpha"] < var["free"]
-    assert var["free+alpha+moment"] / var["free+alpha"] == pytest.approx(1.08, abs=0.02)
+    assert var["free+alpha+nz"] / var["free+alpha"] == pytest.approx(1.08, abs=0.02)
 
 
 def test_alpha_control_suppresses_the_short_period_peak(models):

@@ -25,7 +25,7 @@ __all__ = ["CASE_LABELS", "COLOURS", "LAYOUTS", "envelope", "panel_title", "pape
 
 #: Colours of the configurations and control cases, the same in every figure.
 COLOURS = {"free": "tab:blue", "fixed": "tab:red", "free+alpha": "tab:green",
-           "free+alpha+moment": "tab:purple", "none": "tab:gray", "alpha": "tab:green",
+           "free+alpha+nz": "tab:purple", "none": "tab:gray", "alpha": "tab:green",
            "alpha+nz": "tab:purple"}  # fmt: skip
 
 #: Names of the control cases of the reduced-g trajectories, in words.

@@ -8,7 +8,7 @@ at its trim value:
 - ``fixed``: the wing locked at its trim deflection;
 - ``free``: the free wing, uncontrolled;
 - ``free+alpha``: the elevator holds the fuselage alpha (PI, paper Table 2);
-- ``free+alpha+moment``: that, and the hinge moment holds n_z (PI, paper Table 2).
+- ``free+alpha+nz``: that, and the hinge moment holds n_z (PI, paper Table 2).
 
 The free wing carries the extra mechanical hinge damping of the trajectories (``damping_factor``
 x its aerodynamic damping, paper sec. IV.B: x20). Only the longitudinal motion responds to u
@@ -45,7 +45,7 @@ from ..errors import FreewingError
 from .linearize import linearize, longitudinal
 from .study import free_and_fixed
 
-CONFIGURATIONS = ("fixed", "free", "free+alpha", "free+alpha+moment")
+CONFIGURATIONS = ("fixed", "free", "free+alpha", "free+alpha+nz")
 GUSTS = ("u", "w")
 RESPONSES = ("n_x", "n_z")
 PADE_ORDER = 4
@@ -257,7 +257,7 @@ def gust_models(
         "fixed": closed_loop(plant_fixed, [], inputs, outputs),
         "free": closed_loop(plant_free, [], inputs, outputs),
         "free+alpha": closed_loop(plant_free, [ca], inputs, outputs),
-        "free+alpha+moment": closed_loop(plant_free, [ca, cn], inputs, outputs),
+        "free+alpha+nz": closed_loop(plant_free, [ca, cn], inputs, outputs),
     }
     delay = damped.arrays.ap[AERO_INDEX["downwash_arm"]] / airspeed
     turb = turbulence or Dryden(length_scale=300.0, sigma=1.0, airspeed=airspeed)

@@ -40,7 +40,7 @@ PERCENTILES = (5, 50, 95)
 _NEVER_INF = ("settling_time_s", "quasi_steady_time_s")
 #: The configurations of :mod:`freewing.analysis.spectra` that match a level-flight variant.
 LYAPUNOV_CONFIGURATION = {("none", "free"): "free", ("alpha", "free"): "free+alpha",
-                          ("alpha+nz", "free"): "free+alpha+moment",
+                          ("alpha+nz", "free"): "free+alpha+nz",
                           ("none", "fixed"): "fixed"}  # fmt: skip
 
 

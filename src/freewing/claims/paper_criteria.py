@@ -276,7 +276,7 @@ def _gust_moment(r):
     var = {}
     for row in r["gust"]["variances"]:
         var.setdefault(row["configuration"], {})[row["gust"]] = _v(row["var_nz_psd"])
-    ok, text, ratios = _pair(var, "free+alpha+moment", "free+alpha", lambda a, b: a < b)
+    ok, text, ratios = _pair(var, "free+alpha+nz", "free+alpha", lambda a, b: a < b)
     peak = r["gust"].get("closed_loop_peak")
     why = None
     if peak is not None:

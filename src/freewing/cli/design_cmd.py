@@ -27,7 +27,7 @@ from .common import console as make_console
 class Configuration(StrEnum):
     free = "free"
     free_alpha = "free+alpha"
-    free_alpha_moment = "free+alpha+moment"
+    free_alpha_nz = "free+alpha+nz"
 
 
 class Method(StrEnum):

@@ -114,8 +114,6 @@ def mission(
     paths = []
     folder = json_folder(out, json_out, results_folder("mission")) if figures else None
     if folder is not None:
-        if not folder.is_dir():
-            raise ConfigError(f"--out {folder}: folder does not exist")
         paths = [plot_mission(res, folder / "mission.png", others),
                  plot_controls(res, folder / "mission-controls.png")]
         paths += [p.with_suffix(".svg") for p in paths]
@@ -209,8 +207,6 @@ def plan_cmd(
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
                  floor=floor, jerk=jerk)
     folder = json_folder(out, json_out, results_folder("plan"))
-    if folder is not None and not folder.is_dir():
-        raise ConfigError(f"--out {folder}: folder does not exist")
     result = plan(base, _floats(speeds, "--airspeed"), _floats(angles_deg, "--gamma-entry-deg"))
     paths = []
     if folder is not None:

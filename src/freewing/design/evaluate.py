@@ -48,7 +48,7 @@ from ..errors import ConfigError, FreewingError
 from ..model import FreeWing
 
 #: Configurations a design is assessed in (paper sec. IV.C) -> the controllers that are on.
-CONFIGURATIONS = {"free": (), "free+alpha": ("alpha",), "free+alpha+moment": ("alpha", "nz")}
+CONFIGURATIONS = {"free": (), "free+alpha": ("alpha",), "free+alpha+nz": ("alpha", "nz")}
 #: Longitudinal and lateral modes reported by name (a damping ratio each, NaN if absent).
 NAMED_MODES = ("wing", "short_period", "phugoid", "dutch_roll")
 LATERAL_MODES = ("dutch_roll", "roll_subsidence", "spiral")

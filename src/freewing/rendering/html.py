@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from html import escape
 
+from ..analysis.modes import MODE_LABELS
 from ..claims.paper import SOURCE
 from ..simulation.result import KEPT_RATE
 from ..simulation.simulate import DEFAULT_DT
@@ -61,7 +62,8 @@ def _against(r: dict) -> str:
                   "wing, beside what the paper says of them.",
                   ["mode", "ζ free", "ω0 free", "ζ fixed", "ω0 fixed", "the paper says",
                    "verdict"],
-                  [[escape(x["mode"]), mode(x["free"], "damping"),
+                  [[escape(MODE_LABELS.get(x["mode"], words(x["mode"]))),
+                    mode(x["free"], "damping"),
                     mode(x["free"], "natural_frequency"), mode(x["fixed"], "damping"),
                     mode(x["fixed"], "natural_frequency"), escape(f"{x['paper']} ({x['ref']})"),
                     verdict(x["verdict"], x.get("reason"))] for x in c["modes"]],

@@ -62,6 +62,19 @@ _UNIT_ENDINGS = ("_rad_s", "_m_s", "_g2", "_rad", "_deg", "_g", "_s", "_m")
 _PARTS = {"std": "σ", "var": "σ²", "rms": "RMS", "nz": "n_z", "nx": "n_x", "ny": "n_y"}
 
 
+#: State and angle names as the report's symbols (in running text: "theta_w, alpha").
+SYMBOLS = {"theta_w": "θ_w", "theta": "θ", "alpha": "α", "beta": "β", "phi": "φ", "psi": "ψ",
+           "speed": "V", "gamma_entry": "γ_entry", "gamma_exit": "γ_exit"}
+
+
+def symbols(text: str) -> str:
+    """``text`` with the state and angle names of :data:`SYMBOLS` as symbols (whole words)."""
+    import re
+
+    return re.sub(r"\b(" + "|".join(sorted(SYMBOLS, key=len, reverse=True)) + r")\b",
+                  lambda m: SYMBOLS[m.group(1)], text)
+
+
 def words(key: str) -> str:
     """The name of a results key in words (:data:`WORDS`; else without its unit ending, "std"
     as σ, "var" as σ², and a one-letter part joined to the next as a symbol, "n_y")."""

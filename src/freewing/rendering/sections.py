@@ -8,7 +8,7 @@ from html import escape
 
 from ..analysis.modes import MODE_LABELS, ZERO_EIG
 from ..plotting import CASE_LABELS
-from .markup import halving, num, table, value, verdict, words
+from .markup import halving, num, symbols, table, value, verdict, words
 
 #: Where the report's readers find the readings explained (relative to the repository).
 DOCS = "docs/against-the-paper.md"
@@ -67,7 +67,7 @@ def modes(r: dict, fig) -> str:
              "textbook approximation [1/s]"],
             [[_mode_label(m), _eigenvalue(m),
               *(halving(m[k]) if k == "time_to_half" else num(m[k]) for k in _MODE_KEYS),
-              escape(", ".join(m["dominant"])), _approximation(m)] for m in shown],
+              escape(symbols(", ".join(m["dominant"]))), _approximation(m)] for m in shown],
             {1, 2, 3, 4, 5, 7})  # fmt: skip
     return out + fig("modes", f"Eigenvalues of the free and the fixed wing linearized at {V}; "
                               "b) zooms on the slow modes.")  # fmt: skip
@@ -166,7 +166,7 @@ def gust(r: dict, fig) -> str:
     bands = g["band_variance_nz"]
     band_rows = [[escape(c), *(num(bands[b][c][gu]) for b in bands for gu in ("u", "w"))]
                  for c in bands["low"]]  # fmt: skip
-    band_head = ["configuration"] + [f"{b} ({num(g['bands'][b]['from'], 3)} – "
+    band_head = ["configuration"] + [f"{words(b)} ({num(g['bands'][b]['from'], 3)} – "
                                      f"{num(g['bands'][b]['to'], 3)}), {gu}-gust"
                                      for b in bands for gu in ("u", "w")]  # fmt: skip
     turb = f"L = {num(g['length'])}, σ = {num(g['sigma'])}"
@@ -244,14 +244,15 @@ def mission(r: dict, fig) -> str:
     out += table("Phases of the free wing's mission (alpha + n_z) and what ended each.",
                  ["phase", "start", "end", "ended by", "least n_z", "largest n_z"],
                  [[escape(p["phase"]), num(p["start_s"]), num(p["end_s"]),
-                   escape(p["ended_by"]), num(p["min_n_z"]), num(p["max_n_z"])]
+                   escape(symbols(p["ended_by"])), num(p["min_n_z"]), num(p["max_n_z"])]
                   for p in m["phases"].get("alpha+nz", m["phases"][first])],
                  {1, 2, 4, 5})  # fmt: skip
     keys = [k for k in next(iter(cases.values())) if k not in ("end_reason", "arc_ended_by")]
     out += table("Payload metrics of the zero-g mission per control case (calm air).",
                  ["metric", *cases],
                  [[escape(words(k)), *(num(cases[c][k]) for c in cases)] for k in keys]
-                 + [["arc ended by", *(escape(str(cases[c]["arc_ended_by"])) for c in cases)],
+                 + [["arc ended by", *(escape(symbols(str(cases[c]["arc_ended_by"])))
+                                       for c in cases)],
                     ["mission", *(escape(cases[c]["end_reason"]) for c in cases)]],
                  set(range(1, len(cases) + 1)))  # fmt: skip
     lev = m["levels"]

@@ -197,10 +197,10 @@ def _band(models, conf, gust, lo, hi) -> float:
 
 def _closed_loop_peak(models, lo: float = 1.0, hi: float = 100.0) -> dict:
     """Where the n_z loop raises the closed loop's n_z PSD most for a w gust: the frequency
-    (rad/s, on a log grid over lo..hi) of the largest ratio S_nz(free+alpha+moment) /
+    (rad/s, on a log grid over lo..hi) of the largest ratio S_nz(free+alpha+nz) /
     S_nz(free+alpha), and that ratio."""
     w = np.logspace(np.log10(lo), np.log10(hi), 2000)
-    ratio = models.psd("free+alpha+moment", "w", "n_z", w) / models.psd("free+alpha", "w",
+    ratio = models.psd("free+alpha+nz", "w", "n_z", w) / models.psd("free+alpha", "w",
                                                                         "n_z", w)
     k = int(np.argmax(ratio))
     return {"frequency": float(w[k]), "ratio": float(ratio[k])}
