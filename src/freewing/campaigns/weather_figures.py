@@ -27,7 +27,7 @@ def plot_availability(summary: dict, path) -> Path:
     for ax, (band, cases) in zip(axes, summary["bands"].items(), strict=True):
         _panel(ax, summary, float(band), cases)
     gusts = summary.get("components", "u and w")  # summaries before the lateral loops: u, w
-    axes[-1].set_xlabel(f"turbulence intensity sigma (Dryden {gusts}) [m/s]")
+    axes[-1].set_xlabel(f"turbulence intensity σ (Dryden {gusts}) [m/s]")
     fig.suptitle(f"Weather availability, target {summary['target_g']:g} g, "
                  f"{summary['runs']} runs per point (95 % Clopper-Pearson intervals)",
                  fontsize=10)  # fmt: skip
@@ -70,4 +70,4 @@ def _panel(ax, summary, band, cases):
         ax.set_xscale("log")
     ax.set_ylabel(f"P(≥ {summary['threshold_s']:g} s within ±{band:g} g)")
     ax.grid(True, lw=0.3, which="both")
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 1.0), frameon=False)  # above
