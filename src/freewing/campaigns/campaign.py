@@ -84,7 +84,8 @@ def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = N
             store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
             buffer, last, outcome = [], time.monotonic(), "aborted"  # by an error or 2nd signal
             # the engine first: a forked pool must start before the progress bar's thread
-            with eng, stop, progress_bar("runs", spec.total, progress, len(done)) as advance:
+            what = f"flights ({spec.runs} runs × {len(spec.variants)} variants)"
+            with eng, stop, progress_bar(what, spec.total, progress, len(done)) as advance:
                 try:
                     timing.update(engine=eng.name, workers=eng.workers)
                     for rows in eng.imap(fly_items, tasks, stop.requested):

@@ -168,7 +168,9 @@ def run_weather(spec: WeatherSpec, out, engine="auto", workers: int | None = Non
             store.log("start", engine=eng.name, todo=len(todo), stored=len(done))
             buffer, last, outcome = [], time.monotonic(), "aborted"
             # the engine first: a forked pool must start before the progress bar's thread
-            with eng, signals, progress_bar("missions", spec.total, progress,
+            what = (f"missions ({len(spec.sigmas)} σ × {spec.runs} runs × {len(spec.cases)} "
+                    "cases)")
+            with eng, signals, progress_bar(what, spec.total, progress,
                                             len(done)) as advance:  # fmt: skip
                 try:
                     timing.update(engine=eng.name, workers=eng.workers)
