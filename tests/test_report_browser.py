@@ -44,8 +44,8 @@ window.addEventListener("load", function () {
       return c.textContent; }),
     text: document.body.innerText,
     disagrees: Array.prototype.map.call(document.querySelectorAll("span.disagrees"),
-      function (d) { var w = d.nextElementSibling;
-        return w && w.classList.contains("why") ? w.textContent : ""; }),
+      function (d) { var c = d.closest("td, li, p") || d.parentElement;
+        var w = c.querySelector(".why"); return w ? w.textContent : ""; }),
     figures: Array.prototype.map.call(document.querySelectorAll("figure"), function (f) {
       var c = f.querySelector("figcaption");
       return {images: f.querySelectorAll("img").length, caption: c ? c.textContent : ""}; }),

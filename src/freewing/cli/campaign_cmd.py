@@ -141,6 +141,7 @@ def montecarlo(
                                                     processes),
                        workers=workers, scheduler=scheduler, batch=batch,
                        flush_seconds=flush_seconds, progress=progress,
+                       figures=out is not None or not json_out,  # the --json rule
                        max_runs=max_runs)  # fmt: skip
     if not res.complete:
         typer.echo(f"interrupted: {len(res.rows)} of {spec.total} runs stored in {folder}; "

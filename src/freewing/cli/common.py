@@ -33,7 +33,8 @@ CONFIG_OPTION = typer.Option(
 JSON_RULE = ("Print one JSON object instead of the table: everything the table shows, SI units "
              "(rad), each number's unit in its key or in the \"units\" map, and the stability "
              "of every run flown (\"stability\"); no files are written unless --out is given "
-             "(they are then listed under \"files\").")
+             "(they are then listed under \"files\"; a campaign keeps its store, its state, "
+             "in its folder).")
 JSON_OPTION = typer.Option(False, "--json", help=JSON_RULE)
 
 #: Said of every ``--out`` in its help.

@@ -309,7 +309,8 @@ def weather_cmd(
                        tolerance=tolerance)  # fmt: skip
     res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,
                       workers=workers, max_runs=max_runs,
-                      scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
+                      scheduler=scheduler, progress=progress and not json_out,
+                      figures=out is not None or not json_out)  # fmt: skip
     if json_out:
         print_json({"folder": str(res.folder), "complete": res.complete,
                     "computed": res.computed, "timing": res.timing, "summary": res.summary},
