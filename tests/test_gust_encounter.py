@@ -44,4 +44,8 @@ def test_gust_cli_json(capsys):
     d = doc["cases"]
     assert set(d) == {"free", "fixed", "free+alpha"}
     assert d["free"]["end_reason"] == "completed"
-    assert doc["files"] == [] and all(doc["stability"][c]["stable"] for c in d)
+    verdicts = {c: doc["stability"][c]["verdict"] for c in d}
+    # from the trim: the free wing's speed divergence doubles in 33 s, longer than the 5 s run;
+    # the alpha loop (and the locked wing) are stable
+    assert doc["files"] == [] and verdicts == {"free": "slow divergence", "fixed": "stable",
+                                               "free+alpha": "stable"}, verdicts

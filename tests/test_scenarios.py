@@ -145,8 +145,8 @@ def test_cli_json(capsys):
     rows = doc["cases"]
     assert [r["case"] for r in rows] == ["none", "alpha", "alpha+nz"]
     assert doc["units"]["rms_deviation_g"] == "g" and doc["files"] == []
-    # the uncontrolled free wing's speed divergence is flagged; the alpha loop removes it
-    assert [doc["stability"][c]["stable"] for c in ("none", "alpha")] == [False, True]
+    # the injection into the arc is no steady flight: no slow kinematic root is flagged
+    assert all(doc["stability"][c]["stable"] for c in ("none", "alpha", "alpha+nz"))
     assert all(set(r) == set(JSON_KEYS) for r in rows)
     assert rows[2]["settling_time_s"] > 0 and rows[2]["end_reason"] == "completed"
 

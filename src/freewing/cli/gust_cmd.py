@@ -70,7 +70,9 @@ def psd(
 
     from ..analysis.spectra import CONFIGURATIONS, GUSTS
     from ..progress import progress_bar
+    from ..validation import number
 
+    number("--damping-factor", damping_factor, 0.0, 1e4, low_open=True)  # before the bar
     folder = json_folder(out, json_out, results_folder("psd"))
     omega = np.logspace(-3.0, 2.5, 2000)  # rad/s, the figure's grid
     paths, rows = [], []
