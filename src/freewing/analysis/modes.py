@@ -18,6 +18,9 @@ in its label). Zero eigenvalues of the position and heading
 integrators are removed first: states whose column of A is zero (x, y, psi: the equations do
 not depend on position and heading) only add zero eigenvalues. Altitude z stays (the density
 gradient couples it weakly) but is not used for naming, except for a mode that is nothing else.
+With the unsteady aerodynamic reading the lag states (``lag_*``, angles in rad) are measured
+by their largest member; a mode that they dominate (more than twice every other measure) is an
+aerodynamic lag mode, ``aero_lag`` (the Wagner and Küssner poles, near -b_i 2V/c).
 """
 
 from __future__ import annotations
@@ -38,7 +41,7 @@ MODE_LABELS = {"short_period": "short period", "phugoid": "phugoid", "wing": "wi
                "speed_subsidence": "speed subsidence", "pitch_subsidence": "pitch subsidence",
                "altitude": "altitude (neutral)", "neutral": "neutral",
                "speed_divergence": "speed divergence", "pitch_divergence": "pitch divergence",
-               "wing_divergence": "wing divergence"}  # fmt: skip
+               "wing_divergence": "wing divergence", "aero_lag": "aerodynamic lag"}  # fmt: skip
 #: The modes that make up the phugoid: the oscillation, or the real roots it splits into (as
 #: for the free wing of the reference aircraft, whose lift is held by the hinge balance).
 PHUGOID_MODES: tuple[str, ...] = ("phugoid", "speed_subsidence", "speed_divergence")
@@ -50,7 +53,7 @@ class Mode:
 
     Eigenvalue 1/s, natural_frequency rad/s, period s (None if not oscillatory), time_to_half s
     (negative: time to double; None if neutral); dominant: the three largest of the eigenvector's
-    measures (speed u/V, alpha w/V, beta v/V, theta, phi, psi, theta_w, z/V).
+    measures (speed u/V, alpha w/V, beta v/V, theta, phi, psi, theta_w, z/V, lag).
     """
 
     name: str
@@ -89,6 +92,8 @@ def _measures(lin: control.StateSpace, vec: np.ndarray, airspeed: float) -> dict
                              ("phi", "phi", 1.0), ("psi", "psi", 1.0),
                              ("theta_w", "theta_w", 1.0), ("z", "z", airspeed)):  # fmt: skip
         m[name] = abs(vec[labels.index(key)]) / scale if key in labels else 0.0
+    lags = [abs(v) for v, k in zip(vec, labels, strict=True) if k.startswith("lag_")]
+    m["lag"] = max(lags, default=0.0)
     return m
 
 
@@ -98,6 +103,8 @@ def _name(lam: complex, meas: dict) -> str:
     oscillatory = abs(lam.imag) > 1e-9
     if abs(lam) < ZERO_EIG:
         return "altitude" if meas["z"] > lateral + longitudinal else "neutral"
+    if meas["lag"] > 2.0 * max(v for k, v in meas.items() if k != "lag"):
+        return "aero_lag"
     if lateral > longitudinal:
         if oscillatory:
             return "dutch_roll"

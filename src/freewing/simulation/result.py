@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..aerodynamics.unsteady import LAG_STATE_NAMES
 from ..core.rhs import OUTPUTS
 from ..errors import FreewingError
 from ..io import atomic_write
@@ -42,11 +43,12 @@ class SimulationResult:
     :data:`freewing.simulation.events.REASONS`, end_message: one line; method: "dopri5", "rk4"
     or "adaptive"; dt: output spacing (s); metrics: filled by :mod:`freewing.scenarios`;
     steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
-    those of the samples included); stability: a
-    :class:`~freewing.simulation.stability.Stability` (unstable at the start, diverged, why;
-    None for a result built by hand).
-    ``result["n_z"]`` returns the time or any state, controller state, control or output by
-    name (the columns of :meth:`to_frame`).
+    those of the samples included); lag_states (n, 20): the aerodynamic lag states of the
+    unsteady reading (:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`, rad), None for
+    the quasi-steady one; stability: a :class:`~freewing.simulation.stability.Stability`
+    (unstable at the start, diverged, why; None for a result built by hand).
+    ``result["n_z"]`` returns the time or any state, controller state, control, output or lag
+    state by name (the columns of :meth:`to_frame`).
     """
 
     time: np.ndarray
@@ -61,6 +63,7 @@ class SimulationResult:
     dt: float
     metrics: dict | None = field(default=None)
     steps: dict | None = field(default=None)
+    lag_states: np.ndarray | None = field(default=None)
     stability: Stability | None = field(default=None)
 
     @property
@@ -86,6 +89,8 @@ class SimulationResult:
             return self.states[:, STATE_NAMES.index(name)]
         if name in CONTROLLER_STATE_NAMES:
             return self.controller_states[:, CONTROLLER_STATE_NAMES.index(name)]
+        if self.lag_states is not None and name in LAG_STATE_NAMES:
+            return self.lag_states[:, LAG_STATE_NAMES.index(name)]
         raise KeyError(f"{name!r} is not the time, a state, controller state, control or "
                        f"output")
 
@@ -113,6 +118,7 @@ class SimulationResult:
             outputs={k: v[idx] for k, v in self.outputs.items()},
             end_reason=self.end_reason, end_message=self.end_message, method=self.method,
             dt=float(np.median(np.diff(self.time[idx]))), metrics=self.metrics,
+            lag_states=None if self.lag_states is None else self.lag_states[idx],
             steps=self.steps, stability=self.stability,
         )  # fmt: skip
 
@@ -124,6 +130,8 @@ class SimulationResult:
         cols = {"time": self.time}
         cols.update(zip(STATE_NAMES, self.states.T, strict=True))
         cols.update(zip(CONTROLLER_STATE_NAMES, self.controller_states.T, strict=True))
+        if self.lag_states is not None:
+            cols.update(zip(LAG_STATE_NAMES, self.lag_states.T, strict=True))
         cols.update(zip(_DERIVATIVES, self.state_derivatives.T, strict=True))
         cols.update(self.controls)
         cols.update({k: v for k, v in self.outputs.items() if k not in STATE_NAMES})
