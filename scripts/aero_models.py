@@ -66,7 +66,7 @@ def main():
     omega = np.logspace(-1, 3, 800)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for ax, gust in zip(axes, ("w", "u"), strict=True):
-        for conf, color in (("fixed", "tab:red"), ("free+alpha+moment", "tab:blue")):
+        for conf, color in (("fixed", "tab:red"), ("free+alpha+nz", "tab:blue")):
             for am, style in (("quasi-steady", "-"), ("unsteady", "--")):
                 ax.loglog(omega, models[am].psd(conf, gust, "n_z", omega), style, color=color,
                           label=f"{conf}, {am}")  # fmt: skip
