@@ -40,6 +40,12 @@ def test_gust_cli_json(capsys):
     import json
 
     assert main(["gust", "--t-final", "5", "--seed", "2", "--json"]) == 0
-    d = json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    d = doc["cases"]
     assert set(d) == {"free", "fixed", "free+alpha"}
     assert d["free"]["end_reason"] == "completed"
+    verdicts = {c: doc["stability"][c]["verdict"] for c in d}
+    # from the trim: the free wing's speed divergence doubles in 33 s, longer than the 5 s run;
+    # the alpha loop (and the locked wing) are stable
+    assert doc["files"] == [] and verdicts == {"free": "slow divergence", "fixed": "stable",
+                                               "free+alpha": "stable"}, verdicts

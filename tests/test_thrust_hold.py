@@ -35,7 +35,7 @@ def test_loop_margins_from_the_ideal_plant():
 def test_thrust_held_removes_the_low_frequency_n_x(models):
     frozen, held = models
     w = np.array([1e-2, 3e-2])
-    for conf in ("free+alpha", "free+alpha+moment"):
+    for conf in ("free+alpha", "free+alpha+nz"):
         a = np.abs(frozen.transfer(conf, "u", "n_x", w))
         b = np.abs(held.transfer(conf, "u", "n_x", w))
         assert np.all(b < 0.2 * a), (conf, a, b)

@@ -9,7 +9,7 @@ trajectories' thrust compensating drag, :class:`freewing.control.thrust.ThrustNx
 - ``fixed``: the wing locked at its trim deflection;
 - ``free``: the free wing, uncontrolled;
 - ``free+alpha``: the elevator holds the fuselage alpha (PI, paper Table 2);
-- ``free+alpha+moment``: that, and the hinge moment holds n_z (PI, paper Table 2).
+- ``free+alpha+nz``: that, and the hinge moment holds n_z (PI, paper Table 2).
 
 The free wing carries the extra mechanical hinge damping of the trajectories (``damping_factor``
 x its aerodynamic damping, paper sec. IV.B: x20). Only the longitudinal motion responds to u
@@ -47,7 +47,7 @@ from ..errors import ConfigError, FreewingError
 from .linearize import linearize, longitudinal
 from .study import free_and_fixed
 
-CONFIGURATIONS = ("fixed", "free", "free+alpha", "free+alpha+moment")
+CONFIGURATIONS = ("fixed", "free", "free+alpha", "free+alpha+nz")
 GUSTS = ("u", "w")
 RESPONSES = ("n_x", "n_z")
 #: How thrust acts in the gust analysis: "frozen" at trim (the paper's Fig. 10 as reproduced)
@@ -280,7 +280,7 @@ def gust_models(
         "fixed": closed_loop(plant_fixed, ct, inputs, outputs),
         "free": closed_loop(plant_free, ct, inputs, outputs),
         "free+alpha": closed_loop(plant_free, [ca, *ct], inputs, outputs),
-        "free+alpha+moment": closed_loop(plant_free, [ca, cn, *ct], inputs, outputs),
+        "free+alpha+nz": closed_loop(plant_free, [ca, cn, *ct], inputs, outputs),
     }
     delay = damped.arrays.ap[AERO_INDEX["downwash_arm"]] / airspeed
     turb = turbulence or Dryden(length_scale=300.0, sigma=1.0, airspeed=airspeed)

@@ -29,10 +29,13 @@ CONFIG_OPTION = typer.Option(
     None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft).",
     callback=checked_config, is_eager=True,
 )  # fmt: skip
-JSON_OPTION = typer.Option(
-    False, "--json", help="Print machine-readable JSON: everything the table shows, SI units "
-    "(rad), each number's unit in its key or in the \"units\" map."
-)  # fmt: skip
+#: The one rule of every ``--json`` (said in its help; tests/test_cli_json.py checks it).
+JSON_RULE = ("Print one JSON object instead of the table: everything the table shows, SI units "
+             "(rad), each number's unit in its key or in the \"units\" map, and the stability "
+             "of every run flown (\"stability\"); no files are written unless --out is given "
+             "(they are then listed under \"files\"; a campaign keeps its store, its state, "
+             "in its folder).")
+JSON_OPTION = typer.Option(False, "--json", help=JSON_RULE)
 
 #: Said of every ``--out`` in its help.
 OUT_RULE = "Created if missing; checked writable before any work."
@@ -114,6 +117,56 @@ def out_option(default: Path | None, help: str):
     return typer.Option(default, "--out", help=f"{help} {OUT_RULE}", callback=writable_folder)
 
 
+#: Old option spellings -> the one name now used for the thing (issue 22, one vocabulary):
+#: accepted for one release with a deprecation warning (:func:`renamed_options`).
+RENAMED_OPTIONS = {"--g": "--target", "--sigmas": "--sigma", "--angles-deg": "--gamma-entry-deg",
+                   "--speeds": "--airspeed"}  # fmt: skip
+#: Old spellings of option values -> the current ones (same rule).
+RENAMED_VALUES = {"free+alpha+moment": "free+alpha+nz"}
+
+
+def renamed_options(args: list[str], warn=None) -> list[str]:
+    """``args`` with the old spellings of :data:`RENAMED_OPTIONS` and :data:`RENAMED_VALUES`
+    replaced (also ``--old=value``); one "warning:" line on stderr for each old spelling."""
+    warn = warn or (lambda m: typer.echo(f"warning: {m}", err=True))
+    out = []
+    for arg in args:
+        name, eq, val = arg.partition("=")
+        if name in RENAMED_OPTIONS:
+            warn(f"{name} is deprecated and will be removed in the next release: use "
+                 f"{RENAMED_OPTIONS[name]}")
+            arg = RENAMED_OPTIONS[name] + eq + val
+        elif arg in RENAMED_VALUES:
+            warn(f"{arg!r} is deprecated and will be removed in the next release: use "
+                 f"{RENAMED_VALUES[arg]!r}")
+            arg = RENAMED_VALUES[arg]
+        out.append(arg)
+    return out
+
+
+#: Help of every ``--target``.
+TARGET_HELP = ("Target level: a number [g] or zero-g, moon (0.165), mars (0.38); "
+               "formerly --g.")
+
+
+def target_option(default, help: str = TARGET_HELP):
+    """A ``--target`` option (the reduced-g level; :func:`target_value` reads it)."""
+    return typer.Option(default, "--target", help=help)
+
+
+def target_value(text: str | None, low: float = 0.0, high: float = 1.0) -> float | None:
+    """The g-level of a ``--target`` (a number or a name of
+    :data:`freewing.scenarios.mission.LEVELS`), checked within [low, high) g; None passes."""
+    if text is None:
+        return None
+    from ..scenarios.mission import target_level
+    from ..validation import number
+
+    g = target_level(text)
+    number("--target", g, low, high, high_open=True, unit="g0")
+    return g
+
+
 #: Set by ``freewing --strict``: plausibility warnings about the aircraft become errors.
 STRICT = False
 
@@ -135,10 +188,52 @@ def load_aircraft(config: Path | None):
     return aircraft
 
 
-def print_json(obj, units: dict | None = None) -> None:
-    """Print strict JSON (NaN/inf become null); ``units`` (key -> unit) is added as "units"."""
+def json_folder(out: Path | None, json_out: bool, default: Path | None) -> Path | None:
+    """The folder a command writes into under the one rule of ``--json`` (:data:`JSON_RULE`):
+    with ``--json``, only an explicit ``--out`` (None: write nothing); without, ``--out`` or
+    the command's ``default`` (created and checked, :func:`writable_folder`)."""
+    if out is not None or json_out:
+        return out
+    return writable_folder(default)
+
+
+def flag_unstable(runs: dict) -> dict:
+    """{name: stability} (:meth:`freewing.simulation.stability.Stability.as_dict`) of the runs
+    that carry one (``runs``: {name: a result with a ``stability``}); one "warning:" line on
+    stderr for each that is not stable, naming it and saying why."""
+    flagged = {}
+    for name, run in runs.items():
+        st = getattr(run, "stability", None)
+        if st is None:
+            continue
+        flagged[name] = st.as_dict()
+        if not st.stable:
+            typer.echo(f"warning: {name}: {st.reason}", err=True)
+    return flagged
+
+
+def stability_mark(run) -> str:
+    """A table cell: "" for a stable run, else its verdict: "diverged", "unstable" or "slow
+    divergence" (:attr:`freewing.simulation.stability.Stability.verdict`)."""
+    st = getattr(run, "stability", None)
+    return "" if st is None or st.stable else st.verdict
+
+
+def print_json(obj, units: dict | None = None, stability: dict | None = None,
+               files=None) -> None:
+    """Print one strict JSON object (NaN/inf become null): ``obj`` with ``units`` (key ->
+    unit) as "units", ``stability`` (:func:`flag_unstable`) as "stability" (its units added
+    to "units") and the paths ``files`` (if given) as "files"."""
+    obj = dict(obj)
+    if stability is not None:
+        from ..simulation.stability import STABILITY_UNITS
+
+        obj["stability"] = stability
+        units = {**(units or {}), **STABILITY_UNITS}
+    if files is not None:
+        obj["files"] = [str(p) for p in files]
     if units is not None:
-        obj = {**obj, "units": units}
+        obj["units"] = units
     typer.echo(json.dumps(json_safe(obj), indent=2, allow_nan=False))
 
 
@@ -167,3 +262,23 @@ def table(title: str | None = None, **kw):
     kw.setdefault("min_width", min(len(title or ""), 80))
     return Table(title=title, box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False,
                  collapse_padding=True, **kw)
+
+
+def stop_children(grace: float = 1.0) -> None:
+    """End this process's worker processes (a process pool's, e.g. ``reproduce``'s second
+    process) after an interrupt: SIGTERM, then SIGKILL to any still alive after ``grace`` s.
+    Without it the interpreter's exit joins a pool's workers, i.e. waits for the stage in
+    flight to finish (17-25 s, issue 22). Their work is lost, never half-written: every file
+    is written atomically by the process that finishes it."""
+    import multiprocessing
+    import time
+
+    children = multiprocessing.active_children()
+    for child in children:
+        child.terminate()
+    end = time.monotonic() + grace
+    for child in children:
+        child.join(max(0.0, end - time.monotonic()))
+        if child.is_alive():
+            child.kill()
+            child.join(1.0)

@@ -14,6 +14,7 @@ from ..errors import FreewingError
 from ..io import atomic_write
 from ..model import STATE_NAMES
 from .loop import AUGMENTED_CONTROLLER_STATES
+from .stability import Stability
 
 #: Controls actually applied: elevator (rad), thrust (N), hinge moment (N m), aileron, rudder
 #: (rad).
@@ -44,8 +45,10 @@ class SimulationResult:
     steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
     those of the samples included); lag_states (n, 20): the aerodynamic lag states of the
     unsteady reading (:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`, rad), None for
-    the quasi-steady one.
-    ``result["n_z"]`` returns any state, controller state, control or output by name.
+    the quasi-steady one; stability: a :class:`~freewing.simulation.stability.Stability`
+    (unstable at the start, diverged, why; None for a result built by hand).
+    ``result["n_z"]`` returns the time or any state, controller state, control, output or lag
+    state by name (the columns of :meth:`to_frame`).
     """
 
     time: np.ndarray
@@ -61,8 +64,23 @@ class SimulationResult:
     metrics: dict | None = field(default=None)
     steps: dict | None = field(default=None)
     lag_states: np.ndarray | None = field(default=None)
+    stability: Stability | None = field(default=None)
+
+    @property
+    def stable(self) -> bool:
+        """Neither unstable at the start nor diverged (:attr:`stability`; True if not
+        assessed)."""
+        return self.stability is None or self.stability.stable
+
+    @property
+    def diverged(self) -> bool:
+        """The run's state blew up, or it was unstable at the start and ended early at an
+        envelope limit (:attr:`stability`)."""
+        return self.stability is not None and self.stability.diverged
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if name == "time":
+            return self.time
         if name in self.outputs:
             return self.outputs[name]
         if name in self.controls:
@@ -73,7 +91,8 @@ class SimulationResult:
             return self.controller_states[:, CONTROLLER_STATE_NAMES.index(name)]
         if self.lag_states is not None and name in LAG_STATE_NAMES:
             return self.lag_states[:, LAG_STATE_NAMES.index(name)]
-        raise KeyError(f"{name!r} is not a state, controller state, control or output")
+        raise KeyError(f"{name!r} is not the time, a state, controller state, control or "
+                       f"output")
 
     @property
     def end_time(self) -> float:
@@ -100,6 +119,7 @@ class SimulationResult:
             end_reason=self.end_reason, end_message=self.end_message, method=self.method,
             dt=float(np.median(np.diff(self.time[idx]))), metrics=self.metrics,
             lag_states=None if self.lag_states is None else self.lag_states[idx],
+            steps=self.steps, stability=self.stability,
         )  # fmt: skip
 
     def to_frame(self):
@@ -120,7 +140,9 @@ class SimulationResult:
     def _metadata(self) -> str:
         return json.dumps({"end_reason": self.end_reason, "end_message": self.end_message,
                            "method": self.method, "dt": self.dt, "metrics": self.metrics,
-                           "steps": self.steps})
+                           "steps": self.steps,
+                           "stability": None if self.stability is None
+                           else self.stability.as_dict()})
 
     def to_csv(self, path, rate: float | None = None) -> Path:
         """Write a CSV file atomically: one JSON metadata comment line, then the frame;
@@ -169,6 +191,7 @@ class SimulationResult:
         outputs = {k: (states[:, STATE_NAMES.index(k)] if k in STATE_NAMES
                        else frame[k].to_numpy(float)) for k in OUTPUTS}  # fmt: skip
         n = len(frame)
+        meta["stability"] = Stability.from_dict(meta.get("stability"))
         # files written before the lateral loops have only the paper's four controller states
         # and no aileron or rudder columns: those read as their never-changed value, 0
         controller = np.column_stack([frame[k].to_numpy(float) if k in frame else np.zeros(n)

@@ -45,9 +45,12 @@ def _leaf(value, unit: str) -> dict:
     return {"value": value, "unit": unit}
 
 
-def _png(write) -> bytes:
+def _png_svg(write) -> dict:
+    """{"png", "svg"} bytes of a figure that ``write(path)`` saves as path.png and path.svg
+    (:mod:`freewing.scenarios.mission_figures`)."""
     with tempfile.TemporaryDirectory() as tmp:
-        return write(Path(tmp) / "f.png").read_bytes()
+        png = write(Path(tmp) / "f.png")
+        return {"png": png.read_bytes(), "svg": png.with_suffix(".svg").read_bytes()}
 
 
 def _bands(bands: dict) -> dict:
@@ -120,6 +123,8 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
             "duration_nz_10mg_s": _leaf(best["duration_nz_10mg_s"], "s"),
             "bound_s": _leaf(best["bound_s"], "s")},
             "grid": _leaf(len(p["rows"]), "-"),
+            "speeds": [_leaf(v, "m/s") for v in plan_speeds],
+            "angles": [_leaf(v, "deg") for v in plan_angles_deg],
             "completed": _leaf(sum(bool(r["completed"]) for r in p["rows"]), "-")},
         "weather": {"runs": _leaf(ws["runs"], "-"), "threshold": _leaf(ws["threshold_s"], "s"),
                     "level": _leaf(ws["level"], "-"),
@@ -127,9 +132,9 @@ def mission_study(aircraft, levels=("zero-g", "moon", "mars"), plan_speeds=(80.0
         "anchors": [list(a) for a in ANCHORS],
     }  # fmt: skip
     figures = {
-        "mission": {"png": _png(lambda f: plot_mission(runs["alpha+nz"], f,
-                                                       {"fixed wing": runs["fixed"]}))},
-        "mission_plan": {"png": _png(lambda f: plot_plan(p, f))},
+        "mission": _png_svg(lambda f: plot_mission(runs["alpha+nz"], f,
+                                                   {"fixed wing": runs["fixed"]})),
+        "mission_plan": _png_svg(lambda f: plot_plan(p, f)),
         "mission_weather": {"png": weather_png},
     }
     return data, figures, {}
