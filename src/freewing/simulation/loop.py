@@ -5,7 +5,9 @@ Augmented state y (:data:`N_AUG` = 23,) = the 14 plant states (:data:`freewing.m
 STATE_NAMES`), then the controller states :data:`AUGMENTED_CONTROLLER_STATES`: the paper's
 four (:data:`freewing.control.CONTROLLER_STATES`, y[14:18]), the fixed-wing elevator n_z
 loop's integral (y[18], :mod:`freewing.control.nz_elevator`) and the four lateral ones
-(:data:`freewing.control.lateral.LATERAL_STATES`, y[19:23]). The plant is
+(:data:`freewing.control.lateral.LATERAL_STATES`, y[19:23]); a state-space controller block
+(:mod:`freewing.control.block`: its actuators, sensors and controller states) follows at the
+offset its packed vector names (cfg[16]; empty: none). The plant is
 :func:`freewing.core.rhs.free_wing_outputs`, the controllers :mod:`freewing.control.kernels`,
 :func:`freewing.control.lateral.lateral_rates` and :mod:`freewing.control.nz_elevator`; a
 loop that is off has zero rates. A run may carry a manoeuvre schedule
@@ -28,6 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..control import block as cblock
 from ..control.controllers import CONTROLLER_STATES
 from ..control.controllers import P as _CP
 from ..control.kernels import (
@@ -53,6 +56,7 @@ _N_REF = _CP["nz_ref"]
 _NY_ON, _ROLL_ON = LP["ny_on"], LP["roll_on"]
 _M0, _DE0 = mv.S["hinge_moment_per_g"], mv.S["elevator_cl0"]
 _DEG, _WS = mv.S["elevator_per_cl"], mv.S["wing_loading"]
+_PROBE_LEAD, _N_SET0, _N_CMD = (cblock.H[k] for k in ("probe_lead", "n_set0", "n_cmd"))
 
 _jit = njit(cache=True)
 _inline = njit(cache=True, inline="always")  # small helpers: no compiled module of their own
@@ -108,7 +112,7 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
     not finite, or AIRSPEED if the fuselage's airspeed is below MIN_AIRSPEED (the
     aerodynamic kernels divide by it)."""
     (u_open, cp, gust, gdt, delay, plant, damping, aero_on, locked, thrust_law, payload, g,
-     lp, fw, sp, sched) = cfg  # fmt: skip
+     lp, fw, sp, sched, cb, bs) = cfg  # fmt: skip
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
         dy[:] = np.nan
@@ -141,6 +145,8 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         ctrl[CTRL_RUDDER] = y[LATERAL0 + 2]
     if lp[_ROLL_ON] != 0.0:
         ctrl[CTRL_AILERON] = y[LATERAL0 + 3]
+    if cb.shape[0] > 0:  # the block's actuators drive their channels
+        cblock.apply_actuators(y, cb, ctrl)
     if _airspeed_below(y, ctrl, aero_on, MIN_AIRSPEED):
         dy[:] = np.nan
         diag[:] = np.nan
@@ -160,16 +166,42 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:18])
         dy[FW_INTEGRAL] = 0.0
     lateral_rates(y[LATERAL0:N_AUG], out[7], y[3], y[10], y[12], u_open, lp, dy[LATERAL0:N_AUG])
+    if cb.shape[0] > 0:
+        _block_rates(t, y, dy, out, cfg, n_ref, sched.shape[0] > 0)
     return 0
+
+
+@_jit
+def _block_rates(t, y, dy, out, cfg, n_ref, maneuver):
+    """The block's rates (:func:`freewing.control.block.block_rates`) into dy: the wind at the
+    air-data probe (held wind plus the gust record ``lead`` s ahead of the wing's), the raw
+    measurements, and the set-point, feed-forward moment per g and thrust of the manoeuvre (or
+    the controller's first design point's n_set, none and the design trim without one)."""
+    u_open, gust, gdt, g, sp, sched, cb, bs = (cfg[0], cfg[2], cfg[3], cfg[11], cfg[14],
+                                               cfg[15], cfg[16], cfg[17])  # fmt: skip
+    _, m, _, off, nb = cblock.counts(cb)
+    for c in range(3):
+        bs[c] = u_open[3 + c]
+    gust_at(gust, gdt, t + cb[_PROBE_LEAD], bs, 0)
+    raw = bs[3:3 + m]
+    cblock.raw_measurements(y, dy, out, bs[:3], g, cb, raw)
+    if maneuver:
+        cblock.block_rates(y, raw, out[1], n_ref, sp[_M0], sched[4], cb, dy[off:off + nb],
+                           bs[3 + m:])  # fmt: skip
+    else:
+        cblock.block_rates(y, raw, out[1], cb[_N_SET0], 0.0, math.nan, cb,
+                           dy[off:off + nb], bs[3 + m:])  # fmt: skip
 
 
 @_jit
 def live_states(cfg):
     """How many augmented states a run integrates (the error norm of :func:`dopri5_run` is
     taken over them): the 18 of plant and paper controllers, the elevator n_z integral if that
-    loop is on, the four lateral states if a lateral loop is on."""
-    lp, fw = cfg[12], cfg[13]
+    loop is on, the four lateral states if a lateral loop is on, the block's states but its
+    saturation clocks."""
+    lp, fw, cb = cfg[12], cfg[13], cfg[16]
     n = N_LONGITUDINAL + (1 if fw.shape[0] > 0 else 0)
+    n += cblock.counts(cb)[4] - int(cb[_N_CMD]) if cb.shape[0] > 0 else 0
     return n + (4 if (lp[_NY_ON] != 0.0 or lp[_ROLL_ON] != 0.0) else 0)
 
 
@@ -233,7 +265,7 @@ def _store(k, t, y, dy, ctrl, diag, out, T, Y, D, C, Out):
     """Row k of the sample buffers: time, state, plant derivatives, the stored controls
     (elevator rad, thrust applied N, hinge moment N m, aileron, rudder rad), outputs."""
     T[k] = t
-    for i in range(N_AUG):  # element loops: no broadcasting (and no compiled shape errors)
+    for i in range(Y.shape[1]):  # element loops: no broadcasting (and no compiled shape errors)
         Y[k, i] = y[i]
     for i in range(14):
         D[k, i] = dy[i]
@@ -306,8 +338,9 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
     longer bounds the step (RK4's stability limit on the servo alone is 2.79 tau = 14 ms).
     Otherwise the servo is an RK4 state like the others. Returns (samples kept, reason)."""
     y = y0.copy()
-    K = np.empty((4, N_AUG))  # the RK4 stages
-    tmp = np.empty(N_AUG)
+    n_aug = y0.shape[0]
+    K = np.empty((4, n_aug))  # the RK4 stages
+    tmp = np.empty(n_aug)
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
@@ -346,7 +379,7 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
                 c0_rate = servo_command_rate(y[14:], K[0, 14:], al, al_dot, cfg[0], cfg[1])
         for j in range(1, 4):
             c = dt if j == 3 else 0.5 * dt
-            for i in range(N_AUG):
+            for i in range(n_aug):
                 tmp[i] = y[i] + c * K[j - 1, i]
             if exact:  # the lag over the stage, for the input through c0 and the stage's
                 c_s = _servo_input(t + c, tmp, cfg)
@@ -360,7 +393,7 @@ def rk4_run(y0, dt, n_steps, cfg, ev, T, Y, D, C, Out, X, LOG, exact_servo=False
             r = augmented_rhs(t + c, tmp, cfg, K[j], scratch, sd, so)
             if r != 0:
                 return k + 1, r
-        for i in range(N_AUG):
+        for i in range(n_aug):
             y[i] += dt / 6.0 * (K[0, i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
         if exact:  # the lag over the step, for the quadratic input through the command at
             # the start (and its rate), or the midpoint (second stage), and the end state
@@ -384,10 +417,10 @@ def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, SCHED, T, Y, D, C, Out, X
     same compiled :func:`rk4_run` call a single run makes, so the results are bit for bit
     those of one-by-one runs."""
     (u_open, cp, _, gdt, _, plant, damping, aero_on, locked, thrust_law, payload, g, lp, fw,
-     sp, _) = cfg  # fmt: skip
+     sp, _, cb, bs) = cfg  # fmt: skip
     for r in range(Y0.shape[0]):
         cfg_r = (u_open, cp, gusts[r], gdt, delays[r], plant, damping, aero_on, locked,
-                 thrust_law, payload, g, lp, fw, sp, SCHED[r])  # fmt: skip
+                 thrust_law, payload, g, lp, fw, sp, SCHED[r], cb, bs)  # fmt: skip
         kept[r], reasons[r] = rk4_run(Y0[r], dt, n_steps, cfg_r, EV[r], T[r], Y[r], D[r],
                                       C[r], Out[r], X[r], LOG[r], exact_servo)  # fmt: skip
 
@@ -395,7 +428,7 @@ def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, SCHED, T, Y, D, C, Out, X
 @_jit
 def evaluate_samples(T, Y, cfg, D, C, Out):
     """D, C, Out (as in :func:`rk4_run`) at given samples (T, Y), e.g. of the adaptive path."""
-    dy = np.empty(N_AUG)
+    dy = np.empty(Y.shape[1])
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
@@ -407,7 +440,7 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
 @_jit
 def margins_at(t, y, cfg, ev, m):
     """The end margins (:func:`end_margins`) at (t, y); for the adaptive path's events."""
-    dy = np.empty(N_AUG)
+    dy = np.empty(y.shape[0])
     ctrl = np.empty(N_CTRL)
     diag = np.zeros(N_DIAG)
     out = np.empty(N_OUT)
@@ -513,7 +546,7 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     rejected), or STEP_SIZE if the step falls below 1e-12 (1 + t) s. Returns (samples kept,
     reason); stats (3,) = steps accepted, steps rejected, model evaluations.
     """
-    n = N_AUG
+    n = y0.shape[0]
     n_live = live_states(cfg)
     u_open, cp, g, sp, sched = cfg[0], cfg[1], cfg[11], cfg[14], cfg[15]
     maneuver = sched.shape[0] > 0

@@ -32,14 +32,17 @@ limits), a non-finite state, the budget or a step too small to go on.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..aerodynamics.parameters import AERO_INDEX
+from ..control import block as cblock
 from ..control.controllers import AlphaController, NzController, pack
 from ..control.lateral import SideForceController, WingsLevelController, pack_lateral
+from ..control.statespace import ControllerError, StateSpaceController
 from ..core.aero import N_DIAG
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
@@ -91,7 +94,12 @@ def simulate(
     controllers: at most one each of :class:`~freewing.control.AlphaController`,
     :class:`~freewing.control.NzController` and the lateral
     :class:`~freewing.control.lateral.SideForceController` (rudder nulls the payload's n_y)
-    and :class:`~freewing.control.lateral.WingsLevelController` (ailerons hold the bank).
+    and :class:`~freewing.control.lateral.WingsLevelController` (ailerons hold the bank), and
+    one :class:`~freewing.control.StateSpaceController` (its file's path also does), flown
+    with its sensors and actuators (:mod:`freewing.control.block`) on the channels it
+    commands -- a paper loop on the same channel is refused. It must have been designed for
+    ``model.aircraft`` and be stable in the loop at x0 (:func:`check_block_stability`), else a
+    :class:`~freewing.control.ControllerError` is raised and nothing flies.
     inputs: the held open-loop controls, which are also the trim elevator, aileron and rudder
     and the feed-forward hinge moment of the controllers (None = all zero); its gust fields
     are a held wind. With ``FreeWing(..., thrust_cancels_drag=True)``
@@ -134,15 +142,16 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
     LOG = np.zeros((0, 3)) if LOG is None else LOG
     stats = np.zeros(3, np.int64)
     if method == "rk4":
-        T, Y, D, C, Out = _buffers(n_steps + 1)
+        T, Y, D, C, Out = _buffers(n_steps + 1, y0.size)
         kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out,
                                     X, LOG, bool(exact_servo))  # fmt: skip
         reason = rk4_reason(kept, reason, n_steps, max_steps)
         stats[:] = max(kept - 1, 0), 0, 4 * max(kept - 1, 0) + 1
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
     elif method == "dopri5":
-        rt, at = _tolerances(rtol, atol)
-        T, Y, D, C, Out = _buffers(n_steps + 1)
+        rt, at = _tolerances(rtol, atol, y0.size)
+        at[cblock.saturation_states(cfg[16])] = 1e6  # clocks: not error-controlled
+        T, Y, D, C, Out = _buffers(n_steps + 1, y0.size)
         kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
                                        D, C, Out, X, LOG, stats,
                                        exact_servo is None or bool(exact_servo))  # fmt: skip
@@ -153,7 +162,7 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
         rtol = 1e-10 if rtol is None else rtol
         atol = 1e-12 if atol is None else atol
         T, Y, reason = _adaptive(cfg, ev, y0, n_steps * dt, dt, rtol, atol, max_steps, stats)
-        _, _, D, C, Out = _buffers(len(T))
+        _, _, D, C, Out = _buffers(len(T), y0.size)
         loop.evaluate_samples(T, Y, cfg, D, C, Out)
     return T, Y, D, C, Out, reason, stats
 
@@ -198,7 +207,8 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
         raise ValueError(f"x0 must be finite with altitude -z in {ISA_CORE_MIN_ALTITUDE:g}.."
                          f"{ISA_CORE_MAX_ALTITUDE:g} m, got {x0.tolist()}")  # fmt: skip
     check_simulation(model, x0, t_final, dt)  # step budget, aerodynamic envelope at x0
-    alpha, nz, side, roll = _split(controllers)
+    alpha, nz, side, roll, ssc = _split(controllers)
+    _check_channels(model, ssc, alpha, nz, side, roll)
     if (side is not None or roll is not None) and not model.aerodynamics:
         raise ValueError("the lateral controllers need the aerodynamic model")
     u_open = (inputs or Inputs()).as_array()
@@ -211,13 +221,98 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
     empty = np.zeros(0)
     fw, sp, sched = (empty, empty, empty) if maneuver is None else (
         np.array(a, dtype=np.float64) for a in maneuver)  # fmt: skip
+    y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, side, u_open, records)])
+    cb = empty
+    if ssc is not None:
+        v0 = float(np.linalg.norm(x0[7:10]))
+        probe = cblock.pack(ssc, model.aircraft, model.payload, 0.0, y0.size)
+        lead = (probe[cblock.H["probe_x"]] - model.aircraft.hinge.position[0]) / v0
+        cb = cblock.pack(ssc, model.aircraft, model.payload, max(lead, 0.0), y0.size)
     cfg = (u_open, pack(model.aircraft, alpha, nz), records, gdt, float(tail_delay),
            model.arrays.rhs_args(), model.damping, model.aerodynamics, model.locked,
            int(model.thrust_cancels_drag), model.payload, model.g,
-           pack_lateral(model.aircraft, side, roll), fw, sp, sched)  # fmt: skip
-    y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, side, u_open, records)])
+           pack_lateral(model.aircraft, side, roll), fw, sp, sched, cb,
+           cblock.scratch(cb))  # fmt: skip
+    if ssc is not None:
+        y0 = block_state0(cfg, y0)
+        check_block_stability(cfg, y0, ssc.name)
     ev = (end or EndConditions()).pack(model, x0)
     return Prepared(dt, n_steps, y0, cfg, ev, max_steps)
+
+
+def block_state0(cfg, y0) -> np.ndarray:
+    """y0 with the block's states appended: actuators at the commands the controller gives at
+    the start with its own states at 0 (at rest), the sensors at their measurements."""
+    cb = cfg[16]
+    n, m, p, off, nb = cblock.counts(cb)
+    y = np.concatenate([y0, np.zeros(nb)])
+    dy = np.empty(y.size)
+    scratch = (np.empty(loop.N_CTRL), np.zeros(N_DIAG), np.empty(len(OUTPUTS)))
+    for _ in range(3):  # commands (through the actuators' positions, then the sensors) settle
+        code = loop.augmented_rhs(0.0, y, cfg, dy, *scratch)
+        if code != 0:
+            raise ValueError("the initial state cannot be flown with the controller block")
+        bw = cfg[17]
+        sensors = off + cblock.STATES_PER_COMMAND * p
+        y[sensors:sensors + m] = bw[3:3 + m]  # the raw measurements
+        work = bw[3 + m:]
+        for c in range(p):  # position: the saturated command, rate 0
+            u_c = work[n + m + n + c]
+            u_s = u_c + work[2 * (n + m) + p + c]
+            y[off + cblock.STATES_PER_COMMAND * c] = u_s
+            y[off + cblock.STATES_PER_COMMAND * c + 1] = 0.0
+    return y
+
+
+#: Largest growth rate (1/s) of the linearised closed loop at the start that a controller may
+#: leave: a mode that doubles in 10 minutes (ln 2 / 600 s) is as good as neutral over any run
+#: the toolkit flies (the longest mission lasts 240 s), which also tolerates the altitude
+#: mode's +-1e-4 1/s of the ISA density gradient and the numerical Jacobian's noise.
+UNSTABLE_RATE = math.log(2.0) / 600.0
+
+
+def closed_loop_jacobian(cfg, y0, t: float = 0.0) -> np.ndarray:
+    """d y'/d y of the compiled closed loop at (t, y0) by central differences (steps 1e-6
+    (1 + |y_i|)): the linearisation of exactly what flies, sensors, actuators and controllers
+    included."""
+    n = y0.size
+    J = np.empty((n, n))
+    f1, f2 = np.empty(n), np.empty(n)
+    scratch = (np.empty(loop.N_CTRL), np.zeros(N_DIAG), np.empty(len(OUTPUTS)))
+    for i in range(n):
+        h = 1e-6 * (1.0 + abs(y0[i]))
+        yp, ym = y0.copy(), y0.copy()
+        yp[i] += h
+        ym[i] -= h
+        loop.augmented_rhs(t, yp, cfg, f1, *scratch)
+        loop.augmented_rhs(t, ym, cfg, f2, *scratch)
+        J[:, i] = (f1 - f2) / (2.0 * h)
+    return J
+
+
+def check_block_stability(cfg, y0, name: str = "controller") -> np.ndarray:
+    """The eigenvalues of :func:`closed_loop_jacobian` at the start in calm air (the gust record
+    dropped); raises :class:`~freewing.control.ControllerUnstableError` naming the controller
+    and the worst eigenvalue if one grows faster than :data:`UNSTABLE_RATE`."""
+    from ..control.statespace import ControllerUnstableError
+
+    calm = list(cfg)  # the run's mutable arrays copied, the gust record dropped
+    for i in (0, 1, 15, 17):
+        calm[i] = cfg[i].copy()
+    calm[2] = np.zeros((0, 3))
+    calm = tuple(calm)
+    J = closed_loop_jacobian(calm, y0)
+    if not np.all(np.isfinite(J)):
+        raise ControllerUnstableError(f"controller {name!r}: the closed loop cannot be "
+                                      f"linearised at the start (non-finite derivatives)")
+    lam = np.linalg.eigvals(J)
+    worst = lam[np.argmax(lam.real)]
+    if worst.real > UNSTABLE_RATE:
+        raise ControllerUnstableError(
+            f"controller {name!r}: the closed loop is unstable at the start (linear check): "
+            f"eigenvalue {worst.real:.4g} {worst.imag:+.4g}j 1/s > {UNSTABLE_RATE:.3g} 1/s; "
+            f"nothing flown")
+    return lam
 
 
 def rk4_reason(kept, reason, n_steps, max_steps):
@@ -241,37 +336,62 @@ def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationRes
     )  # fmt: skip
 
 
-def _tolerances(rtol, atol):
-    """(rtol, atol (N_AUG,)) of a "dopri5" run, checked."""
+def _tolerances(rtol, atol, n=loop.N_AUG):
+    """(rtol, atol (n,)) of a "dopri5" run of n augmented states, checked."""
     rt = DEFAULT_RTOL if rtol is None else float(rtol)
     if not (math.isfinite(rt) and 1e-14 <= rt <= 0.1):
         raise ValueError(f"rtol must be finite within 1e-14..0.1, got {rtol!r}")
-    at = np.array(np.broadcast_to(np.asarray(rt if atol is None else atol, dtype=float),
-                                  (loop.N_AUG,)))  # fmt: skip
+    at = np.asarray(rt if atol is None else atol, dtype=float)
+    if at.ndim == 1 and at.size == loop.N_AUG < n:  # the loops' states; the block's at rtol
+        at = np.concatenate([at, np.full(n - at.size, rt)])
+    try:
+        at = np.array(np.broadcast_to(at, (n,)))
+    except ValueError:
+        raise ValueError(f"atol must be a scalar or ({n},), got shape {at.shape}") from None
     if not (np.all(np.isfinite(at)) and np.all(at > 0.0)):
-        raise ValueError(f"atol must be finite and > 0 (scalar or ({loop.N_AUG},)), got "
+        raise ValueError(f"atol must be finite and > 0 (scalar or ({n},)), got "
                          f"{atol!r}")  # fmt: skip
     return rt, at
 
 
-def _buffers(n):
-    """(T, Y, D, C, Out) sample arrays for n samples."""
-    return (np.empty(n), np.empty((n, loop.N_AUG)), np.empty((n, 14)),
+def _buffers(n, n_aug=loop.N_AUG):
+    """(T, Y, D, C, Out) sample arrays for n samples of n_aug augmented states."""
+    return (np.empty(n), np.empty((n, n_aug)), np.empty((n, 14)),
             np.empty((n, loop.N_C)), np.empty((n, len(OUTPUTS))))  # fmt: skip
 
 
-_KINDS = (AlphaController, NzController, SideForceController, WingsLevelController)
+_KINDS = (AlphaController, NzController, SideForceController, WingsLevelController,
+          StateSpaceController)
 
 
 def _split(controllers):
-    """(alpha, n_z, side-force, wings-level) controllers, None where not given."""
+    """(alpha, n_z, side-force, wings-level, state-space) controllers, None where not given
+    (a path is read as a state-space controller file)."""
     found = dict.fromkeys(_KINDS)
     for c in controllers:
+        if isinstance(c, str | Path):
+            c = StateSpaceController.from_file(c)
         if type(c) not in found or found[type(c)] is not None:
             raise TypeError(f"controllers: expected at most one each of "
                             f"{', '.join(k.__name__ for k in _KINDS)}, got {c!r}")  # fmt: skip
         found[type(c)] = c
     return tuple(found.values())
+
+
+def _check_channels(model, ssc, alpha, nz, side, roll) -> None:
+    """A state-space controller must be for this aircraft and reading and command no channel a
+    paper loop flies (ControllerError)."""
+    if ssc is None:
+        return
+    ssc.check_aircraft(model.aircraft, getattr(model, "aero_model", "quasi-steady"))
+    taken = {"elevator": alpha, "hinge_moment": nz, "rudder": side, "aileron": roll}
+    both = [c for c in ssc.commands if taken.get(c) is not None]
+    if both:
+        raise ControllerError(f"controller {ssc.name!r} commands {both}, which a paper loop "
+                              f"given with it also flies: give one of them")  # fmt: skip
+    if not model.aerodynamics:
+        raise ControllerError(f"controller {ssc.name!r} needs the aerodynamic model (its air "
+                              f"data and actuators act through it)")  # fmt: skip
 
 
 def _gust_record(gust, seed, gdt, t_final, x0):
@@ -329,10 +449,10 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
     """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly) or
     after max_steps steps (12 evaluations each; a terminal event on the count)."""
     m = np.empty(loop.N_MARGINS)
-    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(loop.N_AUG), np.empty(loop.N_CTRL),
+    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(y0.size), np.empty(loop.N_CTRL),
                               np.zeros(N_DIAG), np.empty(len(OUTPUTS)))  # fmt: skip
     if code != 0:  # not evaluable at all (the caller reports it)
-        return np.zeros(0), np.zeros((0, loop.N_AUG)), code
+        return np.zeros(0), np.zeros((0, y0.size)), code
     loop.margins_at(0.0, y0, cfg, ev, m)
     bad = np.flatnonzero(m <= 0.0)
     if len(bad):
@@ -342,7 +462,7 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
 
     def rhs(t, y):
         count[0] += 1
-        dy = np.empty(loop.N_AUG)
+        dy = np.empty(y0.size)
         loop.augmented_rhs(t, y, cfg, dy, np.empty(loop.N_CTRL), np.zeros(N_DIAG),
                            np.empty(len(OUTPUTS)))
         return dy
