@@ -9,15 +9,19 @@ Signal path (all in the one ODE of the loop, no sample-and-hold):
   accelerometer, ``sensors.accelerometer.position``, by the transport theorem from the rigid
   fuselage's state and derivative; p, q, r; phi, theta; alpha, beta and airspeed of the air
   relative to the air-data probe at ``sensors.air_data.position`` (body velocity + omega x r
-  minus the wind at the probe, which meets the gust field ``lead`` = (x_probe - x_hinge)/V
-  seconds before the wing does: frozen field, Taylor); theta_w, s (hinge encoder); the probe's
+  minus the wind at the probe, which meets the gust field ``lead`` = (x_probe - x_ac)/V
+  seconds before the wing's aerodynamic centre x_ac does: frozen field, Taylor; the same
+  reading as the generalized plant of :mod:`freewing.synthesis.plant`); theta_w, s (hinge
+  encoder); the probe's
   vertical gust ``w_gust_probe``), each through a first-order lag of its sensor's bandwidth
   (:func:`sensor_bandwidths`; 0 = ideal);
 - **controller** at the airspeed V and set-point n_ref of the instant: matrices and trims
   interpolated bilinearly on the design grid (held beyond it; :meth:`~freewing.control.
   statespace.StateSpaceController.point_at` is the Python twin), the n_z trim and the
   hinge-moment trim moved with the set-point beyond the grid's n_set range (n_ref - n_set and
-  (n_ref - n_set) M0, M0 the mission's feed-forward moment per g);
+  (n_ref - n_set) M0, M0 the mission's feed-forward moment per g, or without a manoeuvre the
+  first design point's hinge-moment trim over its n_set: the steady wing lift is about
+  proportional to the moment, paper sec. IV.B);
 - **anti-windup** (conditioning on the saturated command, the observer form of Astrom &
   Rundqwist, "Integrator windup and how to avoid it", ACC 1989, and Astrom & Wittenmark,
   *Computer-Controlled Systems*, 3rd ed., sec. 9.4): x' = A x + B e + K_aw (sat(u) - u), with
@@ -54,6 +58,7 @@ _jit = njit(cache=True)
 HEADER: tuple[str, ...] = (
     "order", "n_meas", "n_cmd", "n_speeds", "n_sets", "anti_windup", "probe_lead", "acc_x",
     "acc_y", "acc_z", "probe_x", "probe_y", "probe_z", "n_set0", "offset", "n_nodes",
+    "moment_per_g",
 )  # fmt: skip
 H = {k: i for i, k in enumerate(HEADER)}
 N_HEADER = len(HEADER)
@@ -102,40 +107,65 @@ def actuator_parameters(aircraft, command: str) -> np.ndarray:
                      float(_get(aircraft, f"{sec}.damping", 0.7)), rate, lo, hi])
 
 
+#: Sensor lags faster than this (rad/s) are flown as ideal sensors (a reading): the 100 Hz
+#: anti-alias lags of the accelerometer, gyro and hinge encoder (628 rad/s) and the INS's
+#: 50 Hz (314 rad/s) would bound an explicit integrator's step to ~4 ms (RK4's stability limit
+#: 2.79 / omega) and cost ten times the run, while at a 10 rad/s loop crossover they add
+#: atan(10 / 628) = 0.9 deg (INS 1.8 deg) of phase lag; the air-data vane (50 rad/s) and the
+#: pitot (10 rad/s) are flown.
+IDEAL_ABOVE = 200.0
+
+
 def sensor_bandwidths(aircraft, measurements) -> np.ndarray:
-    """Bandwidth (rad/s; 0 = an ideal sensor) of each measurement's sensor from
+    """Bandwidth (rad/s; 0 = an ideal sensor) of each measurement's sensor as flown, from
     ``aircraft.sensors`` (INTERFACES.md section 2): accelerometer for n_*, gyro for p, q, r,
     INS for phi, theta, air data (1 / time_constant_s) for alpha, beta and the probe's gust,
-    pitot for airspeed; the hinge encoder is ideal."""
+    pitot for airspeed, hinge encoder for theta_w, s; lags above :data:`IDEAL_ABOVE` are
+    ideal."""
 
     def bw(section):
         w = _get(aircraft, f"sensors.{section}.bandwidth_rad_s", None)
         if w is None:
             tau = _get(aircraft, f"sensors.{section}.time_constant_s", None)
             w = 1.0 / tau if tau else 0.0
-        return float(w)
+        return float(w) if w <= IDEAL_ABOVE else 0.0
 
     source = {"n_x": "accelerometer", "n_y": "accelerometer", "n_z": "accelerometer",
               "p": "gyro", "q": "gyro", "r": "gyro", "phi": "ins", "theta": "ins",
               "alpha": "air_data", "beta": "air_data", "w_gust_probe": "air_data",
-              "airspeed": "pitot"}  # fmt: skip
+              "airspeed": "pitot", "theta_w": "hinge_encoder",
+              "s": "hinge_encoder"}  # fmt: skip
     return np.array([bw(source[m]) if m in source else 0.0 for m in measurements])
 
 
-def anti_windup_gain(A: np.ndarray, C: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """K_aw (n, p) of the observer-form anti-windup: the steady Kalman-type gain of the dual
-    LQR problem (A^T, C_s^T, Q = I, R = I) with C's rows scaled by the actuators' ranges
-    ``scale`` (so that each command counts in fractions of its range), which makes A - K_aw C
-    stable; zeros if (C, A) is not detectable (then the unprotected controller)."""
+#: Slowest decay (1/s) of the anti-windup's conditioned controller, eig(A - K_aw C): well below
+#: the actuators' 30 rad/s (so that the protection does not act inside their dynamics) and fast
+#: against the set-point ramps (about 1 g/s) and the gusts' band (V / L ~ 0.3-0.5 rad/s), so
+#: that a saturated controller's states follow the actuator within a fifth of a second.
+AW_RATE = 5.0
+
+
+def anti_windup_gain(A: np.ndarray, C: np.ndarray, scale: np.ndarray,
+                     rate: float = AW_RATE) -> np.ndarray:
+    """K_aw (n, p) of the observer-form anti-windup: the gain of the dual LQR problem
+    (A^T, C_s^T, Q = I, R = rho I) with C's rows scaled by the actuators' ranges ``scale`` (each
+    command counts in fractions of its range), rho lowered by decades from 1 until
+    A - K_aw C decays at least at ``rate`` (1/s) or rho = 1e-12; zeros if (C, A) is not
+    detectable (then the unprotected controller)."""
     n, p = A.shape[0], C.shape[0]
     if n == 0:
         return np.zeros((0, p))
     Cs = C / scale[:, None]
-    try:
-        K, _, _ = control.lqr(A.T, Cs.T, np.eye(n), np.eye(p))
-    except (ValueError, np.linalg.LinAlgError, control.ControlArgument, ArithmeticError):
-        return np.zeros((n, p))
-    return np.asarray(K).T / scale[None, :]
+    best = np.zeros((n, p))
+    for k in range(13):
+        try:
+            K, _, _ = control.lqr(A.T, Cs.T, np.eye(n), 10.0**-k * np.eye(p))
+        except (ValueError, np.linalg.LinAlgError, control.ControlArgument, ArithmeticError):
+            return best
+        best = np.asarray(K).T / scale[None, :]
+        if np.max(np.linalg.eigvals(A - best @ C).real) <= -rate:
+            break
+    return best
 
 
 def node_size(n: int, m: int, p: int) -> int:
@@ -147,6 +177,16 @@ def node_size(n: int, m: int, p: int) -> int:
 def n_block_states(ctrl: StateSpaceController) -> int:
     """Augmented states of the block: 3 per command, 1 per measurement, the controller's n."""
     return STATES_PER_COMMAND * len(ctrl.commands) + len(ctrl.measurements) + ctrl.order
+
+
+def probe_lead(aircraft, airspeed: float) -> float:
+    """Seconds (>= 0) by which the air-data probe meets a frozen gust field before the wing's
+    aerodynamic centre (hinge position + the wing's ``ac`` offset) at ``airspeed``."""
+    probe = _get(aircraft, "sensors.air_data.position", None)
+    if probe is None or airspeed <= 0.0:
+        return 0.0
+    wing_ac = aircraft.wing.ac[0] if getattr(aircraft, "wing", None) is not None else 0.0
+    return max(probe[0] - (aircraft.hinge.position[0] + wing_ac), 0.0) / airspeed
 
 
 def pack(ctrl: StateSpaceController, aircraft, payload, probe_lead: float,
@@ -171,7 +211,10 @@ def pack(ctrl: StateSpaceController, aircraft, payload, probe_lead: float,
     header[H["probe_lead"]] = probe_lead
     header[H["acc_x"]:H["acc_z"] + 1] = acc
     header[H["probe_x"]:H["probe_z"] + 1] = probe
-    header[H["n_set0"]] = ctrl.points[0].n_set
+    header[H["n_set0"]] = ctrl.held_set_point
+    p0 = ctrl.points[0]  # the hinge moment per g of a run without a manoeuvre: M = n M0
+    header[H["moment_per_g"]] = (p0.command_trim.get("hinge_moment", 0.0) / p0.n_set
+                                 if p0.n_set != 0.0 else 0.0)  # fmt: skip
     header[H["offset"]] = offset
     header[H["n_nodes"]] = index.size
     nodes = []

@@ -27,7 +27,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -186,7 +186,9 @@ class StateSpaceController:
     :data:`COMMANDS` (C's and D's rows); points: one = unscheduled, several = a grid over
     airspeed and n_set; aircraft_fingerprint: the aircraft's ``content_hash()``;
     aero_model: the aerodynamic reading it was designed with; meta: free JSON data (method,
-    margins, predicted sigma_nz, actuators, ...).
+    margins, predicted sigma_nz, actuators, ...); set_point: the load factor (g) it holds in a
+    run without a manoeuvre (None = the first design point's n_set; a mission's schedule sets
+    it at every instant), see :meth:`with_set_point`.
     """
 
     name: str
@@ -197,9 +199,12 @@ class StateSpaceController:
     aircraft_fingerprint: str
     aero_model: str = "quasi-steady"
     meta: dict = field(default_factory=dict)
+    set_point: float | None = None
 
     def __post_init__(self):
         set_ = object.__setattr__
+        if self.set_point is not None:
+            set_(self, "set_point", _finite("set_point", self.set_point))
         if not isinstance(self.name, str) or not self.name:
             raise ControllerError(f"controller name must be a non-empty string, got "
                                   f"{self.name!r}")  # fmt: skip
@@ -289,6 +294,17 @@ class StateSpaceController:
                           outputs=list(self.commands), states=self.state_labels(),
                           name=self.name)  # fmt: skip
 
+    def with_set_point(self, n_set: float) -> StateSpaceController:
+        """A copy that holds ``n_set`` (g) in runs without a manoeuvre (e.g. the zero-g
+        scenario of a campaign); beyond the design grid's n_set range the n_z and hinge-moment
+        trims move with it (:mod:`freewing.control.block`)."""
+        return replace(self, set_point=float(n_set))
+
+    @property
+    def held_set_point(self) -> float:
+        """The set-point (g) of a run without a manoeuvre."""
+        return self.points[0].n_set if self.set_point is None else self.set_point
+
     # -- identity and checks ------------------------------------------------------------------
     def as_dict(self) -> dict[str, Any]:
         """The JSON form of the file (:meth:`to_file`)."""
@@ -297,7 +313,8 @@ class StateSpaceController:
                 "order": self.order, "aircraft_name": self.aircraft_name,
                 "aircraft_fingerprint": self.aircraft_fingerprint,
                 "aero_model": self.aero_model, "meta": self.meta,
-                "points": [p.as_dict() for p in self.points]}  # fmt: skip
+                "points": [p.as_dict() for p in self.points],
+                **({} if self.set_point is None else {"set_point": self.set_point})}  # fmt: skip
 
     def content_hash(self) -> str:
         """Hex sha256 of the canonical JSON form (sorted keys, compact): the controller's
@@ -348,7 +365,7 @@ class StateSpaceController:
                        points=tuple(points), aircraft_name=str(data["aircraft_name"]),
                        aircraft_fingerprint=str(data["aircraft_fingerprint"]),
                        aero_model=data.get("aero_model", "quasi-steady"),
-                       meta=data.get("meta", {}))  # fmt: skip
+                       meta=data.get("meta", {}), set_point=data.get("set_point"))  # fmt: skip
         except KeyError as exc:
             raise ControllerFileError(f"{source}: missing field {exc.args[0]!r}") from None
         except ControllerError as exc:

@@ -83,6 +83,11 @@ class MissionSpec:
     (:mod:`freewing.control.lateral`), and the turbulence has its v component. Turbulence:
     sigma (m/s, 0 = calm air), length_scale (m), seed; Dryden u, w (paper sec. IV.C) and v,
     sampled at gust_dt (s) along a northbound path, frozen field at the start airspeed.
+    controller: a :class:`freewing.control.StateSpaceController` (or its file's path) for
+    this aircraft, flown through the whole mission with its sensors and actuators
+    (:mod:`freewing.control.block`) on the channels it commands, the set-point and
+    feed-forward of the schedule at every instant; the paper loops of ``control`` fly the
+    channels it leaves (e.g. the alpha loop when it commands only the hinge moment).
     """
 
     target_g: float = 0.0
@@ -111,9 +116,11 @@ class MissionSpec:
     seed: int = 0
     gust_dt: float = 0.01
     aircraft: object = field(default=None, repr=False, compare=False)
+    controller: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         from ..config import Aircraft
+        from ..control.statespace import load_controller
 
         put = object.__setattr__
         put(self, "target_g", target_level(self.target_g))
@@ -121,6 +128,10 @@ class MissionSpec:
             put(self, "aircraft", Aircraft.reference())
         elif not isinstance(self.aircraft, Aircraft):
             raise ConfigError(f"aircraft must be a freewing Aircraft, got {type(self.aircraft)}")
+        put(self, "controller", load_controller(self.controller, self.aircraft))
+        if self.controller is not None and self.control == "fixed":
+            raise ConfigError(f"controller {self.controller.name!r}: flies the free wing, not "
+                              f"control = 'fixed'")  # fmt: skip
         if self.method not in METHODS:
             raise ConfigError(f"method {self.method!r} is unknown: expected one of "
                               f"{', '.join(METHODS)}")  # fmt: skip
@@ -162,9 +173,13 @@ class MissionSpec:
 
     def as_dict(self) -> dict:
         """The arguments, JSON-ready; the aircraft by name and content hash."""
-        d = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "aircraft"}
+        d = {f.name: getattr(self, f.name) for f in fields(self)
+             if f.name not in ("aircraft", "controller")}  # fmt: skip
         d["payload"] = list(self.payload)
         d["aircraft"] = {"name": self.aircraft.name, "hash": self.aircraft.content_hash()}
+        if self.controller is not None:  # only then: the keys of missions without stay put
+            d["controller"] = {"name": self.controller.name,
+                               "hash": self.controller.content_hash()}
         return d
 
     def check(self) -> None:

@@ -132,6 +132,8 @@ class MissionSetup:
                 controllers += (AlphaController(alpha_ref=0.0),)
             if spec.control == "alpha+nz":
                 controllers += (NzController(nz_ref=1.0),)
+            if spec.controller is not None:
+                controllers = with_block(controllers, spec.controller)
             fw = np.zeros(0)
             thrust_level = tr.thrust
             trim_info = tr.as_dict()
@@ -197,7 +199,7 @@ class MissionSetup:
         y = self.y0.copy()
         if y0 is not None:
             y0 = np.asarray(y0, float)
-            y[: len(y0)] = y0
+            y[: min(len(y0), y.size)] = y0[: y.size]
         off = EndConditions(floor=-math.inf, min_airspeed=0.0, attitude_limits=False)
         record = self.gust_record(seed)
         run = prepare(self.model, y[:14], s.max_time, s.sample_dt, self.controllers,
@@ -205,6 +207,9 @@ class MissionSetup:
                       self.tail_delay,
                       s.method, off, maneuver=(self.fw, self.sp, mv.initial_state(self.sp,
                                                                                phase)))
+        y = np.concatenate([y, run.y0[y.size:]])  # the block's states (if any) from prepare
+        if y0 is not None and len(y0) > self.y0.size:
+            y[self.y0.size:len(y0)] = y0[self.y0.size:]
         run = run._replace(y0=y)
         n = run.n_steps + 1
         X = np.full((n, mv.N_EXTRA), math.nan)
@@ -232,6 +237,17 @@ class MissionSetup:
             outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
             extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
             end_reason=end, trim=self.trim)  # fmt: skip
+
+
+_CHANNEL = {AlphaController: "elevator", NzController: "hinge_moment",
+            SideForceController: "rudder", WingsLevelController: "aileron"}
+
+
+def with_block(controllers: tuple, block) -> tuple:
+    """The paper loops that fly a channel the state-space controller ``block`` does not
+    command, then the block."""
+    kept = tuple(c for c in controllers if _CHANNEL[type(c)] not in block.commands)
+    return (*kept, block)
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:

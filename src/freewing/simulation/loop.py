@@ -56,7 +56,8 @@ _N_REF = _CP["nz_ref"]
 _NY_ON, _ROLL_ON = LP["ny_on"], LP["roll_on"]
 _M0, _DE0 = mv.S["hinge_moment_per_g"], mv.S["elevator_cl0"]
 _DEG, _WS = mv.S["elevator_per_cl"], mv.S["wing_loading"]
-_PROBE_LEAD, _N_SET0, _N_CMD = (cblock.H[k] for k in ("probe_lead", "n_set0", "n_cmd"))
+_PROBE_LEAD, _N_SET0, _N_CMD, _M0B = (cblock.H[k] for k in ("probe_lead", "n_set0", "n_cmd",
+                                                            "moment_per_g"))  # fmt: skip
 
 _jit = njit(cache=True)
 _inline = njit(cache=True, inline="always")  # small helpers: no compiled module of their own
@@ -176,7 +177,7 @@ def _block_rates(t, y, dy, out, cfg, n_ref, maneuver):
     """The block's rates (:func:`freewing.control.block.block_rates`) into dy: the wind at the
     air-data probe (held wind plus the gust record ``lead`` s ahead of the wing's), the raw
     measurements, and the set-point, feed-forward moment per g and thrust of the manoeuvre (or
-    the controller's first design point's n_set, none and the design trim without one)."""
+    the controller's held set-point, its moment per g and the design trim without one)."""
     u_open, gust, gdt, g, sp, sched, cb, bs = (cfg[0], cfg[2], cfg[3], cfg[11], cfg[14],
                                                cfg[15], cfg[16], cfg[17])  # fmt: skip
     _, m, _, off, nb = cblock.counts(cb)
@@ -189,7 +190,7 @@ def _block_rates(t, y, dy, out, cfg, n_ref, maneuver):
         cblock.block_rates(y, raw, out[1], n_ref, sp[_M0], sched[4], cb, dy[off:off + nb],
                            bs[3 + m:])  # fmt: skip
     else:
-        cblock.block_rates(y, raw, out[1], cb[_N_SET0], 0.0, math.nan, cb,
+        cblock.block_rates(y, raw, out[1], cb[_N_SET0], cb[_M0B], math.nan, cb,
                            dy[off:off + nb], bs[3 + m:])  # fmt: skip
 
 

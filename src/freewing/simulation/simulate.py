@@ -224,10 +224,8 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
     y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, side, u_open, records)])
     cb = empty
     if ssc is not None:
-        v0 = float(np.linalg.norm(x0[7:10]))
-        probe = cblock.pack(ssc, model.aircraft, model.payload, 0.0, y0.size)
-        lead = (probe[cblock.H["probe_x"]] - model.aircraft.hinge.position[0]) / v0
-        cb = cblock.pack(ssc, model.aircraft, model.payload, max(lead, 0.0), y0.size)
+        lead = cblock.probe_lead(model.aircraft, float(np.linalg.norm(x0[7:10])))
+        cb = cblock.pack(ssc, model.aircraft, model.payload, lead, y0.size)
     cfg = (u_open, pack(model.aircraft, alpha, nz), records, gdt, float(tail_delay),
            model.arrays.rhs_args(), model.damping, model.aerodynamics, model.locked,
            int(model.thrust_cancels_drag), model.payload, model.g,
