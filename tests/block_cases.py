@@ -43,12 +43,15 @@ def actuator(aircraft, command):
                       [[0.0]])  # fmt: skip
 
 
-def closed_loop(ctrl: StateSpaceController, model, tr, extra_inputs=("w_gust",)):
-    """The linear closed loop about ``tr``: plant (fw.linearize, all 14 states), the block's
+def closed_loop(ctrl: StateSpaceController, model, tr, extra_inputs=("w_gust",), states=None):
+    """The linear closed loop about ``tr``: plant (fw.linearize, all 14 states or the named
+    ``states``), the block's
     actuators and sensors, the controller at its first design point; inputs: the plant's
     ``extra_inputs`` and ``ref_<measurement>`` (added to the measurement's trim, i.e.
     subtracted from what the controller sees); outputs: the plant's outputs."""
     lin = fw.linearize(model, tr)
+    if states is not None:
+        lin = subsystem(lin, states)
     ac = model.aircraft
     blocks = [lin]  # signals of equal names are connected (control.interconnect)
     for c in ctrl.commands:
