@@ -22,7 +22,7 @@ from .. import validation
 from ..io import atomic_write_text
 from ..progress import progress_bar
 from .engines import make_engine
-from .flights import fly_items, warm_up
+from .flights import CampaignSetup, fly_items, warm_up
 from .spec import CampaignSpec, code_version
 from .storage import CampaignStore, load_rows
 
@@ -97,6 +97,8 @@ def run_campaign(spec: CampaignSpec, out, engine="auto", workers: int | None = N
     validation.number("flush_seconds", flush_seconds, 0.0, unit="s")
     validation.size_limit("runs", spec.runs, validation.integer("max_runs", max_runs, 1),
                           "--max-runs")  # fmt: skip
+    if spec.controller is not None:  # refused before anything flies or is written
+        CampaignSetup(spec).preflight()
     out = Path(out)
     t0 = time.perf_counter()
     timing = {"engine": None, "workers": 0, "warm_up_s": 0.0}

@@ -45,6 +45,7 @@ from scipy.optimize import root
 from ..analysis.study import free_and_fixed
 from ..analysis.trim import TrimError, trim_state
 from ..control import with_wing_damping
+from ..control.block import CONTROLLER_CASE
 from ..core.rhs import OUTPUTS
 from ..environment.turbulence import Dryden, dryden_ned_core
 from ..errors import FreewingError
@@ -113,7 +114,8 @@ class CampaignSetup:
         for case, wing in spec.variants:
             if wing == "free":
                 self.flights[case, wing] = _flight(sc.model, sc.x0, sc.inputs,
-                                                   sc.controllers(case), sc.g_level)
+                                                   sc.controllers(case, spec.controller),
+                                                   sc.g_level)  # fmt: skip
                 continue
             if fixed is None:
                 fixed = _fixed_entry(FreeWing(ac, thrust_cancels_drag=True).fixed_wing(
@@ -216,7 +218,7 @@ class CampaignSetup:
             return rows
         p0, n_runs = preps[0], len(ok)
         n = p0.n_steps + 1
-        T, Y = np.empty((n_runs, n)), np.empty((n_runs, n, loop.N_AUG))
+        T, Y = np.empty((n_runs, n)), np.empty((n_runs, n, p0.y0.size))
         D, C = np.empty((n_runs, n, 14)), np.empty((n_runs, n, loop.N_C))
         Out = np.empty((n_runs, n, len(OUTPUTS)))
         kept, reasons = np.zeros(n_runs, np.int64), np.zeros(n_runs, np.int64)
@@ -237,6 +239,15 @@ class CampaignSetup:
             except Exception as exc:
                 rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"
         return rows
+
+    def preflight(self) -> None:
+        """Set up (but do not fly) the state-space controller's case, if any: a controller
+        unstable in the loop at the start is refused before anything runs
+        (:class:`freewing.control.ControllerUnstableError`)."""
+        f = self.flights.get((CONTROLLER_CASE, "free"))
+        if f is not None:
+            prepare(f.model, f.x0, self.spec.t_final, self.spec.dt, f.controllers, f.inputs,
+                    method="rk4")
 
     def _dryden(self, seed) -> np.ndarray:
         """The run's Dryden record, ``self.turbulence.sample(t_final, gust_dt, seed)`` (its

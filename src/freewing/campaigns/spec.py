@@ -29,6 +29,8 @@ import numpy as np
 from .. import validation
 from ..errors import ConfigError
 from ..model import STATE_NAMES
+from ..control.block import CONTROLLER_CASE
+from ..control.statespace import load_controller
 from ..scenarios.reduced_g import CASES, scenario_g
 from ..simulation import DEFAULT_DT
 
@@ -37,7 +39,8 @@ SCENARIOS: tuple[str, ...] = ("zero-g", "partial-g", "level")
 #: a level-flight record long enough for variance estimates.
 DEFAULT_T_FINAL = {"zero-g": 30.0, "partial-g": 30.0, "level": 60.0}
 #: The loops a locked wing can fly for each free-wing case (no hinge, no n_z loop).
-FIXED_COUNTERPART = {"none": "none", "alpha": "alpha", "alpha+nz": "alpha"}
+FIXED_COUNTERPART = {"none": "none", "alpha": "alpha", "alpha+nz": "alpha",
+                     CONTROLLER_CASE: "alpha"}
 #: Packages whose code does not change a run's numbers (left out of the code version).
 _NOT_IN_RESULTS = ("cli", "report", "design")
 _CAMPAIGN_RESULT_MODULES = ("spec.py", "flights.py")
@@ -92,7 +95,10 @@ class CampaignSpec:
     exact_servo=True)``); transient: level
     flight's discarded start (s); tolerance: settling band (g); airspeed (m/s) and altitude (m)
     of the trim; series_dt: spacing (s) of the decimated time series kept per run (None =
-    none); aircraft: a :class:`freewing.config.Aircraft` (None = the reference).
+    none); aircraft: a :class:`freewing.config.Aircraft` (None = the reference);
+    controller: a :class:`freewing.control.StateSpaceController` (or its file) for that
+    aircraft, flown as the extra case :data:`~freewing.control.block.CONTROLLER_CASE` on the
+    same seeds (its content hash enters the campaign's key).
     """
 
     scenario: str = "zero-g"
@@ -115,6 +121,7 @@ class CampaignSpec:
     dispersions: tuple[tuple[str, float], ...] = ()
     series_dt: float | None = None
     aircraft: object = field(default=None, repr=False)
+    controller: object = field(default=None, repr=False)
 
     def __post_init__(self):
         from ..config import Aircraft
@@ -132,11 +139,14 @@ class CampaignSpec:
         put(self, "runs", validation.integer("runs", self.runs, 1))
         put(self, "seed", validation.seed(self.seed))
         cases = (self.cases,) if isinstance(self.cases, str) else tuple(self.cases)
-        unknown = [c for c in cases if c not in CASES]
+        known = CASES + ((CONTROLLER_CASE,) if self.controller is not None else ())
+        unknown = [c for c in cases if c not in known]
         if unknown or not cases:
             raise ConfigError(f"control case(s) {unknown or cases} unknown: expected some of "
-                              f"{', '.join(CASES)}")  # fmt: skip
-        put(self, "cases", tuple(c for c in CASES if c in cases))
+                              f"{', '.join(known)}")  # fmt: skip
+        if self.controller is not None:
+            cases = (*cases, CONTROLLER_CASE)
+        put(self, "cases", tuple(c for c in known if c in cases))
         put(self, "t_final", _number("t_final", DEFAULT_T_FINAL[self.scenario]
                                      if self.t_final is None else self.t_final, 0.0,
                                      strict=True))  # fmt: skip
@@ -171,6 +181,7 @@ class CampaignSpec:
             put(self, "aircraft", Aircraft.reference())
         elif not isinstance(self.aircraft, Aircraft):
             raise ConfigError(f"aircraft must be a freewing Aircraft, got {type(self.aircraft)}")
+        put(self, "controller", load_controller(self.controller, self.aircraft))
 
     # ------------------------------------------------------------------------ the runs
     @property
@@ -202,10 +213,13 @@ class CampaignSpec:
         """Everything that determines a run's result (not ``runs``), JSON-ready; the aircraft
         as its content hash."""
         d = {f.name: getattr(self, f.name) for f in fields(self)
-             if f.name not in ("runs", "aircraft")}  # fmt: skip
+             if f.name not in ("runs", "aircraft", "controller")}  # fmt: skip
         d["cases"] = list(self.cases)
         d["dispersions"] = [list(p) for p in self.dispersions]
         d["aircraft"] = self.aircraft.content_hash()
+        if self.controller is not None:  # only then: the keys of campaigns without stay put
+            d["controller"] = {"name": self.controller.name,
+                               "hash": self.controller.content_hash()}
         return d
 
     def key(self) -> str:

@@ -86,7 +86,9 @@ class WeatherSpec:
     mission: the :class:`~freewing.scenarios.mission.MissionSpec` flown (its sigma and seed
     are set per run; its control is replaced by each of ``cases``); sigmas: m/s; runs: per
     sigma and case; seed: root seed; threshold_s: the time within +-tolerance (g) a run must
-    give to deliver; level: the probability the facility must reach (0.95).
+    give to deliver; level: the probability the facility must reach (0.95); controller: a
+    :class:`freewing.control.StateSpaceController` (or its file) for the mission's aircraft,
+    flown as the extra case "controller" on the same seeds (its content hash enters the key).
     """
 
     mission: MissionSpec = field(default_factory=lambda: MissionSpec(
@@ -99,11 +101,16 @@ class WeatherSpec:
     threshold_s: float = 10.0
     tolerance: float = 0.01
     level: float = 0.95
+    controller: object = field(default=None, repr=False)
 
     def __post_init__(self):
+        from ..control.block import CONTROLLER_CASE
+        from ..control.statespace import load_controller
+
         put = object.__setattr__
         if not isinstance(self.mission, MissionSpec):
             raise ConfigError(f"mission must be a MissionSpec, got {type(self.mission)}")
+        put(self, "controller", load_controller(self.controller, self.mission.aircraft))
         sig = tuple(float(s) for s in np.atleast_1d(self.sigmas))
         if not sig or any(not (math.isfinite(s) and s >= 0.0) for s in sig):
             raise ConfigError(f"sigmas = {self.sigmas!r} must be finite values >= 0 m/s")
@@ -115,11 +122,14 @@ class WeatherSpec:
         put(self, "runs", int(self.runs))
         put(self, "seed", int(self.seed))
         cases = (self.cases,) if isinstance(self.cases, str) else tuple(self.cases)
-        bad = [c for c in cases if c not in CONTROLS]
+        known = CONTROLS + ((CONTROLLER_CASE,) if self.controller is not None else ())
+        bad = [c for c in cases if c not in known]
         if bad or not cases:
             raise ConfigError(f"case(s) {bad or cases} unknown: expected some of "
-                              f"{', '.join(CONTROLS)}")  # fmt: skip
-        put(self, "cases", tuple(c for c in CONTROLS if c in cases))
+                              f"{', '.join(known)}")  # fmt: skip
+        if self.controller is not None:
+            cases = (*cases, CONTROLLER_CASE)
+        put(self, "cases", tuple(c for c in known if c in cases))
         if self.tolerance not in (0.01, 0.05):
             raise ConfigError(f"tolerance = {self.tolerance!r} g must be 0.01 or 0.05 (the bands "
                               "the mission metrics measure)")  # fmt: skip
@@ -133,8 +143,17 @@ class WeatherSpec:
         """Check every case's mission before anything flies (ConfigError)."""
         for case in self.cases:
             self.mission_of(case, 0.0, 0).check()
+        if self.controller is not None:  # refused before anything flies or is written
+            from ..scenarios.mission_flight import MissionSetup
+
+            MissionSetup.build(self.mission_of("controller", 0.0, 0)).preflight()
 
     def mission_of(self, case: str, sigma: float, seed: int) -> MissionSpec:
+        """The mission of ``case`` (the controller's case: alpha + n_z loops on the channels
+        the state-space controller leaves, the controller on the rest)."""
+        if case == "controller" and self.controller is not None:
+            return self.mission.replace(control="alpha+nz", controller=self.controller,
+                                        sigma=float(sigma), seed=int(seed))  # fmt: skip
         return self.mission.replace(control=case, sigma=float(sigma), seed=int(seed))
 
     def seeds(self) -> list[int]:
@@ -154,8 +173,11 @@ class WeatherSpec:
     def arguments(self) -> dict:
         """What determines the rows (not ``runs``: more runs extend a campaign)."""
         d = {f.name: getattr(self, f.name) for f in fields(self)
-             if f.name not in ("runs", "mission")}  # fmt: skip
+             if f.name not in ("runs", "mission", "controller")}  # fmt: skip
         d["mission"] = self.mission.as_dict()
+        if self.controller is not None:  # only then: the keys of campaigns without stay put
+            d["controller"] = {"name": self.controller.name,
+                               "hash": self.controller.content_hash()}
         d["sigmas"], d["cases"] = list(self.sigmas), list(self.cases)
         return d
 

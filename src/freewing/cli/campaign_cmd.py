@@ -11,7 +11,15 @@ from ..errors import ConfigError
 from ..report.markup import NOISE_FLOOR
 from ..validation import MAX_RUNS
 from .app import app
-from .common import CONFIG_OPTION, console, load_aircraft, out_option, print_json, writable_folder
+from .common import (
+    CONFIG_OPTION,
+    CONTROLLER_OPTION,
+    console,
+    load_aircraft,
+    out_option,
+    print_json,
+    writable_folder,
+)
 
 #: Columns of the text table: metric, format.
 _SHOWN = {"reduced-g": (("rms_deviation_late_g", "{:.4f}"), ("peak_deviation_late_g", "{:.4f}"),
@@ -97,6 +105,7 @@ def montecarlo(
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar with "
                                   "ETA on stderr."),
     json_out: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Monte Carlo campaign: N turbulence realisations of a scenario, per control case (and
     locked wing), streamed to Parquet in --out; metric distributions with confidence
@@ -122,7 +131,7 @@ def montecarlo(
                         transient=transient,
                         tolerance=tolerance, damping_factor=damping_factor,
                         dispersions=_dispersions(disperse), series_dt=series_dt,
-                        aircraft=load_aircraft(config))  # fmt: skip
+                        aircraft=load_aircraft(config), controller=controller)  # fmt: skip
     res = run_campaign(spec, folder, engine=_engine(scheduler, local_cluster, serial,
                                                     processes),
                        workers=workers, scheduler=scheduler, batch=batch,

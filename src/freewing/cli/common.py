@@ -25,6 +25,11 @@ def checked_config(config: Path | None) -> Path | None:
     return config
 
 
+CONTROLLER_OPTION = typer.Option(
+    None, "--controller", help="State-space controller file (controller.json of `freewing "
+    "control design`) for this aircraft, flown with its sensors and actuators beside the "
+    "paper's cases (refused if designed for another aircraft or unstable at the start).",
+)  # fmt: skip
 CONFIG_OPTION = typer.Option(
     None, "--config", help="Aircraft TOML file (default: the shipped reference aircraft).",
     callback=checked_config, is_eager=True,

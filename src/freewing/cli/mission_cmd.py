@@ -10,7 +10,14 @@ import typer
 
 from ..errors import ConfigError
 from .app import app
-from .common import CONFIG_OPTION, JSON_OPTION, console, load_aircraft, print_json
+from .common import (
+    CONFIG_OPTION,
+    CONTROLLER_OPTION,
+    JSON_OPTION,
+    console,
+    load_aircraft,
+    print_json,
+)
 
 mission_app = typer.Typer(
     help="Whole reduced-g missions: level flight, pull-up, injection, arc, pull-out, recovery "
@@ -81,6 +88,7 @@ def mission(
     out: Path = typer.Option(Path("."), "--out", help="Folder for the PNG figures."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures."),
     json_out: bool = JSON_OPTION,
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Fly one whole mission on the full nonlinear model and report every phase, what ended
     it, and the payload metrics [s, g, m, m/s, Pa]."""
@@ -91,11 +99,12 @@ def mission(
 
     spec = _spec(config, target_g=target, n_pull=n_pull, gamma_entry_deg=gamma_entry_deg,
                  gamma_exit_deg=gamma_exit_deg, airspeed=airspeed, altitude=altitude,
-                 control=control, floor=floor, jerk=jerk, sigma=sigma, seed=seed)
+                 control=control, floor=floor, jerk=jerk, sigma=sigma, seed=seed,
+                 controller=controller)
     res = fly(spec)
     others = {}
     if twin and control != "fixed":
-        others["fixed wing"] = fly(spec.replace(control="fixed"))
+        others["fixed wing"] = fly(spec.replace(control="fixed", controller=None))
     paths = []
     if figures:
         if not out.is_dir():
@@ -115,7 +124,9 @@ def _print_run(res, others, paths):
     from rich.table import Table
 
     con = console()
-    t = Table(title=f"Mission ({res.spec.control}, target {res.spec.target_g:g} g): "
+    name = res.spec.control if res.spec.controller is None else (
+        f"controller {res.spec.controller.name!r}")  # fmt: skip
+    t = Table(title=f"Mission ({name}, target {res.spec.target_g:g} g): "
                     f"{res.end_reason}")  # fmt: skip
     for col in ("phase", "start [s]", "end [s]", "ended by", "n_z range [g]"):
         t.add_column(col)
@@ -123,7 +134,7 @@ def _print_run(res, others, paths):
         t.add_row(p["phase"], f"{p['start_s']:.2f}", f"{p['end_s']:.2f}", p["ended_by"],
                   f"{p['min_n_z_g']:.3f} .. {p['max_n_z_g']:.3f}")  # fmt: skip
     con.print(t)
-    runs = {res.spec.control: res, **{k: r for k, r in others.items()}}
+    runs = {name: res, **{k: r for k, r in others.items()}}
     m = Table(title="Payload metrics")
     m.add_column("metric")
     for k in runs:
@@ -158,6 +169,7 @@ def plan_cmd(
     jerk: float = JERK,
     out: Path = typer.Option(Path("."), "--out", help="Folder for plan.png and plan.csv."),
     json_out: bool = JSON_OPTION,
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
     mission), the ballistic bound beside it, and the best plan within the limits."""
@@ -168,7 +180,7 @@ def plan_cmd(
     from ..scenarios.mission_plan import plan
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
-                 floor=floor, jerk=jerk)
+                 floor=floor, jerk=jerk, controller=controller)
     if not out.is_dir():
         raise ConfigError(f"--out {out}: folder does not exist")
     result = plan(base, _floats(speeds, "--speeds"), _floats(angles_deg, "--angles-deg"))
@@ -229,6 +241,7 @@ def weather_cmd(
                                        "available cores)."),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
     json_out: bool = JSON_OPTION,
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Weather availability: P(>= T s within the band) against sigma for the free wing in its
     three control cases and the fixed-wing twin, with 95 % intervals, and the largest sigma at
@@ -249,7 +262,7 @@ def weather_cmd(
                           recovery_time=1.0)  # fmt: skip
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigmas"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
-                       tolerance=tolerance)  # fmt: skip
+                       tolerance=tolerance, controller=controller)  # fmt: skip
     res = run_weather(spec, out or Path("mission-weather"), engine=engine, workers=workers,
                       scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
     if json_out:

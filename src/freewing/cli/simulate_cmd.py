@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from .app import app
-from .common import CONFIG_OPTION, out_option, table, writable_folder
+from .common import CONFIG_OPTION, CONTROLLER_OPTION, out_option, table, writable_folder
 from .common import console as make_console
 
 #: Keys of each object printed by ``--json`` (units in the names; m_s: m/s).
@@ -32,13 +32,15 @@ def simulate(
                                   "the current folder, none with --json."),
     full_rate: bool = typer.Option(False, "--full-rate", help="Keep every integration step "
                                    "(800 Hz) in the Parquet files (about 16 times larger)."),
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Fly the paper's reduced-gravity trajectory uncontrolled, with alpha control and with
-    alpha + n_z control (sec. IV.B); print the micro-g metrics and write the figure."""
-    run(scenario, g, config, t_final, json_out, out, full_rate)
+    alpha + n_z control (sec. IV.B), and with --controller the state-space controller (case
+    "controller"); print the micro-g metrics and write the figure."""
+    run(scenario, g, config, t_final, json_out, out, full_rate, controller)
 
 
-def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
+def run(scenario, g, config, t_final, json_out, out, full_rate=False, controller=None) -> None:
     from ..plotting import save
     from ..scenarios import reduced_g_figure, run_cases
     from ..scenarios.metrics import QUASI_STEADY_WINDOW
@@ -54,7 +56,13 @@ def run(scenario, g, config, t_final, json_out, out, full_rate=False) -> None:
     g_level = scenario_g(scenario, g)
     number("--t-final", t_final, 0.0, MAX_T_FINAL, low_open=True, unit="s")
     aircraft = load_aircraft(config) if config is not None else None
-    results = run_cases(scenario, aircraft=aircraft, g=g_level, t_final=t_final)
+    if controller is not None:
+        from ..control.statespace import StateSpaceController
+
+        aircraft = aircraft or load_aircraft(None)
+        controller = StateSpaceController.from_file(controller, aircraft)
+    results = run_cases(scenario, aircraft=aircraft, g=g_level, t_final=t_final,
+                        controller=controller)  # fmt: skip
     written = []
     if out is not None:
         stem = f"{scenario}-{g_level:g}g"

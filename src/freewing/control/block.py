@@ -50,7 +50,9 @@ from numba import njit
 
 from ..core.eom import stack_empty
 from ..core.rhs import G0, specific_force
-from .statespace import COMMANDS, MEASUREMENTS, StateSpaceController
+from .controllers import AlphaController, NzController
+from .lateral import SideForceController, WingsLevelController
+from .statespace import MEASUREMENTS, StateSpaceController
 
 _jit = njit(cache=True)
 
@@ -71,6 +73,21 @@ COMMAND_SLOT = {"elevator": 0, "thrust": 1, "hinge_moment": 2, "aileron": 9, "ru
 STATES_PER_COMMAND = 3
 _NX, _NY, _NZ, _ALPHA, _BETA, _V, _WG = (MEASUREMENTS.index(k) for k in (
     "n_x", "n_y", "n_z", "alpha", "beta", "airspeed", "w_gust_probe"))  # fmt: skip
+
+
+#: The channel each paper loop flies.
+PAPER_CHANNEL = {AlphaController: "elevator", NzController: "hinge_moment",
+                 SideForceController: "rudder", WingsLevelController: "aileron"}
+#: The control case of scenarios, campaigns and weather campaigns that flies a state-space
+#: controller (beside the paper's cases, on the same seeds).
+CONTROLLER_CASE = "controller"
+
+
+def with_block(controllers: tuple, block: StateSpaceController) -> tuple:
+    """The paper loops of ``controllers`` that fly a channel ``block`` does not command, then
+    ``block``: what a run with a state-space controller flies."""
+    kept = tuple(c for c in controllers if PAPER_CHANNEL[type(c)] not in block.commands)
+    return (*kept, block)
 
 
 def _get(obj, path, default):

@@ -14,6 +14,7 @@ import numpy as np
 from ..aerodynamics.parameters import AERO_INDEX
 from ..analysis.trim import trim
 from ..control import AlphaController, NzController, with_wing_damping
+from ..control.block import with_block
 from ..control.lateral import SideForceController, WingsLevelController
 from ..control.nz_elevator import NzElevatorController
 from ..core.rhs import OUTPUTS
@@ -190,6 +191,15 @@ class MissionSetup:
         rec = turb.sample(s.max_time + 1.0, s.gust_dt, s.seed if seed is None else seed)
         return np.ascontiguousarray(rec)
 
+    def preflight(self) -> None:
+        """Set up (but do not fly) the mission in calm air: a state-space controller that is
+        unstable in the loop at the start is refused here
+        (:class:`freewing.control.ControllerUnstableError`)."""
+        s = self.spec
+        prepare(self.model, self.y0[:14], s.max_time, s.sample_dt, self.controllers,
+                self.inputs, None, None, s.gust_dt, self.tail_delay, s.method,
+                maneuver=(self.fw, self.sp, mv.initial_state(self.sp, 0)))  # fmt: skip
+
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
         """Fly the mission (turbulence of ``seed``, default the spec's). ``start``: "level"
         (the whole mission) or "arc" (start in the arc from ``y0`` (14,) or longer, e.g. an
@@ -237,17 +247,6 @@ class MissionSetup:
             outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
             extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
             end_reason=end, trim=self.trim)  # fmt: skip
-
-
-_CHANNEL = {AlphaController: "elevator", NzController: "hinge_moment",
-            SideForceController: "rudder", WingsLevelController: "aileron"}
-
-
-def with_block(controllers: tuple, block) -> tuple:
-    """The paper loops that fly a channel the state-space controller ``block`` does not
-    command, then the block."""
-    kept = tuple(c for c in controllers if _CHANNEL[type(c)] not in block.commands)
-    return (*kept, block)
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:

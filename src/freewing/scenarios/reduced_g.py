@@ -28,6 +28,8 @@ import numpy as np
 from ..analysis.trim import trim
 from ..config import Aircraft
 from ..control import AlphaController, NzController, with_wing_damping
+from ..control.block import CONTROLLER_CASE, with_block
+from ..control.statespace import load_controller
 from ..errors import ConfigError
 from ..model import FreeWing, Inputs
 from ..simulation import simulate
@@ -72,8 +74,15 @@ class ReducedG:
     altitude: float
     alpha_measurement: str = "inertial"
 
-    def controllers(self, case: str) -> tuple:
-        """The controllers of a case of :data:`CASES`."""
+    def controllers(self, case: str, block=None) -> tuple:
+        """The controllers of a case of :data:`CASES`, or of the case
+        :data:`freewing.control.block.CONTROLLER_CASE` with the state-space controller
+        ``block``: the alpha + n_z loops on the channels it leaves, then the block holding
+        this set-up's g-level."""
+        if case == CONTROLLER_CASE:
+            if block is None:
+                raise ConfigError(f"control {case!r} needs a state-space controller")
+            return with_block(self.controllers("alpha+nz"), block.with_set_point(self.g_level))
         if case not in CASES:
             raise ConfigError(f"control {case!r} is unknown: expected one of {', '.join(CASES)}")
         alpha = ((AlphaController(alpha_ref=0.0, measurement=self.alpha_measurement),)
@@ -105,16 +114,20 @@ def setup(name: str = "zero-g", aircraft: Aircraft | None = None, g: float | Non
 def run_scenario(name: str = "zero-g", aircraft: Aircraft | None = None, control: str = "none",
                  g: float | None = None, t_final: float = 30.0, dt: float | None = None,
                  method: str = "dopri5", tolerance: float = 0.01, gust=None, seed=None,
-                 rtol: float | None = None, max_steps: int | None = None, **setup_options):
+                 rtol: float | None = None, max_steps: int | None = None, controller=None,
+                 **setup_options):
     """Fly one case of a scenario and return its SimulationResult with ``.metrics``
     (:func:`freewing.scenarios.metrics.reduced_g_metrics` plus case, scenario and the trim).
     ``setup_options``: damping_factor, payload, initial_s, airspeed, altitude,
     alpha_measurement of :func:`setup`;
     gust / seed, dt (sample spacing), method, rtol (accuracy) and max_steps as in
     :func:`freewing.simulation.simulate` (defaults: error-controlled "dopri5" at its default
-    accuracy, samples every 0.01 s)."""
+    accuracy, samples every 0.01 s). control :data:`~freewing.control.block.CONTROLLER_CASE`
+    flies ``controller`` (a :class:`freewing.control.StateSpaceController` or its file)."""
     sc = _cached_setup(name, aircraft, g, setup_options)
-    res = simulate(sc.model, sc.x0, t_final, dt=dt, controllers=sc.controllers(control),
+    controller = load_controller(controller, sc.model.aircraft)
+    res = simulate(sc.model, sc.x0, t_final, dt=dt,
+                   controllers=sc.controllers(control, controller),
                    inputs=sc.inputs, gust=gust, seed=seed, method=method, rtol=rtol,
                    max_steps=max_steps)  # fmt: skip
     res.metrics = {"scenario": name, "case": control, "theta0": sc.theta0,
@@ -145,6 +158,10 @@ def _cached_setup(name, aircraft, g, options) -> ReducedG:
     return _SETUPS[key]
 
 
-def run_cases(name: str = "zero-g", cases=CASES, **options) -> dict:
-    """{case: SimulationResult} for the cases of a scenario (options of :func:`run_scenario`)."""
-    return {case: run_scenario(name, control=case, **options) for case in cases}
+def run_cases(name: str = "zero-g", cases=CASES, controller=None, **options) -> dict:
+    """{case: SimulationResult} for the cases of a scenario (options of :func:`run_scenario`);
+    with ``controller`` also the case :data:`~freewing.control.block.CONTROLLER_CASE`."""
+    if controller is not None:
+        cases = (*cases, CONTROLLER_CASE)
+    return {case: run_scenario(name, control=case, controller=controller, **options)
+            for case in cases}  # fmt: skip

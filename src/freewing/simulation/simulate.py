@@ -263,10 +263,10 @@ def block_state0(cfg, y0) -> np.ndarray:
 
 
 #: Largest growth rate (1/s) of the linearised closed loop at the start that a controller may
-#: leave: a mode that doubles in 10 minutes (ln 2 / 600 s) is as good as neutral over any run
-#: the toolkit flies (the longest mission lasts 240 s), which also tolerates the altitude
-#: mode's +-1e-4 1/s of the ISA density gradient and the numerical Jacobian's noise.
-UNSTABLE_RATE = math.log(2.0) / 600.0
+#: leave: a time to double of 55 s, the least that MIL-F-8785C (sec. 3.2.1.2, Level 3) accepts
+#: for the slowest (phugoid) mode; a zero-g arc lasts 10-20 s. It also tolerates the numerical
+#: Jacobian's noise and the altitude mode of the ISA density gradient.
+UNSTABLE_RATE = math.log(2.0) / 55.0
 
 
 def closed_loop_jacobian(cfg, y0, t: float = 0.0) -> np.ndarray:
@@ -290,8 +290,11 @@ def closed_loop_jacobian(cfg, y0, t: float = 0.0) -> np.ndarray:
 
 def check_block_stability(cfg, y0, name: str = "controller") -> np.ndarray:
     """The eigenvalues of :func:`closed_loop_jacobian` at the start in calm air (the gust record
-    dropped); raises :class:`~freewing.control.ControllerUnstableError` naming the controller
-    and the worst eigenvalue if one grows faster than :data:`UNSTABLE_RATE`."""
+    dropped) with the flight path levelled (theta = atan2(w, u), phi = 0: the start's
+    airspeed, incidence, rates and wing; the frozen-time Jacobian of a climbing or diving
+    reduced-g path carries the path's own divergence g sin(gamma) / V, which no controller of
+    n_z removes); raises :class:`~freewing.control.ControllerUnstableError` naming the
+    controller and the worst eigenvalue if one grows faster than :data:`UNSTABLE_RATE`."""
     from ..control.statespace import ControllerUnstableError
 
     calm = list(cfg)  # the run's mutable arrays copied, the gust record dropped
@@ -299,7 +302,9 @@ def check_block_stability(cfg, y0, name: str = "controller") -> np.ndarray:
         calm[i] = cfg[i].copy()
     calm[2] = np.zeros((0, 3))
     calm = tuple(calm)
-    J = closed_loop_jacobian(calm, y0)
+    level = y0.copy()
+    level[3], level[4] = 0.0, math.atan2(y0[9], y0[7])
+    J = closed_loop_jacobian(calm, level)
     if not np.all(np.isfinite(J)):
         raise ControllerUnstableError(f"controller {name!r}: the closed loop cannot be "
                                       f"linearised at the start (non-finite derivatives)")
