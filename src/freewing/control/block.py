@@ -52,7 +52,7 @@ from ..core.eom import stack_empty
 from ..core.rhs import G0, specific_force
 from .controllers import AlphaController, NzController
 from .lateral import SideForceController, WingsLevelController
-from .statespace import MEASUREMENTS, StateSpaceController
+from .statespace import MEASUREMENTS, StateSpaceController, fingerprint
 
 _jit = njit(cache=True)
 
@@ -206,8 +206,24 @@ def probe_lead(aircraft, airspeed: float) -> float:
     return max(probe[0] - (aircraft.hinge.position[0] + wing_ac), 0.0) / airspeed
 
 
+_PACKED: dict = {}
+
+
 def pack(ctrl: StateSpaceController, aircraft, payload, probe_lead: float,
          offset: int) -> np.ndarray:
+    """:func:`pack_block`, kept for the last few argument sets of this process (a campaign
+    packs the same controller for every run; the anti-windup gains cost LQR solutions)."""
+    key = (ctrl.content_hash(), fingerprint(aircraft), tuple(np.asarray(payload, float)),
+           float(probe_lead), int(offset))  # fmt: skip
+    if key not in _PACKED:
+        if len(_PACKED) >= 8:
+            _PACKED.clear()
+        _PACKED[key] = pack_block(ctrl, aircraft, payload, probe_lead, offset)
+    return _PACKED[key].copy()
+
+
+def pack_block(ctrl: StateSpaceController, aircraft, payload, probe_lead: float,
+               offset: int) -> np.ndarray:
     """The packed block (layout: :data:`HEADER`, measurement codes, command codes, sensor
     bandwidths, actuator parameters (:data:`N_ACT` per command), the airspeed grid, the n_set
     grid, the nodes (:func:`node_size`, airspeed-major)). payload: the model's payload point

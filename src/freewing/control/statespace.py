@@ -318,14 +318,16 @@ class StateSpaceController:
 
     def content_hash(self) -> str:
         """Hex sha256 of the canonical JSON form (sorted keys, compact): the controller's
-        identity, e.g. in a campaign store's key."""
-        dump = json.dumps(json_safe(self.as_dict()), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(dump.encode()).hexdigest()
+        identity, e.g. in a campaign store's key (computed once: the object is frozen)."""
+        if "_hash" not in self.__dict__:
+            dump = json.dumps(json_safe(self.as_dict()), sort_keys=True, separators=(",", ":"))
+            object.__setattr__(self, "_hash", hashlib.sha256(dump.encode()).hexdigest())
+        return self.__dict__["_hash"]
 
     def check_aircraft(self, aircraft, aero_model: str | None = None) -> None:
         """Raise :class:`ControllerMismatchError` unless ``aircraft`` has the fingerprint this
         controller was designed for (and, if given, ``aero_model`` is its reading)."""
-        fp = aircraft.content_hash()
+        fp = fingerprint(aircraft)
         if fp != self.aircraft_fingerprint:
             raise ControllerMismatchError(
                 f"controller {self.name!r} was designed for aircraft {self.aircraft_name!r} "
@@ -448,6 +450,21 @@ class StateSpaceController:
                    commands=first.commands, points=points, aircraft_name=first.aircraft_name,
                    aircraft_fingerprint=first.aircraft_fingerprint,
                    aero_model=first.aero_model, meta=meta)  # fmt: skip
+
+
+_FINGERPRINTS: dict = {}
+
+
+def fingerprint(aircraft) -> str:
+    """``aircraft.content_hash()``, kept for the last few aircraft objects of this process (a
+    campaign checks the same aircraft for every run; the object is kept with its hash, so its
+    id is not reused while cached)."""
+    hit = _FINGERPRINTS.get(id(aircraft))
+    if hit is None or hit[0] is not aircraft:
+        if len(_FINGERPRINTS) >= 8:
+            _FINGERPRINTS.clear()
+        hit = _FINGERPRINTS[id(aircraft)] = (aircraft, aircraft.content_hash())
+    return hit[1]
 
 
 def measurements_at_trim(model, aircraft, trim, names) -> dict[str, float]:

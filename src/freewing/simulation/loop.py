@@ -439,6 +439,27 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
 
 
 @_jit
+def jacobian(t, y, cfg, J):
+    """J (n, n) = d y'/d y of :func:`augmented_rhs` at (t, y) by central differences, steps
+    1e-6 (1 + |y_i|) (truncation O(h^2), about 1e-9 relative for this smooth model)."""
+    n = y.shape[0]
+    yp = y.copy()
+    f1, f2 = np.empty(n), np.empty(n)
+    ctrl = np.empty(N_CTRL)
+    diag = np.zeros(N_DIAG)
+    out = np.empty(N_OUT)
+    for i in range(n):
+        h = 1e-6 * (1.0 + abs(y[i]))
+        yp[i] = y[i] + h
+        augmented_rhs(t, yp, cfg, f1, ctrl, diag, out)
+        yp[i] = y[i] - h
+        augmented_rhs(t, yp, cfg, f2, ctrl, diag, out)
+        yp[i] = y[i]
+        for k in range(n):
+            J[k, i] = (f1[k] - f2[k]) / (2.0 * h)
+
+
+@_jit
 def margins_at(t, y, cfg, ev, m):
     """The end margins (:func:`end_margins`) at (t, y); for the adaptive path's events."""
     dy = np.empty(y.shape[0])

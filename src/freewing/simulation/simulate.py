@@ -270,21 +270,11 @@ UNSTABLE_RATE = math.log(2.0) / 55.0
 
 
 def closed_loop_jacobian(cfg, y0, t: float = 0.0) -> np.ndarray:
-    """d y'/d y of the compiled closed loop at (t, y0) by central differences (steps 1e-6
-    (1 + |y_i|)): the linearisation of exactly what flies, sensors, actuators and controllers
-    included."""
-    n = y0.size
-    J = np.empty((n, n))
-    f1, f2 = np.empty(n), np.empty(n)
-    scratch = (np.empty(loop.N_CTRL), np.zeros(N_DIAG), np.empty(len(OUTPUTS)))
-    for i in range(n):
-        h = 1e-6 * (1.0 + abs(y0[i]))
-        yp, ym = y0.copy(), y0.copy()
-        yp[i] += h
-        ym[i] -= h
-        loop.augmented_rhs(t, yp, cfg, f1, *scratch)
-        loop.augmented_rhs(t, ym, cfg, f2, *scratch)
-        J[:, i] = (f1 - f2) / (2.0 * h)
+    """d y'/d y of the compiled closed loop at (t, y0) by central differences
+    (:func:`freewing.simulation.loop.jacobian`): the linearisation of exactly what flies,
+    sensors, actuators and controllers included."""
+    J = np.empty((y0.size, y0.size))
+    loop.jacobian(t, np.ascontiguousarray(y0, dtype=np.float64), cfg, J)
     return J
 
 
