@@ -17,6 +17,7 @@ from .common import (
     load_aircraft,
     out_option,
     print_json,
+    results_folder,
     table,
 )
 
@@ -93,7 +94,7 @@ def modes(
     result = free_and_fixed_modes(load_aircraft(config), airspeed=airspeed, altitude=altitude)
     written = []
     if out is not None:
-        from ..report.figures import modes_figure, save
+        from ..rendering.figures import modes_figure, save
 
         written = save(modes_figure(result), out / "modes", ("png", "svg"))
     if json_out:
@@ -153,13 +154,13 @@ def step(
     t_final: float = typer.Option(30.0, "--t-final", help="Duration [s], > 0."),
     altitude: float = typer.Option(0.0, help="Trim altitude [m] (ISA)."),
     config: Path | None = CONFIG_OPTION,
-    out: Path = out_option(Path("."), "Folder for the figure (PNG and SVG)."),
+    out: Path = out_option(results_folder("step"), "Folder for the figure (PNG and SVG)."),
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Step response, free vs fixed wing, nonlinear with linear overlaid (paper Figs. 4, 5);
     the table: how far the nonlinear response departs from the linear one."""
     from ..analysis import step_responses
-    from ..report.figures import save, step_figure
+    from ..rendering.figures import save, step_figure
     from ..validation import MAX_T_FINAL, number
 
     name = "hinge_moment" if input is StepInput.hinge_moment else "elevator"
