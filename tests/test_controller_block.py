@@ -23,6 +23,8 @@ from freewing.control.statespace import (
     ControllerUnstableError,
     StateSpaceController,
 )
+from freewing.core.aero import N_DIAG
+from freewing.core.rhs import N_OUT
 from freewing.simulation import loop
 from freewing.simulation.simulate import prepare
 
@@ -167,3 +169,32 @@ def test_file_controller_flies_as_the_object(pi, tmp_path):
                     inputs=tr.inputs, method="rk4", dt=0.01, gust=np.array([[0.0, 0.0, 0.5]]))
     np.testing.assert_array_equal(a.states, b.states)
     np.testing.assert_array_equal(a.controller_states, b.controller_states)
+
+
+def test_scheduled_controller_interpolates_in_the_loop(pi):
+    """A controller scheduled on airspeed (120 and 180 m/s) and n_set (0 and 1 g), its output
+    held at the trim moment beside the paper's alpha loop: in the compiled loop its state rate
+    x' = -x + B(V, n) (q - q_trim(V, n)) equals the bilinear blend of the points
+    (:meth:`StateSpaceController.point_at`) at the airspeed and set-point of the instant."""
+    ac, model, tr, ctrl = pi
+    points = []
+    for v, n, k, qt in ((120.0, 0.0, 1.0, 0.01), (180.0, 0.0, 3.0, 0.03),
+                        (120.0, 1.0, 2.0, 0.0), (180.0, 1.0, 7.0, 0.02)):
+        points.append(fw.DesignPoint(v, n, 0.0, [[-1.0]], [[k]], [[0.0]], [[0.0]],
+                                     {"q": qt}, {"hinge_moment": tr.hinge_moment}))
+    sched = fw.StateSpaceController(name="scheduled", measurements=("q",),
+                                    commands=("hinge_moment",), points=tuple(points),
+                                    aircraft_name=ac.name,
+                                    aircraft_fingerprint=ac.content_hash())  # fmt: skip
+    for n_set in (1.0, 0.4):
+        run = prepare(model, tr.state, 1.0, inputs=tr.inputs,
+                      controllers=[fw.AlphaController(), sched.with_set_point(n_set)])
+        y = run.y0.copy()
+        y[11] = 0.05  # pitch rate, rad/s
+        dy = np.empty(y.size)
+        loop.augmented_rhs(0.0, y, run.cfg, dy, np.empty(loop.N_CTRL), np.zeros(N_DIAG),
+                           np.empty(N_OUT))  # fmt: skip
+        p = sched.point_at(tr.airspeed, n_set)
+        x = y[-1]
+        assert dy[-1] == pytest.approx(-x + p.B[0, 0] * (0.05 - p.measurement_trim["q"]),
+                                       rel=1e-12)  # fmt: skip

@@ -413,12 +413,9 @@ def block_rates(y, raw, airspeed, n_ref, m0, thrust_ff, cb, dyb, work):
         u[i] = 0.0
     # the four corners' weights; trims first (they enter e), then the matrices
     for corner in range(4):
-        iv = iv0 if corner % 2 == 0 else iv1
-        jn = in0 if corner < 2 else in1
-        wgt = (fv if corner % 2 else 1.0 - fv) * (fn if corner >= 2 else 1.0 - fn)
+        base, wgt = _corner(corner, iv0, iv1, fv, in0, in1, fn, nn, o_nodes, size)
         if wgt == 0.0:
             continue
-        base = o_nodes + size * (iv * nn + jn)
         for i in range(m):
             z[n + i] -= wgt * cb[base + (n + p) * (n + m) + i]
         for i in range(p):
@@ -427,12 +424,9 @@ def block_rates(y, raw, airspeed, n_ref, m0, thrust_ff, cb, dyb, work):
         if int(cb[o_mc + i]) == _NZ:
             z[n + i] -= shift
     for corner in range(4):
-        iv = iv0 if corner % 2 == 0 else iv1
-        jn = in0 if corner < 2 else in1
-        wgt = (fv if corner % 2 else 1.0 - fv) * (fn if corner >= 2 else 1.0 - fn)
+        base, wgt = _corner(corner, iv0, iv1, fv, in0, in1, fn, nn, o_nodes, size)
         if wgt == 0.0:
             continue
-        base = o_nodes + size * (iv * nn + jn)
         for r in range(n + p):
             acc = 0.0
             row = base + r * (n + m)
@@ -471,12 +465,10 @@ def block_rates(y, raw, airspeed, n_ref, m0, thrust_ff, cb, dyb, work):
         dyb[x0 - off + i] = u[i]
     if cb[5] != 0.0:  # observer-form anti-windup: + K_aw (sat(u) - u)
         for corner in range(4):
-            iv = iv0 if corner % 2 == 0 else iv1
-            jn = in0 if corner < 2 else in1
-            wgt = (fv if corner % 2 else 1.0 - fv) * (fn if corner >= 2 else 1.0 - fn)
+            base, wgt = _corner(corner, iv0, iv1, fv, in0, in1, fn, nn, o_nodes, size)
             if wgt == 0.0:
                 continue
-            base = o_nodes + size * (iv * nn + jn) + (n + p) * (n + m) + m + p
+            base += (n + p) * (n + m) + m + p
             for i in range(n):
                 acc = 0.0
                 for c in range(p):
@@ -489,12 +481,20 @@ def _trim_of(cb, o_nodes, size, n, m, p, c, iv0, iv1, fv, in0, in1, fn, nn):
     """The interpolated command trim of command c."""
     t = 0.0
     for corner in range(4):
-        iv = iv0 if corner % 2 == 0 else iv1
-        jn = in0 if corner < 2 else in1
-        wgt = (fv if corner % 2 else 1.0 - fv) * (fn if corner >= 2 else 1.0 - fn)
+        base, wgt = _corner(corner, iv0, iv1, fv, in0, in1, fn, nn, o_nodes, size)
         if wgt != 0.0:
-            t += wgt * cb[o_nodes + size * (iv * nn + jn) + (n + p) * (n + m) + m + c]
+            t += wgt * cb[base + (n + p) * (n + m) + m + c]
     return t
+
+
+@_jit
+def _corner(corner, iv0, iv1, fv, in0, in1, fn, nn, o_nodes, size):
+    """(offset of the node, bilinear weight) of corner 0..3 of the schedule cell: airspeed
+    index iv0 or iv1 (fraction fv), n_set index in0 or in1 (fraction fn)."""
+    iv = iv0 if corner % 2 == 0 else iv1
+    jn = in0 if corner < 2 else in1
+    wgt = (fv if corner % 2 else 1.0 - fv) * (fn if corner >= 2 else 1.0 - fn)
+    return o_nodes + size * (iv * nn + jn), wgt
 
 
 def scratch(cb: np.ndarray) -> np.ndarray:
