@@ -104,7 +104,7 @@ def test_nonlinear_sigma_nz_near_linear_prediction(pi):
     tail = SIM.prepare(model, tr.state, 1.0, inputs=tr.inputs).cfg[4]
     sigma_lin = _lyapunov_sigma_nz(ctrl, model, tr, turb, tail)
     assert sigma_nl == pytest.approx(sigma_lin, rel=0.10)
-    sat = [r.controller_states[-1, loop.N_AUG - 14 + 2] for r in res]
+    sat = [r.block_states[-1, 2] for r in res]  # the hinge moment's saturation clock
     assert max(sat) == 0.0  # no saturation at sigma = 1 m/s: the linear regime
 
 

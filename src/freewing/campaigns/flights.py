@@ -53,7 +53,7 @@ from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
 from ..scenarios.reduced_g import ReducedG, setup
 from ..simulation import loop, simulate
-from ..simulation.simulate import make_result, prepare, rk4_reason
+from ..simulation.simulate import core_states, make_result, prepare, rk4_reason
 from .spec import CampaignSpec, Item, code_version
 
 #: Reduced-g metrics kept per run (:func:`freewing.scenarios.reduced_g_metrics`; s, g, m, m/s).
@@ -234,7 +234,8 @@ class CampaignSetup:
                 reason = rk4_reason(k, int(reasons[r]), p.n_steps, p.max_steps)
                 stats = (max(k - 1, 0), 0, 4 * max(k - 1, 0) + 1)
                 res = make_result(T[r, :k], Y[r, :k], D[r, :k], C[r, :k], Out[r, :k], reason,
-                                  p.ev, "rk4", p.dt, stats)  # fmt: skip
+                                  p.ev, "rk4", p.dt, stats,
+                                  core_states(p.cfg, len(p.y0)))  # fmt: skip
                 self._fill(rows[it.key], it, res)
             except Exception as exc:
                 rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"

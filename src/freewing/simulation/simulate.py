@@ -128,7 +128,8 @@ def simulate(
     run = prepare(model, x0, t_final, dt, controllers, inputs, gust, seed, gust_dt, tail_delay,
                   method, end, max_steps)
     T, Y, D, C, Out, reason, stats = integrate(run, method, rtol, atol, exact_servo)
-    return make_result(T, Y, D, C, Out, reason, run.ev, method, run.dt, stats)
+    return make_result(T, Y, D, C, Out, reason, run.ev, method, run.dt, stats,
+                       core_states(run.cfg, len(run.y0)))
 
 
 def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
@@ -143,16 +144,16 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
     LOG = np.zeros((0, 3)) if LOG is None else LOG
     stats = np.zeros(3, np.int64)
     if method == "rk4":
-        T, Y, D, C, Out = _buffers(n_steps + 1, y0.size)
+        T, Y, D, C, Out = _buffers(n_steps + 1, len(y0))
         kept, reason = loop.rk4_run(y0, dt, min(n_steps, max_steps), cfg, ev, T, Y, D, C, Out,
                                     X, LOG, bool(exact_servo))  # fmt: skip
         reason = rk4_reason(kept, reason, n_steps, max_steps)
         stats[:] = max(kept - 1, 0), 0, 4 * max(kept - 1, 0) + 1
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
     elif method == "dopri5":
-        rt, at = _tolerances(rtol, atol, y0.size)
+        rt, at = _tolerances(rtol, atol, len(y0))
         at[cblock.saturation_states(cfg[16])] = 1e6  # clocks: not error-controlled
-        T, Y, D, C, Out = _buffers(n_steps + 1, y0.size)
+        T, Y, D, C, Out = _buffers(n_steps + 1, len(y0))
         kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
                                        D, C, Out, X, LOG, stats,
                                        exact_servo is None or bool(exact_servo))  # fmt: skip
@@ -163,14 +164,15 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
         rtol = 1e-10 if rtol is None else rtol
         atol = 1e-12 if atol is None else atol
         T, Y, reason = _adaptive(cfg, ev, y0, n_steps * dt, dt, rtol, atol, max_steps, stats)
-        _, _, D, C, Out = _buffers(len(T), y0.size)
+        _, _, D, C, Out = _buffers(len(T), len(y0))
         loop.evaluate_samples(T, Y, cfg, D, C, Out)
     return T, Y, D, C, Out, reason, stats
 
 
 class Prepared(NamedTuple):
     """A checked run, ready for the compiled loops: sample spacing dt (s), n_steps samples
-    after t = 0, augmented initial state y0 (N_AUG,), closed-loop configuration cfg
+    after t = 0, augmented initial state y0 (N_AUG,; N_AUG + N_LAG with the unsteady
+    reading's lag states last), closed-loop configuration cfg
     (:func:`freewing.simulation.loop.augmented_rhs`), end-condition vector ev, step budget."""
 
     dt: float
@@ -227,7 +229,8 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
     empty = np.zeros(0)
     fw, sp, sched = (empty, empty, empty) if maneuver is None else (
         np.array(a, dtype=np.float64) for a in maneuver)  # fmt: skip
-    y0 = np.concatenate([x0, _controller_state0(model, x0, alpha, nz, side, u_open, records)])
+    z0 = _controller_state0(model, x0, alpha, nz, side, u_open, records)
+    y0 = np.concatenate([x0[:14], z0, x0[14:]])  # the lag states after the loops' (loop.LAG0)
     cb = empty
     if ssc is not None:
         lead = cblock.probe_lead(model.aircraft, float(np.linalg.norm(x0[7:10])))
@@ -319,19 +322,30 @@ def rk4_reason(kept, reason, n_steps, max_steps):
     return loop.BUDGET if reason == 0 and n_steps > max_steps else reason
 
 
-def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats) -> SimulationResult:
-    """A :class:`SimulationResult` of the kept samples (arrays are used, not copied)."""
+def core_states(cfg, n: int) -> int:
+    """The augmented states before the controller block's (n without a block)."""
+    cb = cfg[16]
+    return int(cb[cblock.H["offset"]]) if len(cb) else n
+
+
+def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats,
+                core: int | None = None) -> SimulationResult:
+    """A :class:`SimulationResult` of the kept samples (arrays are used, not copied); core:
+    the augmented states before a controller block's (:func:`core_states`; None: no block)."""
+    core = Y.shape[1] if core is None else core
     if len(T) == 0:
         why = ("its airspeed is zero (the aerodynamic model needs V > 0)"
                if reason == loop.AIRSPEED else "it gives non-finite derivatives or outputs")
         raise ValueError(f"the initial state cannot be flown: {why}")
     return SimulationResult(
-        time=T, states=Y[:, :14], controller_states=Y[:, 14:], state_derivatives=D,
+        time=T, states=Y[:, :14], controller_states=Y[:, 14:loop.LAG0], state_derivatives=D,
         controls=dict(zip(CONTROL_NAMES, C.T, strict=True)),
         outputs=dict(zip(OUTPUTS, Out.T, strict=True)), end_reason=REASONS[reason],
         end_message=describe(reason, float(T[-1]), Y[-1], ev), method=method, dt=dt,
         steps={"accepted": int(stats[0]), "rejected": int(stats[1]),
                "evaluations": int(stats[2])},
+        lag_states=Y[:, loop.LAG0:core] if core > loop.LAG0 else None,
+        block_states=Y[:, core:] if Y.shape[1] > core else None,
     )  # fmt: skip
 
 
@@ -353,9 +367,9 @@ def _tolerances(rtol, atol, n=loop.N_AUG):
     return rt, at
 
 
-def _buffers(n, n_aug=loop.N_AUG):
-    """(T, Y, D, C, Out) sample arrays for n samples of n_aug augmented states."""
-    return (np.empty(n), np.empty((n, n_aug)), np.empty((n, 14)),
+def _buffers(n, width=loop.N_AUG):
+    """(T, Y, D, C, Out) sample arrays for n samples of ``width`` augmented states."""
+    return (np.empty(n), np.empty((n, width)), np.empty((n, 14)),
             np.empty((n, loop.N_C)), np.empty((n, len(OUTPUTS))))  # fmt: skip
 
 
@@ -448,10 +462,10 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
     """(T, Y, reason) of DOP853 on the grid k dt, ending at an event (located exactly) or
     after max_steps steps (12 evaluations each; a terminal event on the count)."""
     m = np.empty(loop.N_MARGINS)
-    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(y0.size), np.empty(loop.N_CTRL),
+    code = loop.augmented_rhs(0.0, y0, cfg, np.empty(len(y0)), np.empty(loop.N_CTRL),
                               np.zeros(N_DIAG), np.empty(len(OUTPUTS)))  # fmt: skip
     if code != 0:  # not evaluable at all (the caller reports it)
-        return np.zeros(0), np.zeros((0, y0.size)), code
+        return np.zeros(0), np.zeros((0, len(y0))), code
     loop.margins_at(0.0, y0, cfg, ev, m)
     bad = np.flatnonzero(m <= 0.0)
     if len(bad):
@@ -461,7 +475,7 @@ def _adaptive(cfg, ev, y0, t_final, dt, rtol, atol, max_steps, stats):
 
     def rhs(t, y):
         count[0] += 1
-        dy = np.empty(y0.size)
+        dy = np.empty(len(y0))
         loop.augmented_rhs(t, y, cfg, dy, np.empty(loop.N_CTRL), np.zeros(N_DIAG),
                            np.empty(len(OUTPUTS)))
         return dy
