@@ -169,6 +169,7 @@ def test_file_controller_flies_as_the_object(pi, tmp_path):
                     inputs=tr.inputs, method="rk4", dt=0.01, gust=np.array([[0.0, 0.0, 0.5]]))
     np.testing.assert_array_equal(a.states, b.states)
     np.testing.assert_array_equal(a.controller_states, b.controller_states)
+    np.testing.assert_array_equal(a.block_states, b.block_states)
 
 
 def test_scheduled_controller_interpolates_in_the_loop(pi):
