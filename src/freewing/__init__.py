@@ -18,7 +18,10 @@ The workflow, one call each (``import freewing as fw``)::
     fw.sweep(...), fw.optimize(...)       # design: grid sweeps and optimisation
     fw.reproduce()                        # report: the paper's whole study as one HTML page
 
-Controllers: ``fw.AlphaController``, ``fw.NzController`` (paper Table 2). Errors: every error
+Controllers: ``fw.AlphaController``, ``fw.NzController`` (paper Table 2); beyond the paper
+``fw.StateSpaceController`` (any order, scheduled, a ``controller.json`` file; flown with the
+aircraft's actuators and sensors by ``fw.simulate(..., controllers=[ctrl])`` and every command's
+``--controller FILE``, docs/control.md). Errors: every error
 the toolkit raises is a ``fw.FreewingError`` (``fw.ConfigError``, ``fw.TrimError``, ...).
 Command line: ``freewing --help``. Every name is imported on first use, so ``import freewing``
 stays fast and never runs SymPy.
