@@ -191,7 +191,6 @@ def plan_cmd(
     runs: int = typer.Option(20, "--runs", help="With --altitudes: runs per sigma node."),
     controller: Path | None = CONTROLLER,
     json_out: bool = JSON_OPTION,
-    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
     mission), the ballistic bound beside it, and the best plan within the limits; with
