@@ -13,6 +13,7 @@ from ..validation import MAX_RUNS
 from .app import app
 from .common import (
     CONFIG_OPTION,
+    CONTROLLER_OPTION,
     JSON_OPTION,
     console,
     load_aircraft,
@@ -112,6 +113,7 @@ def montecarlo(
     progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar with "
                                   "ETA on stderr."),
     json_out: bool = JSON_OPTION,
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Monte Carlo campaign: N turbulence realisations of a scenario, per control case (and
     locked wing), streamed to Parquet in --out; metric distributions with confidence
@@ -136,7 +138,7 @@ def montecarlo(
                         **{k: v for k, v in (("dt", dt), ("gust_dt", gust_dt)) if v is not None},
                         tolerance=tolerance, damping_factor=damping_factor,
                         dispersions=_dispersions(disperse), series_dt=series_dt,
-                        aircraft=load_aircraft(config))  # fmt: skip
+                        aircraft=load_aircraft(config), controller=controller)  # fmt: skip
     res = run_campaign(spec, folder, engine=_engine(scheduler, local_cluster, serial,
                                                     processes),
                        workers=workers, scheduler=scheduler, batch=batch,

@@ -13,6 +13,7 @@ from ..validation import MAX_RUNS
 from .app import app
 from .common import (
     CONFIG_OPTION,
+    CONTROLLER_OPTION,
     JSON_OPTION,
     console,
     flag_unstable,
@@ -100,6 +101,7 @@ def mission(
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the figures and "
                                  "the time series."),
     json_out: bool = JSON_OPTION,
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Fly one whole mission on the full nonlinear model and report every phase, what ended
     it, and the payload metrics [s, g, m, m/s, Pa]."""
@@ -110,11 +112,12 @@ def mission(
 
     spec = _spec(config, target_g=target, n_pull=n_pull, gamma_entry_deg=gamma_entry_deg,
                  gamma_exit_deg=gamma_exit_deg, airspeed=airspeed, altitude=altitude,
-                 control=control, floor=floor, jerk=jerk, sigma=sigma, seed=seed)
+                 control=control, floor=floor, jerk=jerk, sigma=sigma, seed=seed,
+                 controller=controller)
     res = fly(spec)
     others = {}
     if twin and control != "fixed":
-        others["fixed wing"] = fly(spec.replace(control="fixed"))
+        others["fixed wing"] = fly(spec.replace(control="fixed", controller=None))
     paths = []
     folder = json_folder(out, json_out, results_folder("mission")) if figures else None
     if folder is not None:
@@ -161,7 +164,9 @@ MISSION_UNITS = {"target_g": "g", "n_pull": "g", "peak_airspeed": "m/s",
 
 def _print_run(res, others, paths):
     con = console()
-    t = table(f"Mission ({res.spec.control}, target n_t = {res.spec.target_g:g} g): "
+    name = res.spec.control if res.spec.controller is None else (
+        f"controller {res.spec.controller.name!r}")  # fmt: skip
+    t = table(f"Mission ({name}, target n_t = {res.spec.target_g:g} g): "
               f"{res.end_reason}")  # fmt: skip
     for col in ("phase", "start [s]", "end [s]", "ended by", "n_z range [g]"):
         t.add_column(col, justify="right" if "[s]" in col else "left")
@@ -169,7 +174,7 @@ def _print_run(res, others, paths):
         t.add_row(p["phase"], f"{p['start_s']:.2f}", f"{p['end_s']:.2f}", p["ended_by"],
                   f"{p['min_n_z_g']:.3f} … {p['max_n_z_g']:.3f}")  # fmt: skip
     con.print(t)
-    runs = {res.spec.control: res, **{k: r for k, r in others.items()}}
+    runs = {name: res, **{k: r for k, r in others.items()}}
     m = table("Payload metrics")
     m.add_column("metric")
     for k, r in runs.items():
@@ -227,7 +232,7 @@ def plan_cmd(
     from ..scenarios.mission_plan import plan
 
     base = _spec(config, target_g=target, control=control, n_pull=n_pull, altitude=altitude,
-                 floor=floor, jerk=jerk)
+                 floor=floor, jerk=jerk, controller=controller)
     folder = json_folder(out, json_out, results_folder("plan"))
     result = plan(base, _floats(speeds, "--airspeed"), _floats(angles_deg, "--gamma-entry-deg"))
     paths = []
@@ -313,6 +318,7 @@ def weather_cmd(
     max_runs: int = typer.Option(MAX_RUNS, "--max-runs", help="Size limit of --runs (raise it "
                                  "for a larger campaign); checked before anything is written."),
     json_out: bool = JSON_OPTION,
+    controller: Path | None = CONTROLLER_OPTION,
 ) -> None:
     """Weather availability: P(>= T s within the band) against sigma for the free wing in its
     three control cases and the fixed-wing twin, with 95 % intervals, and the largest sigma at
@@ -328,7 +334,7 @@ def weather_cmd(
                                altitude=altitude)  # fmt: skip
     spec = WeatherSpec(mission=mission, sigmas=_floats(sigmas, "--sigma"), runs=runs,
                        seed=seed, cases=_cases(cases), threshold_s=threshold_s,
-                       tolerance=tolerance)  # fmt: skip
+                       tolerance=tolerance, controller=controller)  # fmt: skip
     res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,
                       workers=workers, max_runs=max_runs,
                       scheduler=scheduler, progress=progress and not json_out,

@@ -16,6 +16,7 @@ import numpy as np
 from ..aerodynamics.parameters import AERO_INDEX
 from ..analysis.trim import trim
 from ..control import AlphaController, NzController, with_wing_damping
+from ..control.block import with_block
 from ..control.lateral import SideForceController, WingsLevelController
 from ..control.nz_elevator import NzElevatorController
 from ..core.rhs import OUTPUTS
@@ -148,6 +149,8 @@ class MissionSetup:
                 controllers += (AlphaController(alpha_ref=0.0),)
             if spec.control == "alpha+nz":
                 controllers += (NzController(nz_ref=1.0),)
+            if spec.controller is not None:
+                controllers = with_block(controllers, spec.controller)
             fw = np.zeros(0)
             thrust_level = tr.thrust
             trim_info = tr.as_dict()
@@ -234,6 +237,15 @@ class MissionSetup:
             rec[:, 1] = 0.0
         return np.ascontiguousarray(rec)
 
+    def preflight(self) -> None:
+        """Set up (but do not fly) the mission in calm air: a state-space controller that is
+        unstable in the loop at the start is refused here
+        (:class:`freewing.control.ControllerUnstableError`)."""
+        s = self.spec
+        prepare(self.model, self.y0[:14], s.max_time, s.sample_dt, self.controllers,
+                self.inputs, None, None, s.gust_dt, self.tail_delay, s.method,
+                maneuver=(self.fw, self.sp, mv.initial_state(self.sp, 0)))  # fmt: skip
+
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
         """Fly the mission (turbulence of ``seed``, default the spec's). ``start``: "level"
         (the whole mission) or "arc" (start in the arc from ``y0`` (14,) or longer, e.g. an
@@ -243,7 +255,7 @@ class MissionSetup:
         y = self.y0.copy()
         if y0 is not None:
             y0 = np.asarray(y0, float)
-            y[: len(y0)] = y0
+            y[: min(len(y0), y.size)] = y0[: y.size]
         off = EndConditions(floor=-math.inf, min_airspeed=0.0, attitude_limits=False)
         record = self.gust_record(seed)
         run = prepare(self.model, y[:14], s.max_time, s.sample_dt, self.controllers,
@@ -251,6 +263,9 @@ class MissionSetup:
                       self.tail_delay,
                       s.method, off, maneuver=(self.fw, self.sp, mv.initial_state(self.sp,
                                                                                phase)))
+        y = np.concatenate([y, run.y0[y.size:]])  # the block's states (if any) from prepare
+        if y0 is not None and len(y0) > self.y0.size:
+            y[self.y0.size:len(y0)] = y0[self.y0.size:]
         run = run._replace(y0=y)
         start = start_eigenvalues(y, run.cfg)  # before the schedule changes cfg
         n = run.n_steps + 1

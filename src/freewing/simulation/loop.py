@@ -5,7 +5,9 @@ Augmented state y (:data:`N_AUG` = 23,) = the 14 plant states (:data:`freewing.m
 STATE_NAMES`), then the controller states :data:`AUGMENTED_CONTROLLER_STATES`: the paper's
 four (:data:`freewing.control.CONTROLLER_STATES`, y[14:18]), the fixed-wing elevator n_z
 loop's integral (y[18], :mod:`freewing.control.nz_elevator`) and the four lateral ones
-(:data:`freewing.control.lateral.LATERAL_STATES`, y[19:23]). The plant is
+(:data:`freewing.control.lateral.LATERAL_STATES`, y[19:23]); a state-space controller block
+(:mod:`freewing.control.block`: its actuators, sensors and controller states) follows at the
+offset its packed vector names (cfg[16]; empty: none). The plant is
 :func:`freewing.core.rhs.free_wing_outputs`, the controllers :mod:`freewing.control.kernels`,
 :func:`freewing.control.lateral.lateral_rates` and :mod:`freewing.control.nz_elevator`; a
 loop that is off has zero rates. A run may carry a manoeuvre schedule
@@ -34,6 +36,7 @@ import numpy as np
 from numba import njit
 
 from ..aerodynamics.unsteady import N_LAG
+from ..control import block as cblock
 from ..control.controllers import CONTROLLER_STATES
 from ..control.controllers import P as _CP
 from ..control.kernels import (
@@ -61,6 +64,8 @@ _N_REF = _CP["nz_ref"]
 _NY_ON, _ROLL_ON = LP["ny_on"], LP["roll_on"]
 _M0, _DE0 = mv.S["hinge_moment_per_g"], mv.S["elevator_cl0"]
 _DEG, _WS = mv.S["elevator_per_cl"], mv.S["wing_loading"]
+_PROBE_LEAD, _N_SET0, _N_CMD, _M0B, _OFFSET = (cblock.H[k] for k in (
+    "probe_lead", "n_set0", "n_cmd", "moment_per_g", "offset"))  # fmt: skip
 
 _jit = njit(cache=True)
 _inline = njit(cache=True, inline="always")  # small helpers: no compiled module of their own
@@ -118,7 +123,7 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
     not finite, or AIRSPEED if the fuselage's airspeed is below MIN_AIRSPEED (the
     aerodynamic kernels divide by it)."""
     (u_open, cp, gust, gdt, delay, plant, damping, aero_on, locked, thrust_law, payload, g,
-     lp, fw, sp, sched) = cfg  # fmt: skip
+     lp, fw, sp, sched, cb, bs) = cfg  # fmt: skip
     alt = -y[2]
     if not (ISA_CORE_MIN_ALTITUDE <= alt <= ISA_CORE_MAX_ALTITUDE):
         dy[:] = np.nan
@@ -151,15 +156,18 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         ctrl[CTRL_RUDDER] = y[LATERAL0 + 2]
     if lp[_ROLL_ON] != 0.0:
         ctrl[CTRL_AILERON] = y[LATERAL0 + 3]
+    if cb.shape[0] > 0:  # the block's actuators drive their channels
+        cblock.apply_actuators(y, cb, ctrl)
     if _airspeed_below(y, ctrl, aero_on, MIN_AIRSPEED):
         dy[:] = np.nan
         diag[:] = np.nan
         out[:] = np.nan
         return AIRSPEED
-    if y.shape[0] > LAG0:  # the unsteady aerodynamic reading
-        free_wing_outputs_unsteady(y[:14], y[LAG0:], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap,
-                                   damping, aero_on, locked, law, payload, g, dy[:14],
-                                   dy[LAG0:], stack_empty(1, N_LAG)[0], diag, out)  # fmt: skip
+    if _core_states(cfg, y.shape[0]) > LAG0:  # the unsteady aerodynamic reading
+        free_wing_outputs_unsteady(y[:14], y[LAG0:LAG0 + N_LAG], ctrl, MC, GC, JRC, JLC, RRC,
+                                   RLC, ap, damping, aero_on, locked, law, payload, g, dy[:14],
+                                   dy[LAG0:LAG0 + N_LAG], stack_empty(1, N_LAG)[0], diag,
+                                   out)  # fmt: skip
     else:
         free_wing_outputs(y[:14], ctrl, MC, GC, JRC, JLC, RRC, RLC, ap, damping, aero_on,
                           locked, law, payload, g, dy[:14], diag, out)  # fmt: skip
@@ -175,16 +183,50 @@ def augmented_rhs(t, y, cfg, dy, ctrl, diag, out):
         controller_rates(z, alpha_meas, out[8], u_open, m_cmd, cp, dy[14:18])
         dy[FW_INTEGRAL] = 0.0
     lateral_rates(y[LATERAL0:N_AUG], out[7], y[3], y[10], y[12], u_open, lp, dy[LATERAL0:N_AUG])
+    if cb.shape[0] > 0:
+        _block_rates(t, y, dy, out, cfg, n_ref, sched.shape[0] > 0)
     return 0
+
+
+@_jit
+def _block_rates(t, y, dy, out, cfg, n_ref, maneuver):
+    """The block's rates (:func:`freewing.control.block.block_rates`) into dy: the wind at the
+    air-data probe (held wind plus the gust record ``lead`` s ahead of the wing's), the raw
+    measurements, and the set-point, feed-forward moment per g and thrust of the manoeuvre (or
+    the controller's held set-point, its moment per g and the design trim without one)."""
+    u_open, gust, gdt, g, sp, sched, cb, bs = (cfg[0], cfg[2], cfg[3], cfg[11], cfg[14],
+                                               cfg[15], cfg[16], cfg[17])  # fmt: skip
+    _, m, _, off, nb = cblock.counts(cb)
+    for c in range(3):
+        bs[c] = u_open[3 + c]
+    gust_at(gust, gdt, t + cb[_PROBE_LEAD], bs, 0)
+    raw = bs[3:3 + m]
+    cblock.raw_measurements(y, dy, out, bs[:3], g, cb, raw)
+    if maneuver:
+        cblock.block_rates(y, raw, out[1], n_ref, sp[_M0], sched[4], cb, dy[off:off + nb],
+                           bs[3 + m:])  # fmt: skip
+    else:
+        cblock.block_rates(y, raw, out[1], cb[_N_SET0], cb[_M0B], math.nan, cb,
+                           dy[off:off + nb], bs[3 + m:])  # fmt: skip
+
+
+@_inline
+def _core_states(cfg, n):
+    """The augmented states before the controller block's (all n without a block): N_AUG, or
+    N_AUG + N_LAG with the unsteady reading's lag states."""
+    cb = cfg[16]
+    return int(cb[_OFFSET]) if cb.shape[0] > 0 else n
 
 
 @_jit
 def live_states(cfg):
     """How many augmented states a run integrates (the error norm of :func:`dopri5_run` is
     taken over them): the 18 of plant and paper controllers, the elevator n_z integral if that
-    loop is on, the four lateral states if a lateral loop is on."""
-    lp, fw = cfg[12], cfg[13]
+    loop is on, the four lateral states if a lateral loop is on, the block's states but its
+    saturation clocks."""
+    lp, fw, cb = cfg[12], cfg[13], cfg[16]
     n = N_LONGITUDINAL + (1 if fw.shape[0] > 0 else 0)
+    n += cblock.counts(cb)[4] - int(cb[_N_CMD]) if cb.shape[0] > 0 else 0
     return n + (4 if (lp[_NY_ON] != 0.0 or lp[_ROLL_ON] != 0.0) else 0)
 
 
@@ -248,7 +290,7 @@ def _store(k, t, y, dy, ctrl, diag, out, T, Y, D, C, Out):
     """Row k of the sample buffers: time, state, plant derivatives, the stored controls
     (elevator rad, thrust applied N, hinge moment N m, aileron, rudder rad), outputs."""
     T[k] = t
-    for i in range(y.shape[0]):  # element loops: no broadcasting (no compiled shape errors)
+    for i in range(Y.shape[1]):  # element loops: no broadcasting (and no compiled shape errors)
         Y[k, i] = y[i]
     for i in range(14):
         D[k, i] = dy[i]
@@ -399,10 +441,10 @@ def rk4_batch(Y0, dt, n_steps, cfg, gusts, delays, EV, SCHED, T, Y, D, C, Out, X
     same compiled :func:`rk4_run` call a single run makes, so the results are bit for bit
     those of one-by-one runs."""
     (u_open, cp, _, gdt, _, plant, damping, aero_on, locked, thrust_law, payload, g, lp, fw,
-     sp, _) = cfg  # fmt: skip
+     sp, _, cb, bs) = cfg  # fmt: skip
     for r in range(Y0.shape[0]):
         cfg_r = (u_open, cp, gusts[r], gdt, delays[r], plant, damping, aero_on, locked,
-                 thrust_law, payload, g, lp, fw, sp, SCHED[r])  # fmt: skip
+                 thrust_law, payload, g, lp, fw, sp, SCHED[r], cb, bs)  # fmt: skip
         kept[r], reasons[r] = rk4_run(Y0[r], dt, n_steps, cfg_r, EV[r], T[r], Y[r], D[r],
                                       C[r], Out[r], X[r], LOG[r], exact_servo)  # fmt: skip
 
@@ -417,6 +459,27 @@ def evaluate_samples(T, Y, cfg, D, C, Out):
     for k in range(T.shape[0]):
         augmented_rhs(T[k], Y[k], cfg, dy, ctrl, diag, out)
         _store(k, T[k], Y[k], dy, ctrl, diag, out, T, Y, D, C, Out)
+
+
+@_jit
+def jacobian(t, y, cfg, J):
+    """J (n, n) = d y'/d y of :func:`augmented_rhs` at (t, y) by central differences, steps
+    1e-6 (1 + |y_i|) (truncation O(h^2), about 1e-9 relative for this smooth model)."""
+    n = y.shape[0]
+    yp = y.copy()
+    f1, f2 = np.empty(n), np.empty(n)
+    ctrl = np.empty(N_CTRL)
+    diag = np.zeros(N_DIAG)
+    out = np.empty(N_OUT)
+    for i in range(n):
+        h = 1e-6 * (1.0 + abs(y[i]))
+        yp[i] = y[i] + h
+        augmented_rhs(t, yp, cfg, f1, ctrl, diag, out)
+        yp[i] = y[i] - h
+        augmented_rhs(t, yp, cfg, f2, ctrl, diag, out)
+        yp[i] = y[i]
+        for k in range(n):
+            J[k, i] = (f1[k] - f2[k]) / (2.0 * h)
 
 
 @_jit
@@ -617,8 +680,8 @@ def dopri5_run(y0, dt, n_out, rtol, atol, h0, max_steps, cfg, ev, T, Y, D, C, Ou
     rejected), or STEP_SIZE if the step falls below 1e-12 (1 + t) s. Returns (samples kept,
     reason); stats (3,) = steps accepted, steps rejected, model evaluations.
     """
-    n = y0.shape[0]  # N_AUG, or with the lag states N_AUG + N_LAG
-    n_live = live_states(cfg) + (n - N_AUG)
+    n = y0.shape[0]  # N_AUG, with the lag states N_AUG + N_LAG, then the block's
+    n_live = live_states(cfg) + (_core_states(cfg, n) - N_AUG)
     u_open, cp, g, sp, sched = cfg[0], cfg[1], cfg[11], cfg[14], cfg[15]
     maneuver = sched.shape[0] > 0
     servo_exact = _servo_exact(cfg, math.inf, exact_servo) and cfg[13].shape[0] == 0

@@ -45,8 +45,11 @@ class SimulationResult:
     steps: the integrator's work, {"accepted", "rejected", "evaluations"} (model evaluations,
     those of the samples included); lag_states (n, 20): the aerodynamic lag states of the
     unsteady reading (:data:`freewing.aerodynamics.unsteady.LAG_STATE_NAMES`, rad), None for
-    the quasi-steady one; stability: a :class:`~freewing.simulation.stability.Stability`
-    (unstable at the start, diverged, why; None for a result built by hand).
+    the quasi-steady one; block_states (n, k): the states of a state-space controller block
+    (:mod:`freewing.control.block`: per command its actuator's position, rate and saturation
+    time, per measurement its sensor, then the controller's), None without one; stability: a
+    :class:`~freewing.simulation.stability.Stability` (unstable at the start, diverged, why;
+    None for a result built by hand).
     ``result["n_z"]`` returns the time or any state, controller state, control, output or lag
     state by name (the columns of :meth:`to_frame`).
     """
@@ -64,6 +67,7 @@ class SimulationResult:
     metrics: dict | None = field(default=None)
     steps: dict | None = field(default=None)
     lag_states: np.ndarray | None = field(default=None)
+    block_states: np.ndarray | None = field(default=None)
     stability: Stability | None = field(default=None)
 
     @property
@@ -120,6 +124,7 @@ class SimulationResult:
             dt=float(np.median(np.diff(self.time[idx]))), metrics=self.metrics,
             lag_states=None if self.lag_states is None else self.lag_states[idx],
             steps=self.steps, stability=self.stability,
+            block_states=None if self.block_states is None else self.block_states[idx],
         )  # fmt: skip
 
     def to_frame(self):

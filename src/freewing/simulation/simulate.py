@@ -32,14 +32,17 @@ limits), a non-finite state, the budget or a step too small to go on.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..aerodynamics.parameters import AERO_INDEX
+from ..control import block as cblock
 from ..control.controllers import AlphaController, NzController, pack
 from ..control.lateral import SideForceController, WingsLevelController, pack_lateral
+from ..control.statespace import ControllerError, StateSpaceController
 from ..core.aero import N_DIAG
 from ..core.rhs import OUTPUTS
 from ..environment.atmosphere import ISA_CORE_MAX_ALTITUDE, ISA_CORE_MIN_ALTITUDE
@@ -93,7 +96,12 @@ def simulate(
     controllers: at most one each of :class:`~freewing.control.AlphaController`,
     :class:`~freewing.control.NzController` and the lateral
     :class:`~freewing.control.lateral.SideForceController` (rudder nulls the payload's n_y)
-    and :class:`~freewing.control.lateral.WingsLevelController` (ailerons hold the bank).
+    and :class:`~freewing.control.lateral.WingsLevelController` (ailerons hold the bank), and
+    one :class:`~freewing.control.StateSpaceController` (its file's path also does), flown
+    with its sensors and actuators (:mod:`freewing.control.block`) on the channels it
+    commands -- a paper loop on the same channel is refused. It must have been designed for
+    ``model.aircraft`` and be stable in the loop at x0 (:func:`check_block_stability`), else a
+    :class:`~freewing.control.ControllerError` is raised and nothing flies.
     inputs: the held open-loop controls, which are also the trim elevator, aileron and rudder
     and the feed-forward hinge moment of the controllers (None = all zero); its gust fields
     are a held wind. With ``FreeWing(..., thrust_cancels_drag=True)``
@@ -144,6 +152,7 @@ def integrate(run: Prepared, method: str = "dopri5", rtol=None, atol=None,
         T, Y, D, C, Out = T[:kept], Y[:kept], D[:kept], C[:kept], Out[:kept]
     elif method == "dopri5":
         rt, at = _tolerances(rtol, atol, len(y0))
+        at[cblock.saturation_states(cfg[16])] = 1e6  # clocks: not error-controlled
         T, Y, D, C, Out = _buffers(n_steps + 1, len(y0))
         kept, reason = loop.dopri5_run(y0, dt, n_steps, rt, at, 0.0, max_steps, cfg, ev, T, Y,
                                        D, C, Out, X, LOG, stats,
@@ -206,7 +215,8 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
         raise ValueError(f"x0 must be finite with altitude -z in {ISA_CORE_MIN_ALTITUDE:g}.."
                          f"{ISA_CORE_MAX_ALTITUDE:g} m, got {x0.tolist()}")  # fmt: skip
     check_simulation(model, x0, t_final, dt)  # step budget, aerodynamic envelope at x0
-    alpha, nz, side, roll = _split(controllers)
+    alpha, nz, side, roll, ssc = _split(controllers)
+    _check_channels(model, ssc, alpha, nz, side, roll)
     if (side is not None or roll is not None) and not model.aerodynamics:
         raise ValueError("the lateral controllers need the aerodynamic model")
     u_open = (inputs or Inputs()).as_array()
@@ -219,14 +229,92 @@ def prepare(model, x0, t_final, dt=None, controllers=(), inputs=None, gust=None,
     empty = np.zeros(0)
     fw, sp, sched = (empty, empty, empty) if maneuver is None else (
         np.array(a, dtype=np.float64) for a in maneuver)  # fmt: skip
+    z0 = _controller_state0(model, x0, alpha, nz, side, u_open, records)
+    y0 = np.concatenate([x0[:14], z0, x0[14:]])  # the lag states after the loops' (loop.LAG0)
+    cb = empty
+    if ssc is not None:
+        lead = cblock.probe_lead(model.aircraft, float(np.linalg.norm(x0[7:10])))
+        cb = cblock.pack(ssc, model.aircraft, model.payload, lead, y0.size)
     cfg = (u_open, pack(model.aircraft, alpha, nz), records, gdt, float(tail_delay),
            model.arrays.rhs_args(), model.damping, model.aerodynamics, model.locked,
            int(model.thrust_cancels_drag), model.payload, model.g,
-           pack_lateral(model.aircraft, side, roll), fw, sp, sched)  # fmt: skip
-    z0 = _controller_state0(model, x0, alpha, nz, side, u_open, records)
-    y0 = np.concatenate([x0[:14], z0, x0[14:]])  # the lag states last (loop.LAG0)
+           pack_lateral(model.aircraft, side, roll), fw, sp, sched, cb,
+           cblock.scratch(cb))  # fmt: skip
+    if ssc is not None:
+        y0 = block_state0(cfg, y0)
+        check_block_stability(cfg, y0, ssc.name)
     ev = (end or EndConditions()).pack(model, x0)
     return Prepared(dt, n_steps, y0, cfg, ev, max_steps)
+
+
+def block_state0(cfg, y0) -> np.ndarray:
+    """y0 with the block's states appended: actuators at the commands the controller gives at
+    the start with its own states at 0 (at rest), the sensors at their measurements."""
+    cb = cfg[16]
+    n, m, p, off, nb = cblock.counts(cb)
+    y = np.concatenate([y0, np.zeros(nb)])
+    dy = np.empty(y.size)
+    scratch = (np.empty(loop.N_CTRL), np.zeros(N_DIAG), np.empty(len(OUTPUTS)))
+    for _ in range(3):  # commands (through the actuators' positions, then the sensors) settle
+        code = loop.augmented_rhs(0.0, y, cfg, dy, *scratch)
+        if code != 0:
+            raise ValueError("the initial state cannot be flown with the controller block")
+        bw = cfg[17]
+        sensors = off + cblock.STATES_PER_COMMAND * p
+        y[sensors:sensors + m] = bw[3:3 + m]  # the raw measurements
+        work = bw[3 + m:]
+        for c in range(p):  # position: the saturated command, rate 0
+            u_c = work[n + m + n + c]
+            u_s = u_c + work[2 * (n + m) + p + c]
+            y[off + cblock.STATES_PER_COMMAND * c] = u_s
+            y[off + cblock.STATES_PER_COMMAND * c + 1] = 0.0
+    return y
+
+
+#: Largest growth rate (1/s) of the linearised closed loop at the start that a controller may
+#: leave: a time to double of 55 s, the least that MIL-F-8785C (sec. 3.2.1.2, Level 3) accepts
+#: for the slowest (phugoid) mode; a zero-g arc lasts 10-20 s. It also tolerates the numerical
+#: Jacobian's noise and the altitude mode of the ISA density gradient.
+UNSTABLE_RATE = math.log(2.0) / 55.0
+
+
+def closed_loop_jacobian(cfg, y0, t: float = 0.0) -> np.ndarray:
+    """d y'/d y of the compiled closed loop at (t, y0) by central differences
+    (:func:`freewing.simulation.loop.jacobian`): the linearisation of exactly what flies,
+    sensors, actuators and controllers included."""
+    J = np.empty((y0.size, y0.size))
+    loop.jacobian(t, np.ascontiguousarray(y0, dtype=np.float64), cfg, J)
+    return J
+
+
+def check_block_stability(cfg, y0, name: str = "controller") -> np.ndarray:
+    """The eigenvalues of :func:`closed_loop_jacobian` at the start in calm air (the gust record
+    dropped) with the flight path levelled (theta = atan2(w, u), phi = 0: the start's
+    airspeed, incidence, rates and wing; the frozen-time Jacobian of a climbing or diving
+    reduced-g path carries the path's own divergence g sin(gamma) / V, which no controller of
+    n_z removes); raises :class:`~freewing.control.ControllerUnstableError` naming the
+    controller and the worst eigenvalue if one grows faster than :data:`UNSTABLE_RATE`."""
+    from ..control.statespace import ControllerUnstableError
+
+    calm = list(cfg)  # the run's mutable arrays copied, the gust record dropped
+    for i in (0, 1, 15, 17):
+        calm[i] = cfg[i].copy()
+    calm[2] = np.zeros((0, 3))
+    calm = tuple(calm)
+    level = y0.copy()
+    level[3], level[4] = 0.0, math.atan2(y0[9], y0[7])
+    J = closed_loop_jacobian(calm, level)
+    if not np.all(np.isfinite(J)):
+        raise ControllerUnstableError(f"controller {name!r}: the closed loop cannot be "
+                                      f"linearised at the start (non-finite derivatives)")
+    lam = np.linalg.eigvals(J)
+    worst = lam[np.argmax(lam.real)]
+    if worst.real > UNSTABLE_RATE:
+        raise ControllerUnstableError(
+            f"controller {name!r}: the closed loop is unstable at the start (linear check): "
+            f"eigenvalue {worst.real:.4g} {worst.imag:+.4g}j 1/s > {UNSTABLE_RATE:.3g} 1/s; "
+            f"nothing flown")
+    return lam
 
 
 def rk4_reason(kept, reason, n_steps, max_steps):
@@ -234,11 +322,19 @@ def rk4_reason(kept, reason, n_steps, max_steps):
     return loop.BUDGET if reason == 0 and n_steps > max_steps else reason
 
 
+def core_states(cfg, n: int) -> int:
+    """The augmented states before the controller block's (n without a block)."""
+    cb = cfg[16]
+    return int(cb[cblock.H["offset"]]) if len(cb) else n
+
+
 def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats,
                 run: Prepared | None = None) -> SimulationResult:
     """A :class:`SimulationResult` of the kept samples (arrays are used, not copied); with the
     :class:`Prepared` ``run``, its :attr:`~SimulationResult.stability` is assessed
-    (:func:`freewing.simulation.stability.assess`)."""
+    (:func:`freewing.simulation.stability.assess`) and a controller block's states are split
+    from the plant's (:func:`core_states`)."""
+    core = Y.shape[1] if run is None else core_states(run.cfg, len(run.y0))
     if len(T) == 0:
         why = ("its airspeed is zero (the aerodynamic model needs V > 0)"
                if reason == loop.AIRSPEED else "it gives non-finite derivatives or outputs")
@@ -250,7 +346,8 @@ def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats,
         end_message=describe(reason, float(T[-1]), Y[-1], ev), method=method, dt=dt,
         steps={"accepted": int(stats[0]), "rejected": int(stats[1]),
                "evaluations": int(stats[2])},
-        lag_states=Y[:, loop.LAG0:] if Y.shape[1] > loop.LAG0 else None,
+        lag_states=Y[:, loop.LAG0:core] if core > loop.LAG0 else None,
+        block_states=Y[:, core:] if Y.shape[1] > core else None,
         stability=None if run is None else assess(run.y0, run.cfg, reason, float(T[-1]),
                                                   run.dt * run.n_steps),
     )  # fmt: skip
@@ -261,8 +358,13 @@ def _tolerances(rtol, atol, n=loop.N_AUG):
     rt = DEFAULT_RTOL if rtol is None else float(rtol)
     if not (math.isfinite(rt) and 1e-14 <= rt <= 0.1):
         raise ValueError(f"rtol must be finite within 1e-14..0.1, got {rtol!r}")
-    at = np.array(np.broadcast_to(np.asarray(rt if atol is None else atol, dtype=float),
-                                  (n,)))  # fmt: skip
+    at = np.asarray(rt if atol is None else atol, dtype=float)
+    if at.ndim == 1 and at.size == loop.N_AUG < n:  # the loops' states; the block's at rtol
+        at = np.concatenate([at, np.full(n - at.size, rt)])
+    try:
+        at = np.array(np.broadcast_to(at, (n,)))
+    except ValueError:
+        raise ValueError(f"atol must be a scalar or ({n},), got shape {at.shape}") from None
     if not (np.all(np.isfinite(at)) and np.all(at > 0.0)):
         raise ValueError(f"atol must be finite and > 0 (scalar or ({n},)), got "
                          f"{atol!r}")  # fmt: skip
@@ -275,18 +377,38 @@ def _buffers(n, width=loop.N_AUG):
             np.empty((n, loop.N_C)), np.empty((n, len(OUTPUTS))))  # fmt: skip
 
 
-_KINDS = (AlphaController, NzController, SideForceController, WingsLevelController)
+_KINDS = (AlphaController, NzController, SideForceController, WingsLevelController,
+          StateSpaceController)
 
 
 def _split(controllers):
-    """(alpha, n_z, side-force, wings-level) controllers, None where not given."""
+    """(alpha, n_z, side-force, wings-level, state-space) controllers, None where not given
+    (a path is read as a state-space controller file)."""
     found = dict.fromkeys(_KINDS)
     for c in controllers:
+        if isinstance(c, str | Path):
+            c = StateSpaceController.from_file(c)
         if type(c) not in found or found[type(c)] is not None:
             raise TypeError(f"controllers: expected at most one each of "
                             f"{', '.join(k.__name__ for k in _KINDS)}, got {c!r}")  # fmt: skip
         found[type(c)] = c
     return tuple(found.values())
+
+
+def _check_channels(model, ssc, alpha, nz, side, roll) -> None:
+    """A state-space controller must be for this aircraft and reading and command no channel a
+    paper loop flies (ControllerError)."""
+    if ssc is None:
+        return
+    ssc.check_aircraft(model.aircraft, getattr(model, "aero_model", "quasi-steady"))
+    taken = {"elevator": alpha, "hinge_moment": nz, "rudder": side, "aileron": roll}
+    both = [c for c in ssc.commands if taken.get(c) is not None]
+    if both:
+        raise ControllerError(f"controller {ssc.name!r} commands {both}, which a paper loop "
+                              f"given with it also flies: give one of them")  # fmt: skip
+    if not model.aerodynamics:
+        raise ControllerError(f"controller {ssc.name!r} needs the aerodynamic model (its air "
+                              f"data and actuators act through it)")  # fmt: skip
 
 
 def _gust_record(gust, seed, gdt, t_final, x0):
