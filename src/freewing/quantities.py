@@ -16,6 +16,9 @@ The caps are physical or budget limits, each with its reason:
   is a constant wind;
 - ``dt`` (integration and gust-record steps) within (0, :data:`MAX_DT`] s: a free wing's
   fastest mode is near 20 rad/s, so a step of a second already says nothing;
+- ``record_dt`` (the step of a Dryden record, :meth:`freewing.environment.Dryden.sample`)
+  within (0, 1e6] s: the filters' exact discretisation is tested up to steps of 1e4 s (far
+  beyond their time constants L/V), and its scaling and squaring overflows near 1e308;
 - ``damping_factor`` <= :data:`MAX_DAMPING_FACTOR`: the paper's factor is 20 (sec. IV.B);
   beyond 10 000 the wing is locked in all but name;
 - ``workers`` <= :data:`MAX_WORKERS` processes on one machine;
@@ -120,6 +123,7 @@ QUANTITIES: dict[str, Quantity] = {
     "length_scale": Quantity("Dryden scale length", "m", *LENGTH_SCALE_RANGE),
     "dt": _STEP,
     "gust_dt": _STEP,
+    "record_dt": Quantity("gust record step", "s", 0.0, 1e6, low_open=True),
     "series_dt": Quantity("series spacing", "s", 0.0, 60.0, low_open=True),
     "t_final": _DURATION,
     "transient": Quantity("discarded start", "s", 0.0, MAX_T_FINAL),

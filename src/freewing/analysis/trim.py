@@ -184,10 +184,7 @@ def trim(
 
 
 def _check_condition(airspeed, altitude, gamma, load_factor):
-    for name, v in (("airspeed", airspeed), ("altitude", altitude), ("gamma", gamma),
-                    ("load_factor", load_factor)):  # fmt: skip
-        if not np.isfinite(v):
-            raise TrimError(f"trim: {name} must be finite, got {v}")
+    _check_fixed(airspeed=airspeed, altitude=altitude, gamma=gamma, load_factor=load_factor)
     if airspeed <= 0:
         raise TrimError(f"trim: airspeed must be > 0 m/s, got {airspeed}")
     if not -2000.0 <= altitude <= 20000.0:
@@ -202,8 +199,15 @@ def _check_condition(airspeed, altitude, gamma, load_factor):
 
 
 def _check_fixed(**values) -> None:
+    """Each value None, or a finite real number (TrimError naming it otherwise)."""
+    from ..quantities import shown
+
     for name, v in values.items():
-        if v is not None and not np.isfinite(v):
+        if v is None:
+            continue
+        if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating):
+            raise TrimError(f"trim: {name} must be a real number, got {shown(v)}")
+        if not np.isfinite(v):
             raise TrimError(f"trim: {name} must be finite, got {v}")
 
 

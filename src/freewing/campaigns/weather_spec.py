@@ -9,7 +9,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import NamedTuple
@@ -17,6 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ConfigError
+from ..quantities import check, number
 from ..scenarios.mission import CONTROLS, MissionSpec
 
 DEFAULT_SIGMAS = (0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 3.0)
@@ -85,16 +85,17 @@ class WeatherSpec:
         put = object.__setattr__
         if not isinstance(self.mission, MissionSpec):
             raise ConfigError(f"mission must be a MissionSpec, got {type(self.mission)}")
-        sig = tuple(float(s) for s in np.atleast_1d(self.sigmas))
-        if not sig or any(not (math.isfinite(s) and s >= 0.0) for s in sig):
-            raise ConfigError(f"sigmas = {self.sigmas!r} must be finite values >= 0 m/s")
+        given = (self.sigmas,) if isinstance(self.sigmas, str) else self.sigmas
+        try:
+            given = list(given)
+        except TypeError:
+            given = [given]
+        if not given:
+            raise ConfigError("sigmas = (): give at least one intensity (m/s)")
+        sig = tuple(check("sigma", s, "sigmas") for s in given)
         put(self, "sigmas", tuple(sorted(set(sig))))
-        if isinstance(self.runs, bool) or int(self.runs) != self.runs or self.runs < 1:
-            raise ConfigError(f"runs = {self.runs!r} must be an integer >= 1")
-        if isinstance(self.seed, bool) or int(self.seed) != self.seed or self.seed < 0:
-            raise ConfigError(f"seed = {self.seed!r} must be an integer >= 0")
-        put(self, "runs", int(self.runs))
-        put(self, "seed", int(self.seed))
+        put(self, "runs", check("runs", self.runs))
+        put(self, "seed", check("seed", self.seed))
         cases = (self.cases,) if isinstance(self.cases, str) else tuple(self.cases)
         bad = [c for c in cases if c not in CONTROLS]
         if bad or not cases:
@@ -104,11 +105,8 @@ class WeatherSpec:
         if self.tolerance not in (0.01, 0.05):
             raise ConfigError(f"tolerance = {self.tolerance!r} g must be 0.01 or 0.05 (the bands "
                               "the mission metrics measure)")  # fmt: skip
-        for name, lo, hi in (("threshold_s", 0.0, math.inf), ("level", 0.0, 1.0)):
-            v = float(getattr(self, name))
-            if not (lo < v < hi):
-                raise ConfigError(f"{name} = {getattr(self, name)!r} must be within ({lo}, {hi})")
-            put(self, name, v)
+        put(self, "threshold_s", check("threshold_s", self.threshold_s))
+        put(self, "level", number("level", self.level, 0.0, 1.0, low_open=True, high_open=True))
 
     def check(self) -> None:
         """Check every case's mission before anything flies (ConfigError)."""

@@ -316,7 +316,7 @@ class Dryden:
         discretisation (a matrix exponential and two Cholesky factors, most of a short
         record's cost) is computed once per set of filter parameters and step and shared: the
         arrays must not be modified."""
-        dt = _parameter("dt", dt, positive=True)
+        dt = _parameter("dt", dt, positive=True, quantity="record_dt")
         key = (self.airspeed, tuple(self.length_scales.values()), tuple(self.sigmas.values()),
                dt)  # fmt: skip
         k = _KERNELS.get(key)
@@ -338,7 +338,7 @@ class Dryden:
         n = floor(duration/dt + 1e-9) + 1 samples; duration >= 0 and dt > 0 in s.
         """
         duration = _parameter("duration", duration, positive=False)
-        dt = _parameter("dt", dt, positive=True)
+        dt = _parameter("dt", dt, positive=True, quantity="record_dt")
         ratio = duration / dt
         if not ratio < MAX_STEPS:  # checked before anything is allocated (inf too)
             raise ConfigError(f"Dryden record of duration / dt = {duration:g} s / {dt:g} s = "
