@@ -294,7 +294,7 @@ class Dryden:
         Qd(2h) = Ad(h) Qd(h) Ad(h)^T + Qd(h), Ad(2h) = Ad(h)^2, which keeps Van Loan's
         expm(-A h) bounded for any dt/T.  P = Ad P Ad^T + Qd holds to rounding.
         """
-        dt = _parameter("dt", dt, positive=True)
+        dt = _parameter("dt", dt, positive=True, quantity="record_dt")
         A, B, C = self._matrices()
         n = A.shape[0]
         m = max(0, math.ceil(math.log2(2.0 * dt * np.linalg.norm(A, 1))))
