@@ -190,15 +190,15 @@ def append_line(path: str | Path, line: str) -> None:
 
 
 @contextlib.contextmanager
-def folder_lock(folder: str | Path, busy: str):
+def folder_lock(folder: str | Path, busy: str, wait: bool = False):
     """Hold the advisory lock ``folder/.lock`` (flock, never following a symlink, never
     truncating: the file's content is not used); StoreError with ``busy`` if another process
-    holds it."""
+    holds it, unless ``wait`` (then wait for it)."""
     path = Path(folder) / ".lock"
     fd = _open_regular(path, os.O_RDWR | os.O_CREAT)
     try:
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(fd, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
         except BlockingIOError:
             raise StoreError(folder, busy, "wait for it to finish, or use another --out folder"
                              ) from None  # fmt: skip

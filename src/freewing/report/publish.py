@@ -22,6 +22,7 @@ import hashlib
 import json
 import os
 import shutil
+import stat
 import tempfile
 from pathlib import Path
 
@@ -123,6 +124,41 @@ def manifest_of(files: dict[str, bytes], meta: dict) -> dict:
             "files": {k: {"sha256": _sha256(v), "bytes": len(v)} for k, v in sorted(files.items())}}
 
 
+def refuse_foreign(out: Path) -> None:
+    """StoreError unless every entry of ``out`` under a report-set name (:data:`REPORT_SET`)
+    was written by a report run: a folder without a report manifest holds none of those
+    names, and with one every file under figures/ and data/ and every top-level report file
+    is listed in it. So a Monte Carlo folder, or a user's ``data/mine.txt``, is never replaced
+    or deleted by ``reproduce --out``."""
+    from ..errors import StoreError
+    from ..io import read_regular
+
+    out = Path(out)
+    remedy = "give reproduce a folder of its own (a new --out), or move that content away"
+    present = [n for n in REPORT_SET if os.path.lexists(out / n)]
+    if not present:
+        return
+    try:
+        doc = json.loads(read_regular(out / MANIFEST, 50_000_000).decode("utf-8"))
+        listed = set(doc["files"]) if doc.get("format") == 1 and "source_hash" in doc else None
+    except FileNotFoundError:
+        listed = None
+    except (StoreError, ValueError, KeyError, TypeError, AttributeError):
+        listed = None
+    if listed is None:
+        raise StoreError(out, f"holds {present[0]} but no report manifest of freewing "
+                         "reproduce (another command's folder, or your files)", remedy)
+    for sub in ("figures", "data"):
+        if os.path.islink(out / sub) or (os.path.lexists(out / sub) and not (out / sub).is_dir()):
+            raise StoreError(out, f"{sub} is not a folder a report run wrote", remedy,
+                             file=out / sub)  # fmt: skip
+        for p in (out / sub).rglob("*") if (out / sub).is_dir() else ():
+            rel = p.relative_to(out).as_posix()
+            if (p.is_symlink() or not p.is_dir()) and rel not in listed:
+                raise StoreError(out, "not written by a report run (not in its manifest), and "
+                                 "a run replaces that folder whole", remedy, file=p)  # fmt: skip
+
+
 def publish(out: Path, files: dict[str, bytes], meta: dict) -> Path:
     """Replace the report set of folder ``out`` by ``files`` in one step (module docstring)."""
     out = Path(out).absolute()
@@ -135,7 +171,8 @@ def publish(out: Path, files: dict[str, bytes], meta: dict) -> Path:
         raise FreewingError(f"--out {out}: cannot write in {parent} ({exc.strerror}); the "
                             "report is built beside the folder and swapped in") from None
     try:
-        os.chmod(staging, 0o755)
+        # the folder keeps its mode (a 0700 folder stays private)
+        os.chmod(staging, stat.S_IMODE(out.stat().st_mode) if out.is_dir() else 0o755)
         if out.is_dir():
             for entry in out.iterdir():
                 if entry.name not in REPORT_SET and not entry.name.endswith(".tmp") \

@@ -45,7 +45,8 @@ class Summary:
 
 
 def _check_out(out: Path) -> None:
-    from .publish import clean_up
+    from ..io import plain_folder
+    from .publish import CACHE, clean_up, refuse_foreign
 
     if out.exists() and not out.is_dir():
         raise FreewingError(f"--out {out}: exists and is not a folder")
@@ -64,6 +65,9 @@ def _check_out(out: Path) -> None:
         raise FreewingError(f"--out {out}: cannot write there or beside it ({exc.strerror}); "
                             "the report is built beside the folder and swapped in") from None
     clean_up(out)
+    refuse_foreign(out)
+    if os.path.lexists(out / CACHE):
+        plain_folder(out / CACHE)  # a .cache that is a file or a symlink: refused before work
 
 
 def prepare(config: Path | None, out: Path):

@@ -10,19 +10,26 @@ Nothing in the folder can run code: an entry is a NumPy ``.npz`` archive read wi
 ``allow_pickle=False`` that holds a JSON document (the value's tree, :func:`encode`) and its
 binary leaves (byte strings and numeric arrays) as plain arrays. ``manifest.json`` lists the
 SHA-256 and size of every entry; an entry is read only if its bytes match, so a damaged,
-truncated, edited or foreign file (a pickle left by an older version, say) is a miss -- the
-stage is computed again -- and never a number. A manifest that cannot be read counts as
-empty.
+truncated or foreign file (a pickle left by an older version, say) is a miss -- the stage is
+computed again. A manifest that cannot be read, or fails its schema, counts as empty; a name
+in it that is not an entry's (``../x``) is ignored. The hashes are not keyed: an entry edited
+*and* re-listed with its new SHA-256 is read as it is (docs/reliability.md, "against
+tampering").
+
+No file is followed: entries, the manifest and ``.lock`` are opened without following a
+symlink and must be regular files (:mod:`freewing.io`); a folder, symlink or FIFO in place of
+an entry is a miss when read and a :class:`freewing.errors.StoreError` naming it when the
+entry is written; ``.cache`` itself must be a real folder.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import fcntl
 import hashlib
 import io
 import json
 import math
+import re
 from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
@@ -30,12 +37,23 @@ from pathlib import Path
 import numpy as np
 
 from ..io import atomic_write, atomic_write_text
+from ..store import FileEntry, Strict
 
 _PACKAGE = Path(__file__).resolve().parents[1]
 _KEY_CHARS = 20  # hex digits of the key in an entry's file name
 FORMAT = 2  # 1: the pickles of freewing <= 0.x (never read)
 MANIFEST = "manifest.json"
 _SUFFIX = ".npz"
+#: Names of the entries (``<stage>-<20 hex digits>.npz``): a manifest lists no other.
+ENTRY_NAME = r"[A-Za-z0-9_.+\-]+-[0-9a-f]{20}\.npz"
+MAX_MANIFEST_BYTES = 10_000_000
+
+
+class CacheManifest(Strict):
+    """Schema of ``.cache/manifest.json``."""
+
+    format: int
+    entries: dict[str, FileEntry]
 
 
 def source_hash(root: Path = _PACKAGE) -> str:
@@ -184,14 +202,23 @@ class StageCache:
         return self.folder / f"{stage}-{stage_key(stage, self.base, params)[:_KEY_CHARS]}{_SUFFIX}"
 
     def manifest(self) -> dict:
-        """{entry file name: {"sha256", "bytes"}}; empty if missing or unreadable."""
+        """{entry file name: {"sha256", "bytes"}}; empty if missing, unreadable, not a regular
+        file or not of the schema :class:`CacheManifest`; names that are not entries' are
+        left out."""
+        from pydantic import ValidationError
+
+        from ..errors import FreewingError
+        from ..io import read_regular
+
         try:
-            doc = json.loads((self.folder / MANIFEST).read_text(encoding="utf-8"))
-            entries = doc["entries"] if doc.get("format") == FORMAT else {}
-            return {str(k): {"sha256": str(v["sha256"]), "bytes": int(v["bytes"])}
-                    for k, v in entries.items()}  # fmt: skip
-        except (OSError, ValueError, TypeError, KeyError, AttributeError):
+            doc = CacheManifest.model_validate_json(read_regular(self.folder / MANIFEST,
+                                                                 MAX_MANIFEST_BYTES))
+        except (FileNotFoundError, FreewingError, ValidationError, ValueError, RecursionError):
             return {}
+        if doc.format != FORMAT:
+            return {}
+        return {k: {"sha256": v.sha256, "bytes": v.bytes} for k, v in doc.entries.items()
+                if re.fullmatch(ENTRY_NAME, k)}  # fmt: skip
 
     def load(self, stage: str, params: dict):
         """(True, value) for an entry whose bytes match the manifest, else (False, None)."""
@@ -201,10 +228,12 @@ class StageCache:
         listed = self.manifest().get(path.name)
         if listed is None:
             return False, None
+        from ..errors import FreewingError
+        from ..io import read_regular
+
         try:
-            with open(path, "rb") as f:
-                data = f.read(listed["bytes"] + 1)
-        except OSError:
+            data = read_regular(path, listed["bytes"])
+        except (OSError, FreewingError):  # absent, or not a regular file: a miss
             return False, None
         if len(data) != listed["bytes"] or sha256_of(data) != listed["sha256"]:
             return False, None
@@ -215,17 +244,17 @@ class StageCache:
 
     @contextmanager
     def _locked(self):
-        with open(self.folder / ".lock", "w") as lock:
-            fcntl.flock(lock, fcntl.LOCK_EX)
-            try:
-                yield
-            finally:
-                fcntl.flock(lock, fcntl.LOCK_UN)
+        from ..io import folder_lock
+
+        with folder_lock(self.folder, "another reproduce is writing this cache", wait=True):
+            yield
 
     def store(self, stage: str, params: dict, value) -> Path:
         """Write the entry atomically, list it in the manifest and remove the stage's older
         entries (and files of no current format, e.g. old pickles, unread)."""
-        self.folder.mkdir(parents=True, exist_ok=True)
+        from ..io import plain_folder, regular_or_absent
+
+        plain_folder(self.folder, create=True)
         path = self._path(stage, params)
         data = to_bytes(value)
         with self._locked():
@@ -233,10 +262,10 @@ class StageCache:
             entries = self.manifest()
             entries[path.name] = {"sha256": sha256_of(data), "bytes": len(data)}
             for old in list(self.folder.glob(f"{stage}-{'?' * _KEY_CHARS}.*")):
-                if old != path:
+                if old != path and regular_or_absent(old):
                     old.unlink(missing_ok=True)
                     entries.pop(old.name, None)
-            entries = {k: v for k, v in entries.items() if (self.folder / k).is_file()}
+            entries = {k: v for k, v in entries.items() if regular_or_absent(self.folder / k)}
             atomic_write_text(self.folder / MANIFEST, json.dumps(
                 {"format": FORMAT, "entries": entries}, indent=1, sort_keys=True) + "\n")
         return path
@@ -252,4 +281,13 @@ class StageCache:
 
     def files(self) -> list[Path]:
         """The entries listed in the manifest that exist."""
-        return [self.folder / k for k in sorted(self.manifest()) if (self.folder / k).is_file()]
+        from ..errors import FreewingError
+        from ..io import regular_or_absent
+
+        def regular(path: Path) -> bool:
+            try:
+                return regular_or_absent(path)
+            except FreewingError:
+                return False
+
+        return [self.folder / k for k in sorted(self.manifest()) if regular(self.folder / k)]

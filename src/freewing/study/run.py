@@ -58,7 +58,11 @@ def _beside(cache, aircraft, todo):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+    from ..campaigns.lifetime import pool_worker_init
+
+    # the second process dies with this one (prctl PR_SET_PDEATHSIG), as campaign workers do
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=pool_worker_init, initargs=(os.getpid(),))
     for name in missing:
         values[name] = pool.submit(_compute_stage, name, aircraft)
     return values, pool
