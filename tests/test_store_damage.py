@@ -252,3 +252,31 @@ def test_weather_runs_are_capped_before_anything_is_written(tmp_path):
     with pytest.raises(ConfigError, match="--max-runs"):
         run_weather(spec, tmp_path / "w", engine="serial")
     assert not (tmp_path / "w").exists()
+
+
+def test_weather_drains_on_sigterm_and_resumes_to_the_same_rows(tmp_path):
+    """Issue 24 item 9: a SIGTERM while missions fly stops submitting, stores what finished
+    (the campaign is interrupted, not lost), and the same call again completes it with the
+    rows of an uninterrupted run."""
+    import signal
+
+    spec = WeatherSpec(**{**_weather_spec().__dict__, "runs": 3})
+    whole = run_weather(spec, tmp_path / "whole", engine="serial", batch=1, figures=False)
+    calls = {"n": 0}
+
+    def stop():
+        calls["n"] += 1
+        if calls["n"] == 2:
+            os.kill(os.getpid(), signal.SIGTERM)
+        return False
+
+    part = run_weather(spec, tmp_path / "part", engine="serial", batch=1, stop=stop,
+                       figures=False)  # fmt: skip
+    assert part.interrupted and 0 < len(part.rows) < spec.total
+    log = [json.loads(x)["event"] for x in (tmp_path / "part" / "log.jsonl").read_text()
+           .splitlines()]  # fmt: skip
+    assert log[-1] == "interrupted"
+    resumed = run_weather(spec, tmp_path / "part", engine="serial", figures=False)
+    assert resumed.complete and resumed.computed == spec.total - len(part.rows)
+    cols = [c for c in whole.rows.columns if c not in VOLATILE]
+    assert resumed.rows[cols].equals(whole.rows[cols])
