@@ -258,6 +258,10 @@ def weather_cmd(
     res = run_weather(spec, writable_folder(out or Path("mission-weather")), engine=engine,
                       workers=workers, max_runs=max_runs,
                       scheduler=scheduler, progress=progress and not json_out)  # fmt: skip
+    if not res.complete:  # stopped by a signal: what finished is stored
+        typer.echo(f"interrupted: {len(res.rows)} of {spec.total} missions stored in "
+                   f"{res.folder}; run the same command again to continue", err=True)
+        raise SystemExit(130)
     if json_out:
         print_json({"folder": str(res.folder), "complete": res.complete,
                     "computed": res.computed, "timing": res.timing, "summary": res.summary,
