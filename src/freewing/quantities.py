@@ -22,6 +22,8 @@ The caps are physical or budget limits, each with its reason:
 - ``damping_factor`` <= :data:`MAX_DAMPING_FACTOR`: the paper's factor is 20 (sec. IV.B);
   beyond 10 000 the wing is locked in all but name;
 - ``workers`` <= :data:`MAX_WORKERS` processes on one machine;
+- ``dispersion`` (the standard deviation of an initial state of a campaign) <= 1e5 in SI
+  units and rad: 100 km of altitude already leaves the atmosphere (a test flies 3 km);
 - durations <= :data:`MAX_T_FINAL` s (one hour of flight), airspeeds within
   :data:`AIRSPEED_RANGE` m/s (the Mach limit of the aerodynamic envelope is checked after),
   altitudes within the compiled ISA's range.
@@ -145,7 +147,7 @@ QUANTITIES: dict[str, Quantity] = {
     "jerk": Quantity("load-factor rate limit", "g/s", 0.0, 1000.0, low_open=True),
     "gamma_entry_deg": _ANGLE,
     "gamma_exit_deg": _ANGLE,
-    "dispersion": Quantity("dispersion of an initial state", "(SI, rad)", 0.0, 1000.0),
+    "dispersion": Quantity("dispersion of an initial state", "(SI, rad)", 0.0, 1e5),
     "popsize": Quantity("population size", "", 1, 10_000, integer=True),
     "maxiter": Quantity("iterations", "", 1, 1_000_000, integer=True),
 }
