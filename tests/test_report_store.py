@@ -120,3 +120,22 @@ def test_a_cache_that_is_not_a_folder_is_refused_before_work(kind, tmp_path, mon
     assert not list(elsewhere.iterdir())
 
 
+
+
+def test_a_full_disk_while_publishing_keeps_the_old_set(tmp_path, monkeypatch):
+    out = tmp_path / "r"
+    meta = {"source_hash": "s"}
+    publish.publish(out, {"report.html": b"A"}, meta)
+    real = type(out).write_bytes
+
+    def full(self, data):
+        if "staging" in str(self):
+            raise OSError(28, "No space left on device")
+        return real(self, data)
+
+    monkeypatch.setattr(type(out), "write_bytes", full)
+    with pytest.raises(StoreError, match="free some space"):
+        publish.publish(out, {"report.html": b"B"}, meta)
+    monkeypatch.undo()
+    assert (out / "report.html").read_bytes() == b"A"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r"]

@@ -178,12 +178,19 @@ def publish(out: Path, files: dict[str, bytes], meta: dict) -> Path:
                 if entry.name not in REPORT_SET and not entry.name.endswith(".tmp") \
                         and entry.name != ".lock":
                     _link_tree(entry, staging / entry.name)
-        for rel, blob in files.items():
-            path = staging / rel
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_bytes(blob)
-        doc = manifest_of(files, meta)
-        (staging / MANIFEST).write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+        try:
+            for rel, blob in files.items():
+                path = staging / rel
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_bytes(blob)
+            doc = manifest_of(files, meta)
+            (staging / MANIFEST).write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+        except OSError as exc:  # a full disk, say: the old set stays, the staging goes
+            from ..errors import StoreError
+
+            raise StoreError(parent, f"cannot write the new report set ({exc.strerror or exc})",
+                             f"free some space and run again; {out} still holds the previous "
+                             "report", file=staging) from None  # fmt: skip
         out.mkdir(exist_ok=True)
         if not _exchange(staging, out):
             old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-{os.getpid()}-"))
