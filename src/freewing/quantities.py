@@ -32,10 +32,9 @@ The caps are physical or budget limits, each with its reason:
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from dataclasses import dataclass
-
-import numpy as np
 
 from .errors import ConfigError
 
@@ -65,7 +64,8 @@ def number(name: str, value, low: float | None = None, high: float | None = None
            low_open: bool = False, high_open: bool = False, unit: str = "",
            error=ConfigError) -> float:  # fmt: skip
     """``value`` as a finite float within [low, high] (open ends if ``*_open``)."""
-    if isinstance(value, bool | complex | np.complexfloating) or isinstance(value, str):
+    if isinstance(value, bool | str | bytes) or (isinstance(value, numbers.Complex)
+                                                 and not isinstance(value, numbers.Real)):
         raise error(f"{name} = {shown(value)} is not a real number")
     try:
         v = float(value)
@@ -84,7 +84,7 @@ def number(name: str, value, low: float | None = None, high: float | None = None
 def integer(name: str, value, low: int | None = None, high: int | None = None, *,
             error=ConfigError) -> int:  # fmt: skip
     """``value`` as an int within [low, high]."""
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if not (isinstance(value, float) and value.is_integer()):
             raise error(f"{name} = {shown(value)} must be an integer")
     v = int(value)
