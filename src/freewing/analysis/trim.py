@@ -184,6 +184,10 @@ def trim(
 
 
 def _check_condition(airspeed, altitude, gamma, load_factor):
+    for name, v in (("airspeed", airspeed), ("altitude", altitude),
+                    ("load_factor", load_factor)):  # fmt: skip
+        if v is None:
+            raise TrimError(f"trim: {name} must be a real number, got None")
     _check_fixed(airspeed=airspeed, altitude=altitude, gamma=gamma, load_factor=load_factor)
     if airspeed <= 0:
         raise TrimError(f"trim: airspeed must be > 0 m/s, got {airspeed}")
