@@ -58,9 +58,10 @@ def _readonly(m: tuple[tuple[float, ...], ...]) -> np.ndarray:
     return a
 
 
-MAX_MAGNITUDE = 1e9
-"""Largest |value| of any number of an aircraft file (SI units): far beyond every quantity of a
-small aircraft (a 1e308 there is a typing error, and would overflow the model's arithmetic)."""
+MAX_MAGNITUDE = 1e30
+"""Largest |value| of any number of an aircraft file (SI units): far beyond every quantity of an
+aircraft (the plausibility checks warn long before), while the model's products of a few such
+numbers stay finite (a 1e308 there would overflow them into NaN)."""
 MAX_MASS = 1e6
 """Largest mass of a body, kg (a thousand tonnes: beyond any aircraft)."""
 
