@@ -1,6 +1,7 @@
 """Issue 29: one default, defined once. Every option of a command that is also a parameter of
 the API call behind it (same name) has the API's default, or None, meaning "the API's
-default" (the command then passes nothing for it). A default defined in two places drifts:
+default" (the command then passes nothing for it), or its help says why it differs ("differs
+from the API's ..."). A default defined in two places drifts:
 ``freewing montecarlo`` once flew 1/800 s steps while ``CampaignSpec`` flew 1/50 s."""
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ TARGETS = {
                                      _availability()[2]],
     "sweep": lambda: [fw.Study, fw.sweep],
     "optimize": lambda: [fw.Study, fw.optimize],
+    "sitl": lambda: [_ardupilot(), fw.Stepper],
 }
 #: Options that are the command line's own (how it shows things), not the computation's.
 UI_OPTIONS = {"config", "json_out", "out", "progress", "figures", "full_rate"}
@@ -53,8 +55,14 @@ def _availability():
     return AvailabilitySpec, availability_mission, run_availability
 
 
+def _ardupilot():
+    from freewing.bridges.ardupilot import ArduPilotBackend
+
+    return ArduPilotBackend
+
+
 def _campaign_mission():
-    from freewing.campaigns.weather import campaign_mission
+    from freewing.campaigns.weather_spec import campaign_mission
 
     return campaign_mission()
 
@@ -102,7 +110,7 @@ def test_cli_default_is_the_api_default(path):
         if p.name in UI_OPTIONS or p.name not in api or p.default is None:
             continue
         checked += 1
-        if not _same(p.default, api[p.name]):
+        if not _same(p.default, api[p.name]) and "differs from the API" not in (p.help or ""):
             wrong.append(f"--{p.name.replace('_', '-')}: CLI {p.default!r}, API "
                          f"{api[p.name]!r}")
     assert not wrong, f"freewing {path}: " + "; ".join(wrong)

@@ -33,7 +33,9 @@ def sitl(
                                  "whatever frame_rate asks."),
     sigma: float = typer.Option(0.0, "--sigma", help="Dryden u, v and w intensity [m/s] "
                                 "(0 = calm air)."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the turbulence."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the turbulence (differs from the "
+                             "API's None, a fresh draw: an autopilot test meets the same air "
+                             "every time)."),
     frames: int | None = typer.Option(None, "--frames", help="Stop after this many frames."),
     idle: float | None = typer.Option(None, "--idle", help="Stop after this many seconds "
                                       "without a packet [s] (default: serve until Ctrl-C)."),
