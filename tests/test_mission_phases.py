@@ -212,3 +212,38 @@ def test_pull_out_prediction_against_an_independent_point_mass(V, gamma_deg):
     assert lost > 100.0 and peak > V  # a real pull-out: it dives and speeds up
     assert dh == pytest.approx(lost, rel=0.03)
     assert vmax == pytest.approx(peak, rel=0.01)
+
+
+def test_stored_mach_and_dynamic_pressure_from_the_airspeed(mission):
+    """The stored Mach number is V / a(h) and the dynamic pressure 1/2 rho V^2, with the ICAO
+    atmosphere of ``ambiance`` (not the compiled ISA kernel); achieved: round-off."""
+    from freewing.environment.atmosphere import isa
+
+    rho, _, _, a = isa(mission["altitude"])
+    V = mission["airspeed"]
+    assert mission["mach"] == pytest.approx(V / a, rel=1e-9)
+    assert mission["dynamic_pressure"] == pytest.approx(0.5 * rho * V * V, rel=1e-9)
+
+
+def test_a_predicted_limit_ends_the_arc_at_the_first_prediction_that_sees_it():
+    """The arc predicts the pull-out every 0.05 s (every 5th sample of 0.01 s): an arc ended
+    by "altitude floor near" ends at a prediction sample where the predicted lowest altitude
+    (maneuver.pull_out_prediction from the stored state, less the margin) reaches the floor,
+    and the prediction one interval earlier did not."""
+    from freewing.scenarios.mission_flight import MissionSetup
+    from freewing.simulation.maneuver import pull_out_prediction
+
+    res = fly(floor=1450.0, altitude=1500.0, gamma_exit_deg=85.0, airspeed=80.0)
+    arc = next(p for p in res.phases if p["phase"] == "arc")
+    assert arc["ended_by"] == "altitude floor near"
+    sp, s = MissionSetup.build(res.spec).sp, res.spec
+    every = round(0.05 / s.dt)
+    i = _index(res, arc["end_s"])
+
+    def low(k):
+        dh, _ = pull_out_prediction(res["airspeed"][k], res["gamma"][k], res["altitude"][k],
+                                    G0, sp)  # fmt: skip
+        return res["altitude"][k] - dh * (1.0 + s.margin)
+
+    assert i % every == 0
+    assert low(i) <= s.floor_altitude < low(i - every)
