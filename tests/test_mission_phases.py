@@ -171,12 +171,14 @@ def test_each_hard_limit_ends_the_mission_just_beyond_it_and_not_at_it():
     assert code(wing=(0.2, -0.2)) == "completed"
 
 
-@pytest.mark.parametrize(("V", "gamma_deg"), [(140.0, -45.0), (110.0, -30.0)])
+@pytest.mark.parametrize(("V", "gamma_deg"), [(140.0, -45.0), (110.0, -30.0), (150.0, 2.0)])
 def test_pull_out_prediction_against_an_independent_point_mass(V, gamma_deg):
     """maneuver.pull_out_prediction (semi-implicit Euler, 0.1 s) against scipy's solution of
     the same point mass written here: d gamma/dt = (n - cos gamma) g/V, dV/dt = T/m - D/m -
     g sin gamma, dh/dt = V sin gamma, D/m = (S/m) q (C_D0 + k C_L^2), C_L = n g/((S/m) q),
-    n the cosine ramp from the target to n_pull; to within the Euler method's 0.1 s step."""
+    n the cosine ramp from the target to n_pull, until gamma >= 0 after the ramp (begun while
+    still climbing, the path dips below the horizon during the ramp); to within the Euler
+    method's 0.1 s step."""
     from scipy.integrate import solve_ivp
 
     from freewing.environment.atmosphere import isa
@@ -209,8 +211,12 @@ def test_pull_out_prediction_against_an_independent_point_mass(V, gamma_deg):
     lost = -sol.y[2].min()
     peak = sol.y[1].max()
     dh, vmax = pull_out_prediction(V, gamma, alt, G0, sp)
-    assert lost > 100.0 and peak > V  # a real pull-out: it dives and speeds up
-    assert dh == pytest.approx(lost, rel=0.03)
+    if gamma > 0.0:  # a shallow dip of a few metres: the Euler step's error is a metre
+        assert lost > 3.0
+        assert dh == pytest.approx(lost, abs=2.0)
+    else:  # a real pull-out: it dives and speeds up
+        assert lost > 100.0 and peak > V
+        assert dh == pytest.approx(lost, rel=0.03)
     assert vmax == pytest.approx(peak, rel=0.01)
 
 
