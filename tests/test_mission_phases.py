@@ -235,21 +235,27 @@ def test_a_predicted_limit_ends_the_arc_at_the_first_prediction_that_sees_it():
     """The arc predicts the pull-out every 0.05 s (every 5th sample of 0.01 s): an arc ended
     by "altitude floor near" ends at a prediction sample where the predicted lowest altitude
     (maneuver.pull_out_prediction from the stored state, less the margin) reaches the floor,
-    and the prediction one interval earlier did not."""
+    and the prediction one interval earlier did not. Over four floors at least one is reached
+    between two predictions (the arc goes on to the next one): with a prediction at every
+    sample none would be."""
     from freewing.scenarios.mission_flight import MissionSetup
     from freewing.simulation.maneuver import pull_out_prediction
 
-    res = fly(floor=1450.0, altitude=1500.0, gamma_exit_deg=85.0, airspeed=80.0)
-    arc = next(p for p in res.phases if p["phase"] == "arc")
-    assert arc["ended_by"] == "altitude floor near"
-    sp, s = MissionSetup.build(res.spec).sp, res.spec
-    every = round(0.05 / s.dt)
-    i = _index(res, arc["end_s"])
+    seen_between = []
+    for floor in (1450.0, 1452.0, 1455.0, 1460.0):
+        res = fly(floor=floor, altitude=1500.0, gamma_exit_deg=85.0, airspeed=80.0)
+        arc = next(p for p in res.phases if p["phase"] == "arc")
+        assert arc["ended_by"] == "altitude floor near"
+        sp, s = MissionSetup.build(res.spec).sp, res.spec
+        every = round(0.05 / s.dt)
+        i = _index(res, arc["end_s"])
 
-    def low(k):
-        dh, _ = pull_out_prediction(res["airspeed"][k], res["gamma"][k], res["altitude"][k],
-                                    G0, sp)  # fmt: skip
-        return res["altitude"][k] - dh * (1.0 + s.margin)
+        def low(k, res=res, sp=sp, s=s):
+            dh, _ = pull_out_prediction(res["airspeed"][k], res["gamma"][k],
+                                        res["altitude"][k], G0, sp)  # fmt: skip
+            return res["altitude"][k] - dh * (1.0 + s.margin)
 
-    assert i % every == 0
-    assert low(i) <= s.floor_altitude < low(i - every)
+        assert i % every == 0, floor
+        assert low(i) <= floor < low(i - every), floor
+        seen_between.append(low(i - 1) <= floor)
+    assert any(seen_between), seen_between
