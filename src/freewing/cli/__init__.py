@@ -14,10 +14,12 @@ from . import (  # noqa: F401  (each registers)
     config_cmd,
     design_cmd,
     equations_cmd,
+    fgfs_cmd,
     gust_cmd,
     mission_cmd,
     reproduce_cmd,
     simulate_cmd,  # noqa: F401
+    sitl_cmd,  # noqa: F401
 )
 from .app import app
 

@@ -6,6 +6,8 @@ and the result."""
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -35,6 +37,11 @@ EXTRA_NAMES: tuple[str, ...] = mv.EXTRA_NAMES
 _INTEGRATOR_END = {0: "duration limit", loop.NONFINITE: "non-finite",
                    loop.ATMOSPHERE: "atmosphere", loop.AIRSPEED: "airspeed too low",
                    loop.BUDGET: "step budget", loop.STEP_SIZE: "step size"}  # fmt: skip
+
+
+#: Field profiles of climate missions (:meth:`MissionSetup.gust_record`) by sigma, start,
+#: airspeed, steps and calm altitude profile: the runs of one sigma share it.
+_PROFILES: dict = {}
 
 
 @dataclass
@@ -97,6 +104,9 @@ class MissionSetup:
     sp: np.ndarray
     tail_delay: float
     trim: dict
+    #: (times s, altitudes m) of the calm-air flight (``spec.climate``: the turbulence follows
+    #: the standard's field of these altitudes), else None.
+    altitude_profile: tuple | None = None
 
     @classmethod
     def build(cls, spec: MissionSpec) -> MissionSetup:
@@ -149,7 +159,7 @@ class MissionSetup:
             "hinge_moment_per_g": hinge_per_g, "elevator_cl0": elevator_cl0,
             "elevator_per_cl": elevator_per_cl,
             "wing_loading": ac.total_mass * model.g / ac.wing.area,
-            "thrust_pull_up": ac.propulsion.max_thrust,
+            "thrust_pull_up": ac.propulsion.thrust_available(spec.altitude),
             "thrust_level": thrust_level,
             "thrust_pull_out": 0.0 if spec.pull_out_thrust is None else spec.pull_out_thrust,
             "level_time": spec.level_time, "recovery_time": spec.recovery_time,
@@ -173,8 +183,12 @@ class MissionSetup:
         sp = np.array([limits[k] for k in mv.SCHEDULE], float)
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]]
         trim_info.update(hinge_moment_per_g=hinge_per_g, thrust_level=thrust_level)
-        return cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
-                   trim_info)  # fmt: skip
+        setup = cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
+                    trim_info)  # fmt: skip
+        if not spec.climate:
+            return setup
+        calm = dataclasses.replace(setup, spec=spec.replace(sigma=0.0)).fly()
+        return dataclasses.replace(setup, altitude_profile=(calm.time, calm["altitude"]))
 
     def gust_record(self, seed: int | None = None) -> np.ndarray:
         """(k, 3) NED wind (m/s) at spacing gust_dt for the whole mission: Dryden u (north,
@@ -183,9 +197,35 @@ class MissionSetup:
         s = self.spec
         if s.sigma == 0.0:
             return np.zeros((0, 3))
+        seed = s.seed if seed is None else seed
+        if s.climate:
+            return self._climate_record(seed)
         turb = Dryden(length_scale=s.length_scale, sigma=s.sigma, airspeed=s.airspeed,
                       sigma_v=s.sigma if s.lateral else 0.0)  # fmt: skip
-        rec = turb.sample(s.max_time + 1.0, s.gust_dt, s.seed if seed is None else seed)
+        rec = turb.sample(s.max_time + 1.0, s.gust_dt, seed)
+        return np.ascontiguousarray(rec)
+
+    def _climate_record(self, seed) -> np.ndarray:
+        """The standard's field at the altitudes of the calm flight (``spec.climate``): the
+        level whose sigma_w at the start is ``spec.sigma``
+        (:func:`freewing.environment.turbulence_climate.field_along`); after the calm
+        flight's end its last altitude."""
+        from ..environment.turbulence_climate import exceedance_probability, field_profile
+
+        s = self.spec
+        key = (s.sigma, s.altitude, s.airspeed, s.gust_dt, s.max_time,
+               hashlib.sha256(self.altitude_profile[1].tobytes()).hexdigest())  # fmt: skip
+        profile = _PROFILES.get(key)
+        if profile is None:
+            if len(_PROFILES) >= 64:
+                _PROFILES.clear()
+            level = exceedance_probability(s.sigma, s.altitude)
+            t = Dryden.sample_times(s.max_time + 1.0, s.gust_dt)
+            h = np.interp(t, *self.altitude_profile)
+            profile = _PROFILES[key] = field_profile(h, level, s.airspeed, s.gust_dt)
+        rec = profile.record(seed)
+        if not s.lateral:
+            rec[:, 1] = 0.0
         return np.ascontiguousarray(rec)
 
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
