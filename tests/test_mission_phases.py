@@ -118,8 +118,9 @@ def test_flight_path_angle_and_load_at_each_transition(mission):
     i = ends["arc"]
     assert 0.0 <= -s.gamma_exit - gamma[i] <= turn(i)
     assert turn(i) < math.radians(0.05)  # one 0.01 s sample at about 3 deg/s
-    i = ends["pull-out"]
-    assert -math.radians(4.0) < gamma[i] < 0.0  # pulled out just below the horizon
+    i = ends["pull-out"]  # just below the horizon: the lead angle of the ramp to 1 g
+    lead = (s.n_pull - 1.0) * G0 * _ramp_time(s.n_pull, 1.0, s.jerk) / (2.0 * res["airspeed"][i])
+    assert 0.0 <= gamma[i] + lead <= turn(i) and gamma[i] < 0.0
     for phase, level in (("pull-up", s.n_pull), ("injection", s.target_g),
                          ("arc", s.target_g), ("pull-out", s.n_pull), ("recovery", 1.0)):
         i = ends[phase]
