@@ -118,8 +118,9 @@ def test_flight_path_angle_and_load_at_each_transition(mission):
     i = ends["arc"]
     assert 0.0 <= -s.gamma_exit - gamma[i] <= turn(i)
     assert turn(i) < math.radians(0.05)  # one 0.01 s sample at about 3 deg/s
-    i = ends["pull-out"]
-    assert -math.radians(4.0) < gamma[i] < 0.0  # pulled out just below the horizon
+    i = ends["pull-out"]  # just below the horizon: the lead angle of the ramp to 1 g
+    lead = (s.n_pull - 1.0) * G0 * _ramp_time(s.n_pull, 1.0, s.jerk) / (2.0 * res["airspeed"][i])
+    assert 0.0 <= gamma[i] + lead <= turn(i) and gamma[i] < 0.0
     for phase, level in (("pull-up", s.n_pull), ("injection", s.target_g),
                          ("arc", s.target_g), ("pull-out", s.n_pull), ("recovery", 1.0)):
         i = ends[phase]
@@ -171,12 +172,14 @@ def test_each_hard_limit_ends_the_mission_just_beyond_it_and_not_at_it():
     assert code(wing=(0.2, -0.2)) == "completed"
 
 
-@pytest.mark.parametrize(("V", "gamma_deg"), [(140.0, -45.0), (110.0, -30.0)])
+@pytest.mark.parametrize(("V", "gamma_deg"), [(140.0, -45.0), (110.0, -30.0), (150.0, 2.0)])
 def test_pull_out_prediction_against_an_independent_point_mass(V, gamma_deg):
     """maneuver.pull_out_prediction (semi-implicit Euler, 0.1 s) against scipy's solution of
     the same point mass written here: d gamma/dt = (n - cos gamma) g/V, dV/dt = T/m - D/m -
     g sin gamma, dh/dt = V sin gamma, D/m = (S/m) q (C_D0 + k C_L^2), C_L = n g/((S/m) q),
-    n the cosine ramp from the target to n_pull; to within the Euler method's 0.1 s step."""
+    n the cosine ramp from the target to n_pull, until gamma >= 0 after the ramp (begun while
+    still climbing, the path dips below the horizon during the ramp); to within the Euler
+    method's 0.1 s step."""
     from scipy.integrate import solve_ivp
 
     from freewing.environment.atmosphere import isa
@@ -209,6 +212,51 @@ def test_pull_out_prediction_against_an_independent_point_mass(V, gamma_deg):
     lost = -sol.y[2].min()
     peak = sol.y[1].max()
     dh, vmax = pull_out_prediction(V, gamma, alt, G0, sp)
-    assert lost > 100.0 and peak > V  # a real pull-out: it dives and speeds up
-    assert dh == pytest.approx(lost, rel=0.03)
+    if gamma > 0.0:  # a shallow dip of a few metres: the Euler step's error is a metre
+        assert lost > 3.0
+        assert dh == pytest.approx(lost, abs=2.0)
+    else:  # a real pull-out: it dives and speeds up
+        assert lost > 100.0 and peak > V
+        assert dh == pytest.approx(lost, rel=0.03)
     assert vmax == pytest.approx(peak, rel=0.01)
+
+
+def test_stored_mach_and_dynamic_pressure_from_the_airspeed(mission):
+    """The stored Mach number is V / a(h) and the dynamic pressure 1/2 rho V^2, with the ICAO
+    atmosphere of ``ambiance`` (not the compiled ISA kernel); achieved: round-off."""
+    from freewing.environment.atmosphere import isa
+
+    rho, _, _, a = isa(mission["altitude"])
+    V = mission["airspeed"]
+    assert mission["mach"] == pytest.approx(V / a, rel=1e-9)
+    assert mission["dynamic_pressure"] == pytest.approx(0.5 * rho * V * V, rel=1e-9)
+
+
+def test_a_predicted_limit_ends_the_arc_at_the_first_prediction_that_sees_it():
+    """The arc predicts the pull-out every 0.05 s (every 5th sample of 0.01 s): an arc ended
+    by "altitude floor near" ends at a prediction sample where the predicted lowest altitude
+    (maneuver.pull_out_prediction from the stored state, less the margin) reaches the floor,
+    and the prediction one interval earlier did not. Over four floors at least one is reached
+    between two predictions (the arc goes on to the next one): with a prediction at every
+    sample none would be."""
+    from freewing.scenarios.mission_flight import MissionSetup
+    from freewing.simulation.maneuver import pull_out_prediction
+
+    seen_between = []
+    for floor in (1450.0, 1452.0, 1455.0, 1460.0):
+        res = fly(floor=floor, altitude=1500.0, gamma_exit_deg=85.0, airspeed=80.0)
+        arc = next(p for p in res.phases if p["phase"] == "arc")
+        assert arc["ended_by"] == "altitude floor near"
+        sp, s = MissionSetup.build(res.spec).sp, res.spec
+        every = round(0.05 / s.dt)
+        i = _index(res, arc["end_s"])
+
+        def low(k, res=res, sp=sp, s=s):
+            dh, _ = pull_out_prediction(res["airspeed"][k], res["gamma"][k],
+                                        res["altitude"][k], G0, sp)  # fmt: skip
+            return res["altitude"][k] - dh * (1.0 + s.margin)
+
+        assert i % every == 0, floor
+        assert low(i) <= floor < low(i - every), floor
+        seen_between.append(low(i - 1) <= floor)
+    assert any(seen_between), seen_between
