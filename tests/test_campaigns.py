@@ -182,7 +182,9 @@ def test_interrupted_campaign_resumes_without_loss_or_repeat(tmp_path, sig, engi
     extra = (engine,) if engine == "--serial" else (engine, "--workers", "2")
     proc = subprocess.Popen(_cli(out, *extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=group)  # fmt: skip
-    deadline = time.monotonic() + 120
+    # hang guards, no speed: the first stored batch (a few seconds idle), the drain after the
+    # signal (the runs in flight, seconds), the rest of the campaign (under a minute idle)
+    deadline = time.monotonic() + 900
     while not list(out.glob("runs-*.parquet")) and time.monotonic() < deadline:
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.02)
@@ -190,12 +192,12 @@ def test_interrupted_campaign_resumes_without_loss_or_repeat(tmp_path, sig, engi
         os.killpg(proc.pid, sig)
     else:
         proc.send_signal(sig)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=900)
     assert proc.returncode == 130, err.decode()
     stored = len(load_rows(out))
     assert 0 < stored < 24, stored
     assert b"run the same command again" in err
-    done = subprocess.run(_cli(out, "--serial", "--json"), capture_output=True, timeout=300)
+    done = subprocess.run(_cli(out, "--serial", "--json"), capture_output=True, timeout=1800)
     assert done.returncode == 0, done.stderr.decode()
     summary = json.loads(done.stdout)
     assert summary["computed"] == 24 - stored and summary["rows"] == 24
@@ -273,7 +275,7 @@ def test_failed_run_is_recorded_with_its_seed(tmp_path):
 
 def test_cli_montecarlo_json_and_errors(tmp_path, capsys):
     out = tmp_path / "cli"
-    args = ["montecarlo", "partial-g", "--g", "0.5", "--runs", "2", "--seed", "9", "--control",
+    args = ["montecarlo", "partial-g", "--target", "0.5", "--runs", "2", "--seed", "9", "--control",
             "alpha+nz", "--compare-fixed", "--t-final", "2", "--dt", "0.005", "--serial",
             "--no-progress", "--out", str(out)]  # fmt: skip
     assert main([*args, "--json"]) == 0

@@ -8,7 +8,7 @@ The workflow, one call each (``import freewing as fw``)::
     lin = fw.linearize(model, tr)         # linearize: a python-control StateSpace about trim
     fw.modes(lin)                         # modes: eigenmotions, named (fw.Mode)
     fw.step_response(model, tr)           # steps: nonlinear and linear (paper Figs. 4, 5)
-    fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, compiled RK4 (fw.SimulationResult)
+    fw.simulate(model, tr.state, 10.0)    # simulate: nonlinear, DOPRI5 (fw.SimulationResult)
     fw.Stepper(model, tr).step(1 / 400)   # stepper: one step at a time, with sensors (SITL)
     fw.run_scenario("zero-g")             # scenarios: the paper's reduced-g trajectories
     fw.fly_mission(fw.MissionSpec())      # mission: a whole parabola from level flight and back
@@ -19,7 +19,10 @@ The workflow, one call each (``import freewing as fw``)::
     fw.sweep(...), fw.optimize(...)       # design: grid sweeps and optimisation
     fw.reproduce()                        # report: the paper's whole study as one HTML page
 
-Controllers: ``fw.AlphaController``, ``fw.NzController`` (paper Table 2). Errors: every error
+Controllers: ``fw.AlphaController``, ``fw.NzController`` (paper Table 2); beyond the paper
+``fw.StateSpaceController`` (any order, scheduled, a ``controller.json`` file; flown with the
+aircraft's actuators and sensors by ``fw.simulate(..., controllers=[ctrl])`` and every command's
+``--controller FILE``, docs/control.md). Errors: every error
 the toolkit raises is a ``fw.FreewingError`` (``fw.ConfigError``, ``fw.TrimError``, ...).
 Command line: ``freewing --help``. Every name is imported on first use, so ``import freewing``
 stays fast and never runs SymPy.
@@ -29,8 +32,8 @@ Rooms (sub-packages and modules), lowest first; a room imports only from rooms b
 
     errors -> quantities -> io -> store -> progress -> plotting -> environment -> validation
     -> config -> equations -> aerodynamics -> core -> model -> control -> simulation -> analysis
-    -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design -> bridges
-    -> cli -> __main__
+    -> synthesis -> scenarios -> campaigns -> claims -> rendering -> study -> report -> design
+    -> bridges -> cli -> __main__
 
 The report is four rooms, one job each: ``claims`` (what the paper says and how each claim is
 judged: a new claim touches only this room), ``rendering`` (the HTML page and the figures),
@@ -86,6 +89,9 @@ _EXPORTS = {
     "gust_models": "freewing.analysis",
     "GustModels": "freewing.analysis",
     "variance_table": "freewing.analysis",
+    # synthesis: controller design for gust rejection (issue 26)
+    "generalized_plant": "freewing.synthesis",
+    "GeneralizedPlant": "freewing.synthesis",
     # scenarios, and beyond the paper the whole parabolic mission
     "fly_mission": "freewing.scenarios",
     "MissionSpec": "freewing.scenarios",

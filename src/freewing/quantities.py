@@ -16,9 +16,14 @@ The caps are physical or budget limits, each with its reason:
   is a constant wind;
 - ``dt`` (integration and gust-record steps) within (0, :data:`MAX_DT`] s: a free wing's
   fastest mode is near 20 rad/s, so a step of a second already says nothing;
+- ``record_dt`` (the step of a Dryden record, :meth:`freewing.environment.Dryden.sample`)
+  within (0, 1e6] s: the filters' exact discretisation is tested up to steps of 1e4 s (far
+  beyond their time constants L/V), and its scaling and squaring overflows near 1e308;
 - ``damping_factor`` <= :data:`MAX_DAMPING_FACTOR`: the paper's factor is 20 (sec. IV.B);
   beyond 10 000 the wing is locked in all but name;
 - ``workers`` <= :data:`MAX_WORKERS` processes on one machine;
+- ``dispersion`` (the standard deviation of an initial state of a campaign) <= 1e5 in SI
+  units and rad: 100 km of altitude already leaves the atmosphere (a test flies 3 km);
 - durations <= :data:`MAX_T_FINAL` s (one hour of flight), airspeeds within
   :data:`AIRSPEED_RANGE` m/s (the Mach limit of the aerodynamic envelope is checked after),
   altitudes within the compiled ISA's range.
@@ -27,10 +32,9 @@ The caps are physical or budget limits, each with its reason:
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from dataclasses import dataclass
-
-import numpy as np
 
 from .errors import ConfigError
 
@@ -60,7 +64,8 @@ def number(name: str, value, low: float | None = None, high: float | None = None
            low_open: bool = False, high_open: bool = False, unit: str = "",
            error=ConfigError) -> float:  # fmt: skip
     """``value`` as a finite float within [low, high] (open ends if ``*_open``)."""
-    if isinstance(value, bool | complex | np.complexfloating) or isinstance(value, str):
+    if isinstance(value, bool | str | bytes) or (isinstance(value, numbers.Complex)
+                                                 and not isinstance(value, numbers.Real)):
         raise error(f"{name} = {shown(value)} is not a real number")
     try:
         v = float(value)
@@ -79,7 +84,7 @@ def number(name: str, value, low: float | None = None, high: float | None = None
 def integer(name: str, value, low: int | None = None, high: int | None = None, *,
             error=ConfigError) -> int:  # fmt: skip
     """``value`` as an int within [low, high]."""
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if not (isinstance(value, float) and value.is_integer()):
             raise error(f"{name} = {shown(value)} must be an integer")
     v = int(value)
@@ -120,6 +125,7 @@ QUANTITIES: dict[str, Quantity] = {
     "length_scale": Quantity("Dryden scale length", "m", *LENGTH_SCALE_RANGE),
     "dt": _STEP,
     "gust_dt": _STEP,
+    "record_dt": Quantity("gust record step", "s", 0.0, 1e6, low_open=True),
     "series_dt": Quantity("series spacing", "s", 0.0, 60.0, low_open=True),
     "t_final": _DURATION,
     "transient": Quantity("discarded start", "s", 0.0, MAX_T_FINAL),
@@ -141,7 +147,7 @@ QUANTITIES: dict[str, Quantity] = {
     "jerk": Quantity("load-factor rate limit", "g/s", 0.0, 1000.0, low_open=True),
     "gamma_entry_deg": _ANGLE,
     "gamma_exit_deg": _ANGLE,
-    "dispersion": Quantity("dispersion of an initial state", "(SI, rad)", 0.0, 1000.0),
+    "dispersion": Quantity("dispersion of an initial state", "(SI, rad)", 0.0, 1e5),
     "popsize": Quantity("population size", "", 1, 10_000, integer=True),
     "maxiter": Quantity("iterations", "", 1, 1_000_000, integer=True),
 }

@@ -6,6 +6,8 @@ and the result."""
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -14,6 +16,7 @@ import numpy as np
 from ..aerodynamics.parameters import AERO_INDEX
 from ..analysis.trim import trim
 from ..control import AlphaController, NzController, with_wing_damping
+from ..control.block import with_block
 from ..control.lateral import SideForceController, WingsLevelController
 from ..control.nz_elevator import NzElevatorController
 from ..core.rhs import OUTPUTS
@@ -25,6 +28,7 @@ from ..simulation import maneuver as mv
 from ..simulation.events import EndConditions
 from ..simulation.result import CONTROL_NAMES, CONTROLLER_STATE_NAMES
 from ..simulation.simulate import integrate, prepare
+from ..simulation.stability import Stability, judge, start_eigenvalues
 from .mission import MissionSpec
 
 #: Controller states of a mission: those of every simulation
@@ -37,6 +41,11 @@ _INTEGRATOR_END = {0: "duration limit", loop.NONFINITE: "non-finite",
                    loop.BUDGET: "step budget", loop.STEP_SIZE: "step size"}  # fmt: skip
 
 
+#: Field profiles of climate missions (:meth:`MissionSetup.gust_record`) by sigma, start,
+#: airspeed, steps and calm altitude profile: the runs of one sigma share it.
+_PROFILES: dict = {}
+
+
 @dataclass
 class MissionResult:
     """Samples of one mission at ``time`` (n,) s: states (n, 14), controller_states (n, 9)
@@ -47,8 +56,10 @@ class MissionResult:
     :data:`freewing.simulation.maneuver.END_REASONS`, or the integrator's end ("duration
     limit" at max_time, "non-finite", "atmosphere", "airspeed too low", "step budget", "step
     size");
-    metrics: :func:`freewing.scenarios.mission_metrics.mission_metrics`. ``result["n_z"]``
-    returns any signal by name."""
+    metrics: :func:`freewing.scenarios.mission_metrics.mission_metrics`; stability: a
+    :class:`freewing.simulation.stability.Stability` (the closed loop of the level flight
+    linearized at the start; diverged if the state blew up). ``result["n_z"]`` returns the
+    time or any signal by name."""
 
     spec: MissionSpec
     time: np.ndarray
@@ -62,8 +73,11 @@ class MissionResult:
     end_reason: str
     trim: dict
     metrics: dict = field(default_factory=dict)
+    stability: Stability | None = None
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if name == "time":
+            return self.time
         for group in (self.outputs, self.controls, self.extras):
             if name in group:
                 return group[name]
@@ -97,6 +111,9 @@ class MissionSetup:
     sp: np.ndarray
     tail_delay: float
     trim: dict
+    #: (times s, altitudes m) of the calm-air flight (``spec.climate``: the turbulence follows
+    #: the standard's field of these altitudes), else None.
+    altitude_profile: tuple | None = None
 
     @classmethod
     def build(cls, spec: MissionSpec) -> MissionSetup:
@@ -132,6 +149,8 @@ class MissionSetup:
                 controllers += (AlphaController(alpha_ref=0.0),)
             if spec.control == "alpha+nz":
                 controllers += (NzController(nz_ref=1.0),)
+            if spec.controller is not None:
+                controllers = with_block(controllers, spec.controller)
             fw = np.zeros(0)
             thrust_level = tr.thrust
             trim_info = tr.as_dict()
@@ -149,7 +168,7 @@ class MissionSetup:
             "hinge_moment_per_g": hinge_per_g, "elevator_cl0": elevator_cl0,
             "elevator_per_cl": elevator_per_cl,
             "wing_loading": ac.total_mass * model.g / ac.wing.area,
-            "thrust_pull_up": ac.propulsion.max_thrust,
+            "thrust_pull_up": ac.propulsion.thrust_available(spec.altitude),
             "thrust_level": thrust_level,
             "thrust_pull_out": 0.0 if spec.pull_out_thrust is None else spec.pull_out_thrust,
             "level_time": spec.level_time, "recovery_time": spec.recovery_time,
@@ -173,8 +192,12 @@ class MissionSetup:
         sp = np.array([limits[k] for k in mv.SCHEDULE], float)
         arm = model.arrays.ap[AERO_INDEX["downwash_arm"]]
         trim_info.update(hinge_moment_per_g=hinge_per_g, thrust_level=thrust_level)
-        return cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
-                   trim_info)  # fmt: skip
+        setup = cls(spec, model, y0, inputs, controllers, fw, sp, float(arm / spec.airspeed),
+                    trim_info)  # fmt: skip
+        if not spec.climate:
+            return setup
+        calm = dataclasses.replace(setup, spec=spec.replace(sigma=0.0)).fly()
+        return dataclasses.replace(setup, altitude_profile=(calm.time, calm["altitude"]))
 
     def gust_record(self, seed: int | None = None) -> np.ndarray:
         """(k, 3) NED wind (m/s) at spacing gust_dt for the whole mission: Dryden u (north,
@@ -183,10 +206,45 @@ class MissionSetup:
         s = self.spec
         if s.sigma == 0.0:
             return np.zeros((0, 3))
+        seed = s.seed if seed is None else seed
+        if s.climate:
+            return self._climate_record(seed)
         turb = Dryden(length_scale=s.length_scale, sigma=s.sigma, airspeed=s.airspeed,
                       sigma_v=s.sigma if s.lateral else 0.0)  # fmt: skip
-        rec = turb.sample(s.max_time + 1.0, s.gust_dt, s.seed if seed is None else seed)
+        rec = turb.sample(s.max_time + 1.0, s.gust_dt, seed)
         return np.ascontiguousarray(rec)
+
+    def _climate_record(self, seed) -> np.ndarray:
+        """The standard's field at the altitudes of the calm flight (``spec.climate``): the
+        level whose sigma_w at the start is ``spec.sigma``
+        (:func:`freewing.environment.turbulence_climate.field_along`); after the calm
+        flight's end its last altitude."""
+        from ..environment.turbulence_climate import exceedance_probability, field_profile
+
+        s = self.spec
+        key = (s.sigma, s.altitude, s.airspeed, s.gust_dt, s.max_time,
+               hashlib.sha256(self.altitude_profile[1].tobytes()).hexdigest())  # fmt: skip
+        profile = _PROFILES.get(key)
+        if profile is None:
+            if len(_PROFILES) >= 64:
+                _PROFILES.clear()
+            level = exceedance_probability(s.sigma, s.altitude)
+            t = Dryden.sample_times(s.max_time + 1.0, s.gust_dt)
+            h = np.interp(t, *self.altitude_profile)
+            profile = _PROFILES[key] = field_profile(h, level, s.airspeed, s.gust_dt)
+        rec = profile.record(seed)
+        if not s.lateral:
+            rec[:, 1] = 0.0
+        return np.ascontiguousarray(rec)
+
+    def preflight(self) -> None:
+        """Set up (but do not fly) the mission in calm air: a state-space controller that is
+        unstable in the loop at the start is refused here
+        (:class:`freewing.control.ControllerUnstableError`)."""
+        s = self.spec
+        prepare(self.model, self.y0[:14], s.max_time, s.sample_dt, self.controllers,
+                self.inputs, None, None, s.gust_dt, self.tail_delay, s.method,
+                maneuver=(self.fw, self.sp, mv.initial_state(self.sp, 0)))  # fmt: skip
 
     def fly(self, seed: int | None = None, start: str = "level", y0=None) -> MissionResult:
         """Fly the mission (turbulence of ``seed``, default the spec's). ``start``: "level"
@@ -197,7 +255,7 @@ class MissionSetup:
         y = self.y0.copy()
         if y0 is not None:
             y0 = np.asarray(y0, float)
-            y[: len(y0)] = y0
+            y[: min(len(y0), y.size)] = y0[: y.size]
         off = EndConditions(floor=-math.inf, min_airspeed=0.0, attitude_limits=False)
         record = self.gust_record(seed)
         run = prepare(self.model, y[:14], s.max_time, s.sample_dt, self.controllers,
@@ -205,7 +263,11 @@ class MissionSetup:
                       self.tail_delay,
                       s.method, off, maneuver=(self.fw, self.sp, mv.initial_state(self.sp,
                                                                                phase)))
+        y = np.concatenate([y, run.y0[y.size:]])  # the block's states (if any) from prepare
+        if y0 is not None and len(y0) > self.y0.size:
+            y[self.y0.size:len(y0)] = y0[self.y0.size:]
         run = run._replace(y0=y)
+        start = start_eigenvalues(y, run.cfg)  # before the schedule changes cfg
         n = run.n_steps + 1
         X = np.full((n, mv.N_EXTRA), math.nan)
         LOG = np.full((mv.N_PHASES, 3), math.nan)
@@ -231,7 +293,9 @@ class MissionSetup:
             state_derivatives=D[idx], controls=dict(zip(CONTROL_NAMES, C[idx].T, strict=True)),
             outputs=dict(zip(OUTPUTS, Out[idx].T, strict=True)),
             extras=dict(zip(EXTRA_NAMES, X[idx].T, strict=True)), phases=phases,
-            end_reason=end, trim=self.trim)  # fmt: skip
+            end_reason=end, trim=self.trim,
+            stability=judge(start, end, float(T[-1]) if kept else 0.0,
+                            float(T[-1]) if kept else s.max_time))  # fmt: skip
 
 
 def fly(spec: MissionSpec | None = None, metrics: bool = True, **changes) -> MissionResult:

@@ -4,7 +4,8 @@ comparison with the paper (:mod:`freewing.claims.comparison`) and every other re
 (:func:`freewing.study.readings.run_readings`).
 
 On a machine with a second core, stages that read no other stage's result (:data:`BESIDE`:
-the three-axis turbulence, the whole mission and the free-wing concept's three stages) are
+the three-axis turbulence, the whole mission, the availability, the aerodynamic reading and
+the free-wing concept's three stages) are
 computed in a second process while this one computes the paper's stages (:func:`_beside`),
 and then every other reading; their results are the same (the same code, the same inputs),
 only the wall time changes. The second process writes nothing: this one caches.
@@ -20,7 +21,8 @@ from dataclasses import dataclass
 from .progress import Listener, StageRecord
 
 #: Stages computed in a second process when one more core is free (module docstring).
-BESIDE: tuple[str, ...] = ("three-axis", "mission", "settling", "torque-lift", "payload")
+BESIDE: tuple[str, ...] = ("three-axis", "mission", "availability", "aerodynamics", "settling",
+                           "torque-lift", "payload")
 
 
 def _cores() -> int:
@@ -43,8 +45,9 @@ def _compute_stage(name: str, aircraft):
 def _beside(cache, aircraft, todo):
     """{stage name: cached value or a Future of its StageResult} for the :data:`BESIDE`
     stages of ``todo``: those in the cache are loaded, the others submitted to a second
-    process (spawned: no state of this one is shared) if there are two cores, else left to
-    the main loop. Returns (values, pool or None)."""
+    process (spawned: no state of this one is shared; it ignores SIGINT and dies with this
+    process, even by SIGKILL: :func:`freewing.campaigns.lifetime.pool_worker_init`) if there
+    are two cores, else left to the main loop. Returns (values, pool or None)."""
     values, missing = {}, []
     for st in todo:
         if st.name in BESIDE:
@@ -58,7 +61,10 @@ def _beside(cache, aircraft, todo):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+    from ..campaigns.lifetime import pool_worker_init  # the worker dies with this process
+
+    pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=pool_worker_init, initargs=(os.getpid(),))
     for name in missing:
         values[name] = pool.submit(_compute_stage, name, aircraft)
     return values, pool
@@ -74,6 +80,18 @@ def _paper() -> dict:
             "trim": {v.key: leaf(v) for v in TRIM},
             "claims": [{"key": c.key, "text": c.text, "ref": c.ref} for c in CLAIMS]}
 
+
+
+def _stop(pool) -> None:
+    """End the second process of an interrupted run at once: what it has not begun is
+    cancelled, what it computes is no longer wanted (an interrupted run writes nothing).
+    Without this the interpreter would wait at exit for its stage under way to finish."""
+    if pool is None:
+        return
+    workers = list((pool._processes or {}).values())  # no public call before Python 3.14
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in workers:
+        proc.terminate()
 
 
 @dataclass
@@ -116,8 +134,7 @@ def run_study(aircraft, meta: dict, cache_for: Callable, listener: Listener | No
             records.append(StageRecord(st.name, st.title, hit, time.perf_counter() - t0))
             listener.finish(records[-1])
     except BaseException:
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+        _stop(pool)
         raise
     results = results_mod.build(meta, {k: v.data for k, v in outputs.items()})
     results["model"] = model_of(aircraft)
@@ -127,9 +144,11 @@ def run_study(aircraft, meta: dict, cache_for: Callable, listener: Listener | No
     try:  # the second process, if there is one, computes every other reading
         readings = run_readings(aircraft, {}, results, results["comparison"]["claims"],
                                 cache_for, listener, stage_data=done, pool=pool)
-    finally:
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+    except BaseException:
+        _stop(pool)
+        raise
+    if pool is not None:
+        pool.shutdown(wait=False)
     results["robustness"] = readings.table
     outputs["readings"] = StageResult({}, readings.figures)
     records.extend(readings.timings)
