@@ -11,10 +11,10 @@ velocity relative to the air in body axes; A_X/Y/Z_pilot (ft/s^2): the specific 
 payload point (body axes; -32.2 ft/s^2 in z at rest); one engine, running; no tanks, no
 wheels; cur_time (unix s), visibility 20 km.
 
-Surface positions (normalised, -1..1): elevator = delta_e / max |elevator limit|;
-left_aileron = delta_a / max |aileron limit|, right_aileron = -left_aileron; rudder = delta_r /
-max |rudder limit|; and **the wing's incidence relative to the fuselage, the hinge angle
-theta_w, in left_flap and right_flap: theta_w / max |theta_w limit|** (the aircraft's
+Surface positions (normalised, -1..1): elevator = delta_e / max abs(elevator limit);
+left_aileron = delta_a / max abs(aileron limit), right_aileron = -left_aileron; rudder = delta_r /
+max abs(rudder limit); and **the wing's incidence relative to the fuselage, the hinge angle
+theta_w, in left_flap and right_flap: theta_w / max abs(theta_w limit)** (the aircraft's
 ``limits.theta_w_deg``, 25 deg for the reference aircraft; positive = wing leading edge up).
 FlightGear shows them as /surface-positions/left-flap-pos-norm and right-flap-pos-norm.
 """
