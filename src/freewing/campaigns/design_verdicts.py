@@ -13,8 +13,8 @@ the applied elevator (rad/s) and hinge moment (N m/s) over the arc and the missi
 time -- the time the applied elevator or hinge moment is within 0.1 % of its position limit or
 its rate within 1 % of the aircraft's rate limit (the same definition for every design, from the
 stored controls; the paper's ideal hinge motor has no rate limit, so for it this counts the time
-it asks more than the aircraft's motor gives). Per design: means with t-intervals, the delivering fraction with its
-Clopper-Pearson interval, and the paired ratio of arc RMS n_z to the paper's PI on the same
+it asks more than the aircraft's motor gives). Per design: means with t-intervals, the
+delivering fraction with its Clopper-Pearson interval, and the paired ratio of arc RMS n_z to the paper's PI on the same
 records (the mean of per-run ratios with its t-interval).
 """
 

@@ -53,7 +53,7 @@ from ..model import STATE_NAMES, FreeWing, Inputs
 from ..scenarios.metrics import reduced_g_metrics
 from ..scenarios.reduced_g import ReducedG, setup
 from ..simulation import loop, simulate
-from ..simulation.simulate import core_states, make_result, prepare, rk4_reason
+from ..simulation.simulate import make_result, prepare, rk4_reason
 from .spec import CampaignSpec, Item, code_version
 
 #: Reduced-g metrics kept per run (:func:`freewing.scenarios.reduced_g_metrics`; s, g, m, m/s).

@@ -26,10 +26,10 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import validation
-from ..errors import ConfigError
-from ..model import STATE_NAMES
 from ..control.block import CONTROLLER_CASE
 from ..control.statespace import load_controller
+from ..errors import ConfigError
+from ..model import STATE_NAMES
 from ..quantities import check
 from ..scenarios.reduced_g import CASES, scenario_g
 from ..simulation import DEFAULT_DT

@@ -20,7 +20,6 @@ from .common import (
     table,
     target_option,
     target_value,
-    writable_folder,
 )
 from .common import console as make_console
 

@@ -39,6 +39,7 @@ def wing_modes(aircraft, airspeeds=MODE_AIRSPEEDS) -> list[dict]:
     number of aerodynamic-lag modes} under the three aerodynamic models of the module
     docstring."""
     import freewing as fw
+
     from ..analysis.modes import find, modes
 
     rows = []
