@@ -283,7 +283,7 @@ def test_cli_montecarlo_json_and_errors(tmp_path, capsys):
     assert d["g_level"] == 0.5 and d["rows"] == 4
     assert [v["label"] for v in d["variants"]] == ["alpha+nz / free wing", "alpha / fixed wing"]
     assert {c["kind"] for c in d["comparisons"]} == {"wing"}
-    assert all(os.path.exists(p) for p in d["figures"])
+    assert all(os.path.exists(p) for p in d["files"])  # the --json rule: written files
     assert main(args) == 0  # complete: the text report again, nothing computed
     assert "computed now: 0" in capsys.readouterr().out
     assert main([*args[:-1], str(tmp_path / "x"), "--control", "fast"]) == 2

@@ -104,7 +104,10 @@ def test_init_writes_loadable_commented_copy(tmp_path, capsys):
 def test_variance_json_has_exact_keys(capsys):
     d = run_json(capsys, "variance", "--json")
     rows = d["variances"]
-    assert set(d["units"]) == {k for k in rows[0] if k.startswith("var_")} | {"unstable"}
+    band = d["band_variances"]  # within the band a 20 s arc sees (issue 28)
+    assert set(d["units"]) == ({k for k in rows[0] if k.startswith("var_")}
+                               | {k for k in band[0] if k.startswith(("var_", "omega"))}
+                               | {"unstable"})  # fmt: skip
     # the reference aircraft's uncontrolled free wing has a slowly divergent mode: named, and
     # its Lyapunov variances are null (unbounded), the PSD integrals still given
     for name, (re, _) in d["unstable"].items():

@@ -32,7 +32,7 @@ def test_mission_and_simulate_fly_the_file(capsys, controller_file):
     assert d["end_reason"] == "completed"
     assert d["spec"]["controller"] == {"name": "pi", "hash": ctrl.content_hash()}
     rows = run_json(capsys, "simulate", "zero-g", "--controller", str(controller_file),
-                    "--t-final", "3", "--json")  # fmt: skip
+                    "--t-final", "3", "--json")["cases"]  # fmt: skip
     assert [r["case"] for r in rows] == ["none", "alpha", "alpha+nz", "controller"]
     assert rows[-1]["end_reason"] == "completed"
 

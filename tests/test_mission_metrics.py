@@ -119,8 +119,9 @@ def test_entry_injection_and_arc_bound(made_up):
                                             "altitude": s["altitude"][k]})
     kb = int(np.flatnonzero(t >= w0)[0])
     assert kb != k  # the bound starts where the 0.01 g window starts, not at the arc's start
+    # the point mass at the band's top, n_t + 0.01 g: the longest arc the band allows
     assert m["arc_bound_s"] == pytest.approx(arc_bound(s["airspeed"][kb], s["gamma"][kb],
-                                                       res.spec.gamma_exit, 0.1))
+                                                       res.spec.gamma_exit, 0.1 + 0.01))
     assert m["arc_duration_s"] == pytest.approx(6.0)
 
 

@@ -112,8 +112,8 @@ def test_the_api_raises_only_freewing_errors(name, flight):
 
 #: (command, option): every numeric option of the table, in a command that has it.
 OPTIONS = [
-    (["mission"], "--sigma"), (["mission", "weather"], "--sigmas"),
-    (["mission", "plan"], "--speeds"), (["mission", "plan"], "--angles-deg"),
+    (["mission"], "--sigma"), (["mission", "weather"], "--sigma"),
+    (["mission", "plan"], "--airspeed"), (["mission", "plan"], "--gamma-entry-deg"),
     (["mission", "weather"], "--workers"), (["mission", "weather"], "--runs"),
     (["mission", "weather"], "--tolerance"), (["mission", "weather"], "--threshold-s"),
     (["mission"], "--n-pull"), (["mission"], "--jerk"), (["mission"], "--airspeed"),

@@ -41,14 +41,14 @@ def _paper_loops():
 
 def test_paper_pi_reproduces_freewing_variance(setup):
     """The plant with the paper's idealisations, closed with Table 2's loops, gives the
-    n_x and n_z variances of ``freewing variance`` (free+alpha+moment, u and w gusts)."""
+    n_x and n_z variances of ``freewing variance`` (free+alpha+nz, u and w gusts)."""
     from freewing.analysis.spectra import gust_models, variance_table
 
     ac, model, tr = setup
     gp = generalized_plant(model, tr, actuators="paper", sensors="exact")
     r = vd.rms(vd.closed_loop(gp, _paper_loops()))
     rows = [x for x in variance_table(gust_models(ac))
-            if x["configuration"] == "free+alpha+moment"]
+            if x["configuration"] == "free+alpha+nz"]
     for out, key in (("payload_n_z", "var_nz_psd"), ("payload_n_x", "var_nx_psd")):
         assert r[out] ** 2 == pytest.approx(sum(x[key] for x in rows), rel=5e-3)
 

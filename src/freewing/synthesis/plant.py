@@ -25,7 +25,7 @@ states of an unsteady model are kept, all but the fin's (``model.state_names``).
 
 Two settings. ``actuators="paper", sensors="exact"``: the paper's idealisations (controls
 reach the airframe at once, measurements exact, thrust frozen): closed with the paper's PI
-loops (which carry their own 5 ms servo and 20 ms n_z filter) it is the "free+alpha+moment"
+loops (which carry their own 5 ms servo and 20 ms n_z filter) it is the "free+alpha+nz"
 configuration of ``freewing variance``. ``"aircraft"``: the aircraft file's
 ``[actuators]`` and ``[sensors]`` (second-order servos, engine lag, sensor lags and noise).
 
