@@ -234,7 +234,7 @@ class CampaignSetup:
                 reason = rk4_reason(k, int(reasons[r]), p.n_steps, p.max_steps)
                 stats = (max(k - 1, 0), 0, 4 * max(k - 1, 0) + 1)
                 res = make_result(T[r, :k], Y[r, :k], D[r, :k], C[r, :k], Out[r, :k], reason,
-                                  p.ev, "rk4", p.dt, stats, p)  # fmt: skip
+                                  p.ev, "rk4", p.dt, stats, p, stability=False)  # fmt: skip
                 self._fill(rows[it.key], it, res)
             except Exception as exc:
                 rows[it.key]["error"] = f"{type(exc).__name__}: {exc}"

@@ -329,11 +329,12 @@ def core_states(cfg, n: int) -> int:
 
 
 def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats,
-                run: Prepared | None = None) -> SimulationResult:
+                run: Prepared | None = None, stability: bool = True) -> SimulationResult:
     """A :class:`SimulationResult` of the kept samples (arrays are used, not copied); with the
-    :class:`Prepared` ``run``, its :attr:`~SimulationResult.stability` is assessed
-    (:func:`freewing.simulation.stability.assess`) and a controller block's states are split
-    from the plant's (:func:`core_states`)."""
+    :class:`Prepared` ``run``, a controller block's states are split from the plant's
+    (:func:`core_states`) and, unless ``stability`` is False (a campaign's runs, which share
+    their start and report none), its :attr:`~SimulationResult.stability` is assessed
+    (:func:`freewing.simulation.stability.assess`)."""
     core = Y.shape[1] if run is None else core_states(run.cfg, len(run.y0))
     if len(T) == 0:
         why = ("its airspeed is zero (the aerodynamic model needs V > 0)"
@@ -348,8 +349,8 @@ def make_result(T, Y, D, C, Out, reason, ev, method, dt, stats,
                "evaluations": int(stats[2])},
         lag_states=Y[:, loop.LAG0:core] if core > loop.LAG0 else None,
         block_states=Y[:, core:] if Y.shape[1] > core else None,
-        stability=None if run is None else assess(run.y0, run.cfg, reason, float(T[-1]),
-                                                  run.dt * run.n_steps),
+        stability=None if run is None or not stability else assess(
+            run.y0, run.cfg, reason, float(T[-1]), run.dt * run.n_steps),
     )  # fmt: skip
 
 
