@@ -26,16 +26,18 @@ DATA = ("step_elevator.csv", "step_hinge_moment.csv", "psd.csv", "lateral_psd.cs
                                                                        "alpha+nz")),
         *(f"gust-encounter-{c}.parquet" for c in ("free", "fixed", "free+alpha")),
         "settling.csv", "payload_psd.csv")  # fmt: skip
-#: 12 stages (three-axis, the mission, the availability, then the aerodynamic reading last), the
+#: 13 stages (three-axis, the mission, the availability, the aerodynamic reading, then the
+#: controller designs last), the
 #: 3 of the free-wing concept
 #: (freewing.study.concept_stages) and one cached outcome per reading
 #: (freewing.study.readings.READINGS)
-N_STAGES = 12 + 3 + 4
+N_STAGES = 13 + 3 + 4
 #: 14 claims of freewing.claims.paper.CLAIMS and the concept's 3 (CONCEPT_CLAIMS)
 N_CLAIMS = 14 + 3
 #: PNG-only figures of the "whole parabola", "availability" and "aerodynamics" sections
 #: (freewing.study.mission_stage, availability_stage, aero_stage).
-MISSION_FIGURES = ("mission", "mission_plan", "mission_weather", "availability", "aerodynamics")
+MISSION_FIGURES = ("mission", "mission_plan", "mission_weather", "availability", "aerodynamics",
+                   "control")
 
 #: The verdict of every scored claim of "Against the paper" (freewing.claims) on the
 #: reference aircraft, pinned: a verdict that flips fails here and must be updated in the same

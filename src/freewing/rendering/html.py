@@ -91,7 +91,7 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
             sections.gust(results, fig), concept_sections.section(results, fig),
             sections.three_axis(results, fig),
             sections.mission(results, fig), sections.availability(results, fig),
-            sections.aerodynamics(results, fig)]
+            sections.aerodynamics(results, fig), sections.control(results, fig)]
     listing = "".join(f"<li><code>{escape(f)}</code></li>" for f in files)
     nav = " ".join(f'<a href="#{i}">{t}</a>' for i, t in (
         ("paper", "Against the paper"), ("modes", "Trim and modes"), ("steps", "Steps"),
@@ -101,6 +101,7 @@ def render(results: dict, figures: dict, files: list[str]) -> str:
         ("mission", "Whole parabola"),
         *((("availability", "Availability"),) if "availability" in results else ()),
         *((("aerodynamics", "Unsteady aerodynamics"),) if "aerodynamics" in results else ()),
+        *((("control", "Microgravity in turbulence"),) if "control" in results else ()),
         ("files", "Files")))
     ac = m["aircraft"]
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>freewing '

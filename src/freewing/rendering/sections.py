@@ -402,6 +402,49 @@ def aerodynamics(r: dict, fig) -> str:
     return out
 
 
+def control(r: dict, fig) -> str:
+    """Beyond the paper: microgravity in turbulence, the controller designs against the
+    physical bound, linear (:mod:`freewing.study.control_stage`); "" for results without it."""
+    c = r.get("control")
+    if c is None:
+        return ""
+    out = ('<h2 id="control">Beyond the paper: microgravity in turbulence (linear)</h2><p>'
+           "Which controller, on which actuators and sensors, gives the payload microgravity in "
+           f"Dryden turbulence of σ = {num(c['sigma'])}, L = {num(c['length_scale'])} (u and w "
+           f"gusts), at {num(c['airspeed'])} and n = {num(c['load_factor'])}, and what is the "
+           "best any controller could do: the full-information H2 bound for the same actuators "
+           "(second-order elevator servo and hinge motor of 30 rad/s with their rate limits, "
+           "0.5 s engine lag: the aircraft file's [actuators]; the sensors of [sensors]). "
+           "Realistic actuators and the quasi-steady aerodynamic reading, unlike the paper's "
+           "reproduction above; a design ships when it is stable with 6 dB / 35° disk margins "
+           "at every loop break (docs/control.md). The paper's PI loops on the paper's "
+           f"idealised actuators give σ(n_z) = {num(c['paper_pi_sigma_nz'], 3)}; the bound is "
+           f"{num(c['bound_sigma_nz'], 3)} (σ(n_x) {num(c['bound_sigma_nx'], 3)}); ±0.01 g at "
+           "3σ needs 0.0033 g.</p>")
+    rows = []
+    for d in c["designs"]:
+        if d["stable"]:
+            nz = f"{num(d['sigma_nz'], 3)} ({num(d['ratio_to_paper_pi'], 2)} × paper's PI)"
+            margin = f"{num(d['gain_margin'], 3)} / {num(d['phase_margin'], 3)}"
+        else:
+            re, im = (num(x, 3) for x in d["worst_eigenvalue"])
+            nz, margin = f"<b>unstable</b> (root {re} ± {im}j)", "–"
+        status = "shipped" if d["shipped"] else "not shipped"
+        if d["name"] == c["recommended"]:
+            status = "<b>recommended</b>"
+        rows.append([escape(d["name"]), escape(d["method"]), num(d["order"]), nz,
+                     num(d["sigma_nx"], 3) if d["stable"] else "–", margin, status,
+                     escape(d["reason"]) or "–"])
+    out += table("The designs (linear closed loops on the evaluation plant): σ(n_z) and σ(n_x) "
+                 "of the payload, the worst disk-based gain / phase margin over the loop "
+                 "breaks, and why a design does not ship.",
+                 ["design", "method", "order", "σ(n_z)", "σ(n_x)", "worst margin",
+                  "status", "note"], rows, {2})  # fmt: skip
+    out += fig("control", "Where the payload's n_z variance lives: cumulative σ(n_z) below ω "
+                          "for each design and the bound (dashed); dotted, 3σ = 0.01 g.")
+    return out
+
+
 def three_axis(r: dict, fig) -> str:
     """Three-axis turbulence (u, v, w together): lateral PSDs and the three-axis quality with
     95 % confidence intervals over the realisations; "" for results without it."""

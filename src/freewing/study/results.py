@@ -100,4 +100,6 @@ def build(meta: dict, data: dict) -> dict:
         tree["availability"] = data["availability"]
     if "aerodynamics" in data:  # already leaves (freewing.study.aero_stage)
         tree["aerodynamics"] = data["aerodynamics"]
+    if "control" in data:  # already leaves (freewing.study.control_stage)
+        tree["control"] = data["control"]
     return tree

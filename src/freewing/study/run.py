@@ -4,8 +4,8 @@ comparison with the paper (:mod:`freewing.claims.comparison`) and every other re
 (:func:`freewing.study.readings.run_readings`).
 
 On a machine with a second core, stages that read no other stage's result (:data:`BESIDE`:
-the three-axis turbulence, the whole mission, the availability, the aerodynamic reading and
-the free-wing concept's three stages) are
+the three-axis turbulence, the whole mission, the availability, the aerodynamic reading, the
+controller designs and the free-wing concept's three stages) are
 computed in a second process while this one computes the paper's stages (:func:`_beside`),
 and then every other reading; their results are the same (the same code, the same inputs),
 only the wall time changes. The second process writes nothing: this one caches.
@@ -21,8 +21,8 @@ from dataclasses import dataclass
 from .progress import Listener, StageRecord
 
 #: Stages computed in a second process when one more core is free (module docstring).
-BESIDE: tuple[str, ...] = ("three-axis", "mission", "availability", "aerodynamics", "settling",
-                           "torque-lift", "payload")
+BESIDE: tuple[str, ...] = ("three-axis", "mission", "availability", "aerodynamics", "control",
+                           "settling", "torque-lift", "payload")
 
 
 def _cores() -> int:

@@ -283,6 +283,14 @@ def _aerodynamics(aircraft, figures=True, **params) -> StageResult:
     return StageResult(*aerodynamics_study(aircraft, **params))
 
 
+def _control(aircraft, figures=True, **params) -> StageResult:
+    """Beyond the paper: the controller designs against the physical bound, linear
+    (:func:`freewing.study.control_stage.control_study`; always with its figure)."""
+    from .control_stage import control_study
+
+    return StageResult(*control_study(aircraft, **params))
+
+
 def _three_axis(aircraft, t_final, seeds, sigma, length, airspeed, damping_factor,
                 figures=True) -> StageResult:
     """Three-axis turbulence (:mod:`freewing.scenarios.three_axis`): quality over the
@@ -348,6 +356,8 @@ def stages(options: dict | None = None, figures: bool = True) -> list[Stage]:
               {"altitudes": (1000.0, 4000.0, 8000.0), "runs": 4}, _availability),
         Stage("aerodynamics", "beyond the paper: quasi-steady against unsteady aerodynamics",
               {"airspeed": 150.0}, _aerodynamics),
+        Stage("control", "beyond the paper: controller designs against the bound (linear)",
+              {"airspeed": 150.0, "load_factor": 1.0}, _control),
     ]  # fmt: skip
     return [Stage(s.name, s.title, {**s.params, "figures": bool(figures)}, s.compute)
             for s in out] + concept_stages(options, figures)
