@@ -432,9 +432,10 @@ def control(r: dict, fig) -> str:
         status = "shipped" if d["shipped"] else "not shipped"
         if d["name"] == c["recommended"]:
             status = "<b>recommended</b>"
+        note = d["reason"].replace("hinge_moment", "hinge moment")  # signal names in words
         rows.append([escape(d["name"]), escape(d["method"]), num(d["order"]), nz,
                      num(d["sigma_nx"], 3) if d["stable"] else "–", margin, status,
-                     escape(d["reason"]) or "–"])
+                     escape(note) or "–"])
     out += table("The designs (linear closed loops on the evaluation plant): σ(n_z) and σ(n_x) "
                  "of the payload, the worst disk-based gain / phase margin over the loop "
                  "breaks, and why a design does not ship.",
