@@ -46,8 +46,6 @@ ALTITUDE = typer.Option(1500.0, "--altitude", help="Altitude of the start [m].")
 FLOOR = typer.Option(None, "--floor", help="Altitude floor [m] (default: the aircraft's "
                      "envelope.min_altitude).")
 JERK = typer.Option(1.0, "--jerk", help="Largest load-factor rate of the transitions [g/s].")
-CONTROLLER = typer.Option(None, "--controller", help="Designed controller file "
-                          "(controller.json) flown instead of the paper's loops.")
 
 
 def _spec(config, **kw):
@@ -214,7 +212,7 @@ def plan_cmd(
     cases: str = typer.Option("alpha+nz", "--cases", help="With --altitudes: the control "
                               "designs (all, or some of none, alpha, alpha+nz, fixed)."),
     runs: int = typer.Option(20, "--runs", help="With --altitudes: runs per sigma node."),
-    controller: Path | None = CONTROLLER,
+    controller: Path | None = CONTROLLER_OPTION,
     json_out: bool = JSON_OPTION,
 ) -> None:
     """Reduced-g time within 0.01 g against start airspeed and entry angle (every point a whole
@@ -405,7 +403,7 @@ def availability_cmd(
                                    "turbulence of MIL-F-8785C there and along the mission."),
     runs: int = typer.Option(40, "--runs", help="Turbulence realisations per sigma node and "
                              "case (more runs later extend a campaign)."),
-    controller: Path | None = CONTROLLER,
+    controller: Path | None = CONTROLLER_OPTION,
     cases: str | None = typer.Option(None, "--cases", help="all, or some of none, alpha, "
                                      "alpha+nz, fixed (comma-separated; default alpha+nz)."),
     target: str = TARGET,

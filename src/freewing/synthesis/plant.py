@@ -236,10 +236,12 @@ def generalized_plant(
             perf[f"{c}_position"] = cmd
             continue
         a = ac.actuators
-        act = {"elevator": lambda: servo(a.elevator.bandwidth_rad_s, a.elevator.damping, c),
-               "hinge_moment": lambda: servo(a.hinge_motor.bandwidth_rad_s,
-                                             a.hinge_motor.damping, c),
-               "thrust": lambda: first_order(a.engine.time_constant_s, c)}[c]()
+        if c == "elevator":
+            act = servo(a.elevator.bandwidth_rad_s, a.elevator.damping, c)
+        elif c == "hinge_moment":
+            act = servo(a.hinge_motor.bandwidth_rad_s, a.hinge_motor.damping, c)
+        else:
+            act = first_order(a.engine.time_constant_s, c)
         pos, rate = net.block(act, [cmd], f"{c}_")
         applied[c] = pos
         perf[f"{c}_position"], perf[f"{c}_rate"] = pos, rate

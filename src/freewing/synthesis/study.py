@@ -142,9 +142,11 @@ def _judge(res: DesignPointResult, name, K, method, settings, t0) -> Design:
 
 
 def design_point(aircraft, airspeed=150.0, load_factor=1.0, altitude=0.0,
-                 aero_model="quasi-steady", weights: ds.Weights = ds.Weights(),
+                 aero_model="quasi-steady", weights: ds.Weights | None = None,
                  designs=DEFAULT_DESIGNS, **plant_kw) -> DesignPointResult:
-    """Every design of ``designs`` at one design point, judged against the bound."""
+    """Every design of ``designs`` at one design point, judged against the bound (weights:
+    None = the default :class:`~freewing.synthesis.designs.Weights`)."""
+    weights = ds.Weights() if weights is None else weights
     unknown = [d for d in designs if d not in DESIGNS]
     if unknown:
         raise FreewingError(f"designs: unknown {', '.join(unknown)}; known: {', '.join(DESIGNS)}")
@@ -222,7 +224,7 @@ class SchedulePoint:
 
 
 def schedule(aircraft, airspeeds=SCHEDULE_AIRSPEEDS, load_factors=SCHEDULE_LOAD_FACTORS,
-             altitude=0.0, weights: ds.Weights = ds.Weights(),
+             altitude=0.0, weights: ds.Weights | None = None,
              settings: dict | None = DESIGN_SETTINGS, measurements=None,
              name="lqg-preview-scheduled") -> list[SchedulePoint]:
     """The observer-form LQG at every (airspeed, n) of the grid: with ``settings``
@@ -230,7 +232,8 @@ def schedule(aircraft, airspeeds=SCHEDULE_AIRSPEEDS, load_factors=SCHEDULE_LOAD_
     (None) the robust search of :data:`SCHEDULE_GRID` at each (:data:`DESIGN_SETTINGS` where
     none meets the margins); each point's verdict says whether its margins hold. Whatever
     the recovery, the controllers' states are the plant's own, so they interpolate between
-    points."""
+    points. weights: None = the default :class:`~freewing.synthesis.designs.Weights`."""
+    weights = ds.Weights() if weights is None else weights
     out = []
     for n in load_factors:
         for V in airspeeds:
